@@ -1,0 +1,545 @@
+//! The contact-law trait and the built-in law composed by role.
+
+use crate::damping::{lsd_damping_ratio, thornton_gamma};
+use crate::registry::{LawError, PairContext};
+use crate::spec::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};
+use std::fmt::Debug;
+use tribodem_geometry::Vector;
+use tribodem_materials::{effective_modulus, effective_shear_modulus};
+
+/// Kinematics of one contact, seen from body i against body j.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactState {
+    /// Unit normal from j towards i.
+    pub normal: Vector,
+    /// Overlap δ (m), positive in contact.
+    pub overlap: f64,
+    /// Velocity of i's contact point relative to j's (m/s).
+    pub relative_velocity: Vector,
+    /// Relative angular velocity ω_i − ω_j (rad/s).
+    pub relative_angular_velocity: f64,
+    /// Effective radius R* (m).
+    pub effective_radius: f64,
+    /// Effective mass m* (kg).
+    pub effective_mass: f64,
+    /// Time step h (s).
+    pub dt: f64,
+}
+
+/// Per-contact history, carried over neighbour-list rebuilds. One fixed layout for every law
+/// so the contact store needs no hashing or boxing; each law documents what it keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactHistory {
+    /// Tangential history: spring elongation ξ (m) for `linear_history`, tangential force
+    /// (N) for `mindlin`.
+    pub tangential: Vector,
+    /// Rolling resistance moment (N·m).
+    pub rolling: f64,
+    /// Free slots for user laws (their meaning is the law's own).
+    pub extra: [f64; 2],
+}
+
+/// Energies of one contact for the energy budget (J).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactEnergy {
+    /// Elastic energy stored in the contact now (normal, tangential and rolling springs).
+    pub stored: f64,
+    /// Energy dissipated by Coulomb sliding (and rolling slip) during this step.
+    pub friction: f64,
+    /// Energy dissipated by viscous damping during this step.
+    pub damping: f64,
+}
+
+/// Force and torque that j exerts on i, and the energy bookkeeping.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactResponse {
+    /// Force on i (N); j receives the opposite.
+    pub force: Vector,
+    /// Normal force magnitude, compressive positive (N).
+    pub normal_force: f64,
+    /// Rolling-resistance torque on i (N·m); j receives the opposite.
+    pub rolling_torque: f64,
+    /// Energies.
+    pub energy: ContactEnergy,
+}
+
+/// Stiffness of a law at a reference state, for the critical time step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StiffnessEstimate {
+    /// Normal stiffness (N/m).
+    pub normal: f64,
+    /// Tangential stiffness (N/m).
+    pub tangential: f64,
+    /// Normal damping ratio ζ (dimensionless).
+    pub damping_ratio: f64,
+}
+
+/// A contact law: a pure function of the contact state and its history.
+pub trait ContactLaw: Send + Sync + Debug {
+    /// The law's name, as the scenario writes it.
+    fn name(&self) -> &str;
+    /// Force on i and the updated history.
+    fn response(&self, state: &ContactState, history: &mut ContactHistory) -> ContactResponse;
+    /// Stiffness for the time-step check, at a contact of effective radius R* (m) and mass
+    /// m* (kg) loaded to overlap δ (m).
+    fn stiffness(&self, effective_radius: f64, effective_mass: f64, overlap: f64)
+        -> StiffnessEstimate;
+    /// Distance (m) up to which the law acts across a gap (0 for purely repulsive laws).
+    fn range(&self) -> f64 {
+        0.0
+    }
+    /// Whether the law's stiffness depends on the materials' elastic moduli (Hertz): then the
+    /// Rayleigh time step also limits the time step.
+    fn uses_material_moduli(&self) -> bool {
+        false
+    }
+}
+
+/// Build a law for one pair from its spec.
+pub fn build_law(
+    spec: &LawSpec,
+    context: &PairContext,
+    registry: &crate::LawRegistry,
+) -> Result<std::sync::Arc<dyn ContactLaw>, LawError> {
+    match spec {
+        LawSpec::Composed {
+            normal,
+            damping,
+            tangential,
+            rolling,
+        } => Ok(std::sync::Arc::new(ComposedLaw::new(
+            normal, damping, tangential, rolling, context,
+        )?)),
+        LawSpec::Custom(custom) => registry.build(custom, context),
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Normal {
+    Hooke { stiffness: f64 },
+    Hertz { effective_modulus: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Damping {
+    None,
+    MassVelocity { gamma_n: f64 },
+    LinearRestitution { zeta: f64 },
+    HertzRestitution { gamma: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Tangential {
+    None,
+    LinearHistory { stiffness: f64, gamma_t: f64, friction: f64 },
+    Mindlin { shear_modulus: f64, friction: f64 },
+}
+
+/// The built-in law: normal + damping + tangential + rolling, chosen by keyword.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ComposedLaw {
+    name: String,
+    normal: Normal,
+    damping: Damping,
+    tangential: Tangential,
+    rolling_coefficient: Option<f64>,
+}
+
+fn positive(field: &'static str, value: f64, ctx: &PairContext) -> Result<f64, LawError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(LawError::Parameter {
+            pair: ctx.pair_name(),
+            field,
+            value,
+            reason: "must be finite and > 0",
+        })
+    }
+}
+
+fn non_negative(field: &'static str, value: f64, ctx: &PairContext) -> Result<f64, LawError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(LawError::Parameter {
+            pair: ctx.pair_name(),
+            field,
+            value,
+            reason: "must be finite and >= 0",
+        })
+    }
+}
+
+impl ComposedLaw {
+    /// Check the parameters and bake the material constants of the pair.
+    pub fn new(
+        normal: &NormalSpec,
+        damping: &DampingSpec,
+        tangential: &TangentialSpec,
+        rolling: &RollingSpec,
+        ctx: &PairContext,
+    ) -> Result<Self, LawError> {
+        let normal_model = match normal {
+            NormalSpec::Hooke { stiffness } => Normal::Hooke {
+                stiffness: positive("stiffness", *stiffness, ctx)?,
+            },
+            NormalSpec::Hertz => Normal::Hertz {
+                effective_modulus: effective_modulus(ctx.material_i, ctx.material_j),
+            },
+        };
+        let damping_model = match (damping, normal_model) {
+            (DampingSpec::None, _) => Damping::None,
+            (DampingSpec::MassVelocity { gamma_n }, _) => Damping::MassVelocity {
+                gamma_n: non_negative("gamma_n", *gamma_n, ctx)?,
+            },
+            (DampingSpec::Restitution { coefficient }, n) => {
+                if !(*coefficient > 0.0 && *coefficient <= 1.0) {
+                    return Err(LawError::Parameter {
+                        pair: ctx.pair_name(),
+                        field: "coefficient",
+                        value: *coefficient,
+                        reason: "a restitution coefficient must be in (0, 1]",
+                    });
+                }
+                match n {
+                    Normal::Hooke { .. } => Damping::LinearRestitution {
+                        zeta: lsd_damping_ratio(*coefficient),
+                    },
+                    Normal::Hertz { .. } => Damping::HertzRestitution {
+                        gamma: thornton_gamma(*coefficient),
+                    },
+                }
+            }
+        };
+        let tangential_model = match tangential {
+            TangentialSpec::None => Tangential::None,
+            TangentialSpec::LinearHistory {
+                stiffness,
+                gamma_t,
+                friction,
+            } => Tangential::LinearHistory {
+                stiffness: positive("stiffness", *stiffness, ctx)?,
+                gamma_t: non_negative("gamma_t", *gamma_t, ctx)?,
+                friction: non_negative("friction", *friction, ctx)?,
+            },
+            TangentialSpec::Mindlin { friction } => Tangential::Mindlin {
+                shear_modulus: effective_shear_modulus(ctx.material_i, ctx.material_j),
+                friction: non_negative("friction", *friction, ctx)?,
+            },
+        };
+        let rolling_coefficient = match rolling {
+            RollingSpec::None => None,
+            RollingSpec::Elastic { coefficient } => {
+                Some(non_negative("coefficient", *coefficient, ctx)?)
+            }
+        };
+        let name = format!(
+            "{}+{}+{}+{}",
+            match normal {
+                NormalSpec::Hooke { .. } => "hooke",
+                NormalSpec::Hertz => "hertz",
+            },
+            match damping {
+                DampingSpec::None => "none",
+                DampingSpec::MassVelocity { .. } => "mass_velocity",
+                DampingSpec::Restitution { .. } => "restitution",
+            },
+            match tangential {
+                TangentialSpec::None => "none",
+                TangentialSpec::LinearHistory { .. } => "linear_history",
+                TangentialSpec::Mindlin { .. } => "mindlin",
+            },
+            match rolling {
+                RollingSpec::None => "none",
+                RollingSpec::Elastic { .. } => "elastic",
+            }
+        );
+        Ok(Self {
+            name,
+            normal: normal_model,
+            damping: damping_model,
+            tangential: tangential_model,
+            rolling_coefficient,
+        })
+    }
+
+    /// Elastic normal force (N), tangent stiffness (N/m) and stored energy (J) at overlap δ.
+    #[inline]
+    fn elastic_normal(&self, overlap: f64, effective_radius: f64) -> (f64, f64, f64) {
+        match self.normal {
+            Normal::Hooke { stiffness } => (
+                stiffness * overlap,
+                stiffness,
+                0.5 * stiffness * overlap * overlap,
+            ),
+            Normal::Hertz { effective_modulus } => {
+                let a = (effective_radius * overlap).sqrt();
+                let force = 4.0 / 3.0 * effective_modulus * a * overlap;
+                (force, 2.0 * effective_modulus * a, 0.4 * force * overlap)
+            }
+        }
+    }
+}
+
+impl ContactLaw for ComposedLaw {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    #[inline]
+    fn response(&self, s: &ContactState, h: &mut ContactHistory) -> ContactResponse {
+        let n = s.normal;
+        let overlap = s.overlap;
+        if overlap <= 0.0 {
+            *h = ContactHistory::default();
+            return ContactResponse::default();
+        }
+        let vn = s.relative_velocity.dot(n);
+        let vt = s.relative_velocity - n * vn;
+        let (elastic, kn_tangent, mut stored) = self.elastic_normal(overlap, s.effective_radius);
+        let damping_force = match self.damping {
+            Damping::None => 0.0,
+            Damping::MassVelocity { gamma_n } => -s.effective_mass * gamma_n * vn,
+            Damping::LinearRestitution { zeta } => {
+                -2.0 * zeta * (s.effective_mass * kn_tangent).sqrt() * vn
+            }
+            Damping::HertzRestitution { gamma } => {
+                -2.0 * gamma * (s.effective_mass * kn_tangent).sqrt() * vn
+            }
+        };
+        let mut normal_force = elastic + damping_force;
+        if matches!(self.damping, Damping::HertzRestitution { .. }) && normal_force < 0.0 {
+            normal_force = 0.0; // Thornton et al. (2013) clip: no tensile force
+        }
+        let applied_damping = normal_force - elastic;
+        let mut damping_energy = -applied_damping * vn * s.dt;
+        let mut friction_energy = 0.0;
+
+        // Project the tangential history onto the current tangent, keeping its magnitude
+        // (LAMMPS gran/*/history "rotate" step).
+        let project = |v: Vector| -> Vector {
+            let mag = v.length();
+            let p = v - n * v.dot(n);
+            let pm = p.length();
+            if pm > 0.0 {
+                p * (mag / pm)
+            } else {
+                Vector::ZERO
+            }
+        };
+        let limit = |mu: f64| mu * normal_force.abs();
+        let mut kt_current = 0.0;
+        let tangential_force = match self.tangential {
+            Tangential::None => {
+                h.tangential = Vector::ZERO;
+                Vector::ZERO
+            }
+            Tangential::LinearHistory {
+                stiffness,
+                gamma_t,
+                friction,
+            } => {
+                kt_current = stiffness;
+                let xi = project(h.tangential) + vt * s.dt;
+                let damp = vt * (s.effective_mass * gamma_t);
+                let mut ft = -(xi * stiffness) - damp;
+                let cap = limit(friction);
+                let ft_mag = ft.length();
+                let mut xi_new = xi;
+                if ft_mag > cap {
+                    ft *= cap / ft_mag;
+                    xi_new = -(ft + damp) / stiffness;
+                    friction_energy += 0.5 * stiffness * (xi.length_squared() - xi_new.length_squared());
+                } else {
+                    damping_energy += damp.dot(vt) * s.dt;
+                }
+                h.tangential = xi_new;
+                stored += 0.5 * stiffness * xi_new.length_squared();
+                ft
+            }
+            Tangential::Mindlin {
+                shear_modulus,
+                friction,
+            } => {
+                let kt = 8.0 * shear_modulus * (s.effective_radius * overlap).sqrt();
+                kt_current = kt;
+                let trial = project(h.tangential) - vt * (kt * s.dt);
+                let cap = limit(friction);
+                let mag = trial.length();
+                let ft = if mag > cap { trial * (cap / mag) } else { trial };
+                if kt > 0.0 {
+                    friction_energy += (trial.length_squared() - ft.length_squared()) / (2.0 * kt);
+                    stored += ft.length_squared() / (2.0 * kt);
+                }
+                h.tangential = ft;
+                ft
+            }
+        };
+        let rolling_torque = match self.rolling_coefficient {
+            None => 0.0,
+            Some(mu_r) => {
+                let r2 = s.effective_radius * s.effective_radius;
+                let kr = kt_current.max(kn_tangent * 2.0 / 7.0) * r2;
+                let trial = h.rolling - kr * s.relative_angular_velocity * s.dt;
+                let cap = mu_r * s.effective_radius * normal_force.abs();
+                let m = trial.clamp(-cap, cap);
+                if kr > 0.0 {
+                    friction_energy += (trial * trial - m * m) / (2.0 * kr);
+                    stored += m * m / (2.0 * kr);
+                }
+                h.rolling = m;
+                m
+            }
+        };
+        ContactResponse {
+            force: n * normal_force + tangential_force,
+            normal_force,
+            rolling_torque,
+            energy: ContactEnergy {
+                stored,
+                friction: friction_energy,
+                damping: damping_energy,
+            },
+        }
+    }
+
+    fn stiffness(&self, effective_radius: f64, effective_mass: f64, overlap: f64) -> StiffnessEstimate {
+        let (_, kn, _) = self.elastic_normal(overlap.max(0.0), effective_radius);
+        let damping_ratio = match self.damping {
+            Damping::None => 0.0,
+            Damping::MassVelocity { gamma_n } => {
+                effective_mass * gamma_n / (2.0 * (effective_mass * kn).sqrt())
+            }
+            Damping::LinearRestitution { zeta } => zeta,
+            Damping::HertzRestitution { gamma } => gamma,
+        };
+        let tangential = match self.tangential {
+            Tangential::None => 0.0,
+            Tangential::LinearHistory { stiffness, .. } => stiffness,
+            Tangential::Mindlin { shear_modulus, .. } => {
+                8.0 * shear_modulus * (effective_radius * overlap.max(0.0)).sqrt()
+            }
+        };
+        StiffnessEstimate {
+            normal: kn,
+            tangential,
+            damping_ratio,
+        }
+    }
+
+    fn uses_material_moduli(&self) -> bool {
+        matches!(self.normal, Normal::Hertz { .. })
+            || matches!(self.tangential, Tangential::Mindlin { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::LawRegistry;
+    use tribodem_materials::Material;
+
+    fn hooke_law(kn: f64, gamma_n: f64, mu: f64) -> ComposedLaw {
+        let m = Material::new("grain", 1e9, 0.3, 1000.0);
+        let ctx = PairContext::new("grain", &m, "grain", Some(&m));
+        ComposedLaw::new(
+            &NormalSpec::Hooke { stiffness: kn },
+            &DampingSpec::MassVelocity { gamma_n },
+            &TangentialSpec::LinearHistory {
+                stiffness: 2.0 / 7.0 * kn,
+                gamma_t: gamma_n / 2.0,
+                friction: mu,
+            },
+            &RollingSpec::None,
+            &ctx,
+        )
+        .unwrap()
+    }
+
+    fn state(overlap: f64, v: Vector) -> ContactState {
+        ContactState {
+            normal: Vector::Y,
+            overlap,
+            relative_velocity: v,
+            relative_angular_velocity: 0.0,
+            effective_radius: 0.5,
+            effective_mass: 1.0,
+            dt: 1e-3,
+        }
+    }
+
+    #[test]
+    fn hooke_normal_force_is_linear() {
+        let law = hooke_law(1e4, 0.0, 0.5);
+        let mut h = ContactHistory::default();
+        let r = law.response(&state(1e-3, Vector::ZERO), &mut h);
+        assert!((r.normal_force - 10.0).abs() < 1e-12);
+        assert!((r.energy.stored - 0.5 * 1e4 * 1e-6).abs() < 1e-15);
+    }
+
+    /// Coulomb limit: a steadily sliding contact carries exactly μ F_n (tangential damping
+    /// included in the capped force).
+    #[test]
+    fn analytic_coulomb_limit_when_sliding() {
+        let law = hooke_law(1e4, 10.0, 0.3);
+        let mut h = ContactHistory::default();
+        let mut r = ContactResponse::default();
+        for _ in 0..200 {
+            r = law.response(&state(1e-3, Vector::new(0.5, 0.0)), &mut h);
+        }
+        let ft = r.force.x;
+        assert!((ft.abs() - 0.3 * r.normal_force.abs()).abs() < 1e-12);
+        assert!(ft < 0.0, "friction opposes sliding");
+        assert!(r.energy.friction > 0.0);
+    }
+
+    #[test]
+    fn separated_contact_forgets_history() {
+        let law = hooke_law(1e4, 0.0, 0.3);
+        let mut h = ContactHistory { tangential: Vector::X, ..Default::default() };
+        let r = law.response(&state(-1e-4, Vector::ZERO), &mut h);
+        assert_eq!(r, ContactResponse::default());
+        assert_eq!(h, ContactHistory::default());
+    }
+
+    /// SPEC.md HZ-6: F = (4/3)E*√R δ^{3/2}, tangent stiffness 2E*√(Rδ).
+    #[test]
+    fn analytic_hertz_force_and_stiffness() {
+        let wc = Material::new("WC", 550e9, 0.30, 15600.0);
+        let lzo = Material::new("LZO", 175e9, 0.28, 6050.0);
+        let ctx = PairContext::new("WC", &wc, "LZO", Some(&lzo));
+        let law = ComposedLaw::new(
+            &NormalSpec::Hertz,
+            &DampingSpec::None,
+            &TangentialSpec::None,
+            &RollingSpec::None,
+            &ctx,
+        )
+        .unwrap();
+        let e_star = effective_modulus(&wc, Some(&lzo));
+        let r = 0.15e-3;
+        let delta = 1.6498e-6; // HZ-2, P = 5 N
+        let mut h = ContactHistory::default();
+        let s = ContactState { effective_radius: r, overlap: delta, ..state(delta, Vector::ZERO) };
+        let f = law.response(&s, &mut h).normal_force;
+        assert!((f - 4.0 / 3.0 * e_star * r.sqrt() * delta.powf(1.5)).abs() / f < 1e-12);
+        assert!((f - 5.0).abs() / 5.0 < 1e-3, "HZ-2: 5 N at 1.650 µm, got {f}");
+        let k = law.stiffness(r, 1.0, delta).normal;
+        assert!((k - 4.546e6).abs() / 4.546e6 < 1e-3, "HZ-6 tangent stiffness {k}");
+    }
+
+    #[test]
+    fn bad_restitution_is_refused_with_pair() {
+        let m = Material::new("grain", 1e9, 0.3, 1000.0);
+        let ctx = PairContext::new("grain", &m, "steel", Some(&m));
+        let spec = LawSpec::Composed {
+            normal: NormalSpec::Hertz,
+            damping: DampingSpec::Restitution { coefficient: 1.5 },
+            tangential: TangentialSpec::None,
+            rolling: RollingSpec::None,
+        };
+        let err = build_law(&spec, &ctx, &LawRegistry::default()).unwrap_err().to_string();
+        assert!(err.contains("grain") && err.contains("steel") && err.contains("(0, 1]"), "{err}");
+    }
+}

@@ -1,0 +1,25 @@
+//! Contact-law kernels for the explicit (soft-contact) solver.
+//!
+//! A law maps the kinematics of one contact ([`ContactState`]) and its history
+//! ([`ContactHistory`]) to a force and a rolling torque ([`ContactResponse`]), with the energy
+//! it stores and dissipates. Laws are plain structs, tested without a `World`.
+//!
+//! Built-in laws are composed by role, as in LAMMPS GRANULAR (`pair_style granular`):
+//! a [`NormalSpec`] (Hooke, Hertz), a [`DampingSpec`] (mass–velocity, restitution),
+//! a [`TangentialSpec`] (linear history spring, Mindlin) and a [`RollingSpec`]. A user law
+//! implements [`ContactLaw`] and is registered by name in a [`LawRegistry`].
+
+pub mod damping;
+pub mod law;
+pub mod mixing;
+pub mod registry;
+pub mod spec;
+
+pub use damping::{lsd_damping_ratio, lsd_restitution, thornton_gamma};
+pub use law::{build_law, 
+    ComposedLaw, ContactEnergy, ContactHistory, ContactLaw, ContactResponse, ContactState,
+    StiffnessEstimate,
+};
+pub use mixing::{mix_geometric, MixingRule};
+pub use registry::{CustomLawSpec, LawError, LawRegistry, PairContext};
+pub use spec::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};

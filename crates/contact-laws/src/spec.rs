@@ -1,0 +1,94 @@
+//! The catalogue of built-in laws as scenario keywords (typed serde enums, SI units).
+
+use serde::{Deserialize, Serialize};
+
+/// Normal force model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum NormalSpec {
+    /// Linear spring F_n = k_n δ (LAMMPS `hooke`, PFC `linear`).
+    Hooke {
+        /// Normal stiffness k_n (N/m).
+        stiffness: f64,
+    },
+    /// Hertz F_n = (4/3) E* √R* δ^{3/2}, E* and R* from the materials and radii
+    /// (LAMMPS `hertz/material`; Johnson 1985 eq. 4.22).
+    Hertz,
+}
+
+/// Normal damping model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum DampingSpec {
+    /// No damping.
+    None,
+    /// F_d = −m* γ_n v_n (LAMMPS `gran/hooke` damping, `mass_velocity`).
+    MassVelocity {
+        /// Damping rate γ_n (1/s).
+        gamma_n: f64,
+    },
+    /// Damping chosen to give the restitution coefficient e: for Hooke the linear
+    /// spring–dashpot c = 2ζ√(m* k_n), ζ(e) of SPEC.md EX-3 (no tensile clipping); for Hertz
+    /// c = 2γ√(m* S_n), γ(e) of Thornton et al. (2013), total force clipped ≥ 0 (EX-4).
+    Restitution {
+        /// Normal restitution coefficient e (0 < e ≤ 1).
+        coefficient: f64,
+    },
+}
+
+/// Tangential (friction) model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum TangentialSpec {
+    /// Frictionless.
+    None,
+    /// History spring ξ with Coulomb limit (LAMMPS `gran/hooke/history`, PFC `linear`):
+    /// F_t = −(k_t ξ + m* γ_t v_t), |F_t| ≤ μ|F_n|, ξ rescaled to the limit when sliding.
+    LinearHistory {
+        /// Tangential stiffness k_t (N/m); LAMMPS's default is 2/7 k_n.
+        stiffness: f64,
+        /// Tangential damping rate γ_t (1/s); LAMMPS's default is γ_n / 2.
+        gamma_t: f64,
+        /// Coulomb friction coefficient μ (dimensionless).
+        friction: f64,
+    },
+    /// Incremental Mindlin (no-slip) stiffness k_t = 8 G* a, a = √(R* δ), with Coulomb limit
+    /// (Mindlin 1949; as YADE's `Law2_ScGeom_MindlinPhys_Mindlin`, SPEC.md §2.3).
+    Mindlin {
+        /// Coulomb friction coefficient μ (dimensionless).
+        friction: f64,
+    },
+}
+
+/// Rolling resistance model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum RollingSpec {
+    /// No rolling resistance.
+    None,
+    /// Elastic–plastic rolling moment (PFC `rrlinear`; Ai et al. 2011 type A):
+    /// ΔM_r = −k_r Δθ, k_r = k_t R*², |M_r| ≤ μ_r R* |F_n|.
+    Elastic {
+        /// Rolling friction coefficient μ_r (dimensionless).
+        coefficient: f64,
+    },
+}
+
+/// A contact law, as the scenario's pair table names it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum LawSpec {
+    /// A built-in law composed by role.
+    Composed {
+        /// Normal force.
+        normal: NormalSpec,
+        /// Normal damping.
+        damping: DampingSpec,
+        /// Tangential force.
+        tangential: TangentialSpec,
+        /// Rolling resistance.
+        rolling: RollingSpec,
+    },
+    /// A law registered from outside the core crates, by name, with named parameters.
+    Custom(crate::registry::CustomLawSpec),
+}

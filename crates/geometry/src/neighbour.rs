@@ -1,0 +1,445 @@
+//! Neighbour search: a cell list plus a Verlet list with a skin (LAMMPS `neighbor skin bin`,
+//! `neigh_modify every 1 check yes`).
+//!
+//! The list is a *half* list in compressed-row form: pair (i, j) is stored once, by its
+//! *owner*, the particle with the larger key (radius, index). An owner searches a box of
+//! half-width 2 r_i + skin around itself, which holds every partner with r_j ≤ r_i, so the
+//! search is correct for any size ratio (a 10 mm indenter among 1 mm grains) while the
+//! cell size stays that of the ordinary grains.
+//!
+//! A reverse index (`incoming`) lists, for every particle, the contacts in which it is the
+//! partner. Gathering forces per particle over owned then incoming contacts in index order
+//! gives sums whose order does not depend on the thread count.
+
+use crate::math::Vector;
+use rayon::prelude::*;
+
+/// User settings of the neighbour search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NeighbourSettings {
+    /// Skin distance added to the contact range (m). The list is rebuilt when any particle
+    /// has moved more than half of it since the last build.
+    pub skin: f64,
+}
+
+/// A (particle, wall) pair within the skin, found at the last rebuild.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct WallCandidate {
+    /// Index of the particle.
+    pub particle: u32,
+    /// Index of the wall.
+    pub wall: u32,
+}
+
+/// Verlet list of candidate pairs, rebuilt from a cell list when the skin is used up.
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList {
+    /// Skin distance (m).
+    pub skin: f64,
+    /// `partners[offsets[i]..offsets[i + 1]]` are the partners owned by particle i, ascending.
+    pub offsets: Vec<u32>,
+    /// Partner index of each candidate pair (the pair's index is its contact index).
+    pub partners: Vec<u32>,
+    /// Owner of each candidate pair (same length as `partners`).
+    pub owners: Vec<u32>,
+    /// `incoming[incoming_offsets[p]..incoming_offsets[p + 1]]` are the contact indices in
+    /// which p is the partner, ascending.
+    pub incoming_offsets: Vec<u32>,
+    /// See `incoming_offsets`.
+    pub incoming: Vec<u32>,
+    /// Offsets of the list before the last rebuild (for history transfer).
+    pub previous_offsets: Vec<u32>,
+    /// Partners of the list before the last rebuild (for history transfer).
+    pub previous_partners: Vec<u32>,
+    /// Positions at the last build (m).
+    reference: Vec<Vector>,
+    /// Number of builds so far.
+    pub builds: u64,
+    cells: CellGrid,
+}
+
+#[derive(Clone, Debug, Default)]
+struct CellGrid {
+    origin: Vector,
+    size: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+    cell_of: Vec<u32>,
+}
+
+/// Particles are processed in blocks of this many for parallel builds; the result does not
+/// depend on it or on the thread count.
+const BUILD_BLOCK: usize = 2048;
+
+impl NeighbourList {
+    /// An empty list with the given skin (m).
+    pub fn new(settings: NeighbourSettings) -> Self {
+        Self {
+            skin: settings.skin,
+            ..Default::default()
+        }
+    }
+
+    /// Whether the list must be rebuilt: never built, particle count changed, or some particle
+    /// moved more than skin/2 since the last build.
+    pub fn needs_rebuild(&self, positions: &[Vector]) -> bool {
+        if self.builds == 0 || positions.len() != self.reference.len() {
+            return true;
+        }
+        let limit2 = 0.25 * self.skin * self.skin;
+        positions
+            .par_chunks(BUILD_BLOCK)
+            .zip(self.reference.par_chunks(BUILD_BLOCK))
+            .any(|(p, r)| {
+                p.iter()
+                    .zip(r)
+                    .any(|(a, b)| !((*a - *b).length_squared() <= limit2))
+            })
+    }
+
+    /// Number of candidate pairs.
+    pub fn len(&self) -> usize {
+        self.partners.len()
+    }
+
+    /// Whether there are no candidate pairs.
+    pub fn is_empty(&self) -> bool {
+        self.partners.is_empty()
+    }
+
+    /// Rebuild from the current positions (m) and radii (m). The previous lists are kept in
+    /// `previous_*` so per-contact history can be carried over with [`Self::carry_over`].
+    pub fn build(&mut self, positions: &[Vector], radii: &[f64]) {
+        let n = positions.len();
+        self.cells.rebuild(positions, radii, self.skin);
+        std::mem::swap(&mut self.previous_offsets, &mut self.offsets);
+        std::mem::swap(&mut self.previous_partners, &mut self.partners);
+
+        let cells = &self.cells;
+        let skin = self.skin;
+        let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BUILD_BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let lo = b * BUILD_BLOCK;
+                let hi = (lo + BUILD_BLOCK).min(n);
+                let mut counts = Vec::with_capacity(hi - lo);
+                let mut partners = Vec::with_capacity(4 * (hi - lo));
+                for i in lo..hi {
+                    let before = partners.len();
+                    cells.owned_partners(i, positions, radii, skin, &mut partners);
+                    partners[before..].sort_unstable();
+                    counts.push((partners.len() - before) as u32);
+                }
+                (counts, partners)
+            })
+            .collect();
+
+        self.offsets.clear();
+        self.offsets.reserve(n + 1);
+        self.offsets.push(0);
+        self.partners.clear();
+        for (counts, partners) in &blocks {
+            let mut last = *self.offsets.last().unwrap();
+            for c in counts {
+                last += c;
+                self.offsets.push(last);
+            }
+            self.partners.extend_from_slice(partners);
+        }
+        self.rebuild_owners_and_incoming(n);
+        self.reference.clear();
+        self.reference.extend_from_slice(positions);
+        self.builds += 1;
+    }
+
+    fn rebuild_owners_and_incoming(&mut self, n: usize) {
+        self.owners.clear();
+        self.owners.resize(self.partners.len(), 0);
+        for i in 0..n {
+            let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+            self.owners[lo..hi].fill(i as u32);
+        }
+        // counting sort of contact indices by partner: ascending within each partner
+        self.incoming_offsets.clear();
+        self.incoming_offsets.resize(n + 1, 0);
+        for &j in &self.partners {
+            self.incoming_offsets[j as usize + 1] += 1;
+        }
+        for p in 0..n {
+            self.incoming_offsets[p + 1] += self.incoming_offsets[p];
+        }
+        let mut cursor: Vec<u32> = self.incoming_offsets[..n].to_vec();
+        self.incoming.clear();
+        self.incoming.resize(self.partners.len(), 0);
+        for (k, &j) in self.partners.iter().enumerate() {
+            let slot = &mut cursor[j as usize];
+            self.incoming[*slot as usize] = k as u32;
+            *slot += 1;
+        }
+    }
+
+    /// Carry per-contact data over the last rebuild: a pair present in both lists keeps its
+    /// value, a new pair starts from `T::default()`. A merge over the sorted rows, no hashing.
+    pub fn carry_over<T: Copy + Default + Send + Sync>(&self, old: &[T]) -> Vec<T> {
+        let n = self.offsets.len().saturating_sub(1);
+        let mut new = vec![T::default(); self.partners.len()];
+        if self.previous_offsets.len() != n + 1 || old.len() != self.previous_partners.len() {
+            return new;
+        }
+        let mut rows: Vec<&mut [T]> = Vec::with_capacity(n);
+        let mut rest = new.as_mut_slice();
+        for i in 0..n {
+            let len = (self.offsets[i + 1] - self.offsets[i]) as usize;
+            let (row, tail) = rest.split_at_mut(len);
+            rows.push(row);
+            rest = tail;
+        }
+        rows.par_iter_mut().enumerate().for_each(|(i, row)| {
+            let new_partners =
+                &self.partners[self.offsets[i] as usize..self.offsets[i + 1] as usize];
+            let (olo, ohi) = (
+                self.previous_offsets[i] as usize,
+                self.previous_offsets[i + 1] as usize,
+            );
+            let old_partners = &self.previous_partners[olo..ohi];
+            let old_values = &old[olo..ohi];
+            let (mut a, mut b) = (0, 0);
+            while a < new_partners.len() && b < old_partners.len() {
+                match new_partners[a].cmp(&old_partners[b]) {
+                    std::cmp::Ordering::Less => a += 1,
+                    std::cmp::Ordering::Greater => b += 1,
+                    std::cmp::Ordering::Equal => {
+                        row[a] = old_values[b];
+                        a += 1;
+                        b += 1;
+                    }
+                }
+            }
+        });
+        new
+    }
+}
+
+/// Whether particle i owns the pair with j: the larger (radius, index) key owns it.
+#[inline]
+fn owns(i: usize, j: usize, radii: &[f64]) -> bool {
+    let (ri, rj) = (radii[i], radii[j]);
+    rj < ri || (rj == ri && j < i)
+}
+
+impl CellGrid {
+    fn rebuild(&mut self, positions: &[Vector], radii: &[f64], skin: f64) {
+        let n = positions.len();
+        let mut lo = Vector::splat(f64::INFINITY);
+        let mut hi = Vector::splat(f64::NEG_INFINITY);
+        for p in positions {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        if n == 0 {
+            lo = Vector::ZERO;
+            hi = Vector::ZERO;
+        }
+        let mut size = 2.0 * ordinary_max_radius(radii) + skin;
+        let extent = (hi - lo).max(Vector::splat(size));
+        // Keep the grid at most a few cells per particle, whatever the spread.
+        let max_cells = (4 * n + 16) as f64;
+        if (extent.x / size) * (extent.y / size) > max_cells {
+            size = (extent.x * extent.y / max_cells).sqrt();
+        }
+        self.origin = lo;
+        self.size = size;
+        self.nx = ((extent.x / size) as usize + 1).max(1);
+        self.ny = ((extent.y / size) as usize + 1).max(1);
+        let ncells = self.nx * self.ny;
+        self.start.clear();
+        self.start.resize(ncells + 1, 0);
+        self.cell_of.clear();
+        self.cell_of.reserve(n);
+        for p in positions {
+            let c = self.cell_index(*p);
+            self.cell_of.push(c as u32);
+            self.start[c + 1] += 1;
+        }
+        for c in 0..ncells {
+            self.start[c + 1] += self.start[c];
+        }
+        let mut cursor: Vec<u32> = self.start[..ncells].to_vec();
+        self.items.clear();
+        self.items.resize(n, 0);
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut cursor[c as usize];
+            self.items[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+    }
+
+    #[inline]
+    fn cell_coords(&self, p: Vector) -> (usize, usize) {
+        let q = (p - self.origin) / self.size;
+        let cx = (q.x.max(0.0) as usize).min(self.nx - 1);
+        let cy = (q.y.max(0.0) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+
+    #[inline]
+    fn cell_index(&self, p: Vector) -> usize {
+        let (cx, cy) = self.cell_coords(p);
+        cy * self.nx + cx
+    }
+
+    /// Push the partners owned by i that lie within r_i + r_j + skin.
+    fn owned_partners(
+        &self,
+        i: usize,
+        positions: &[Vector],
+        radii: &[f64],
+        skin: f64,
+        out: &mut Vec<u32>,
+    ) {
+        let xi = positions[i];
+        let ri = radii[i];
+        let reach = 2.0 * ri + skin;
+        let (cx0, cy0) = self.cell_coords(xi - Vector::splat(reach));
+        let (cx1, cy1) = self.cell_coords(xi + Vector::splat(reach));
+        for cy in cy0..=cy1 {
+            let row = cy * self.nx;
+            for cx in cx0..=cx1 {
+                let c = row + cx;
+                for &j in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
+                    let j = j as usize;
+                    if !owns(i, j, radii) {
+                        continue;
+                    }
+                    let range = ri + radii[j] + skin;
+                    if (positions[j] - xi).length_squared() < range * range {
+                        out.push(j as u32);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Largest radius among the ordinary grains: those no larger than four times the median.
+/// Larger bodies (indenters, balls) search more cells instead of inflating every cell.
+fn ordinary_max_radius(radii: &[f64]) -> f64 {
+    if radii.is_empty() {
+        return 0.0;
+    }
+    let mut sorted = radii.to_vec();
+    let mid = sorted.len() / 2;
+    let (_, median, _) = sorted.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+    let limit = 4.0 * *median;
+    radii
+        .iter()
+        .copied()
+        .filter(|r| *r <= limit)
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute_force(positions: &[Vector], radii: &[f64], skin: f64) -> Vec<(u32, u32)> {
+        let mut pairs = Vec::new();
+        for i in 0..positions.len() {
+            for j in 0..positions.len() {
+                if i != j && owns(i, j, radii) {
+                    let range = radii[i] + radii[j] + skin;
+                    if (positions[i] - positions[j]).length_squared() < range * range {
+                        pairs.push((i as u32, j as u32));
+                    }
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs
+    }
+
+    fn lcg_points(n: usize, seed: u64) -> (Vec<Vector>, Vec<f64>) {
+        let mut s = seed;
+        let mut next = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut p = Vec::new();
+        let mut r = Vec::new();
+        for _ in 0..n {
+            p.push(Vector::new(next() * 20.0, next() * 10.0));
+            r.push(0.3 + 0.4 * next());
+        }
+        (p, r)
+    }
+
+    #[test]
+    fn matches_brute_force_for_polydisperse_discs_and_a_big_body() {
+        let (mut p, mut r) = lcg_points(600, 7);
+        // a large indenter among the grains
+        p.push(Vector::new(10.0, 5.0));
+        r.push(4.0);
+        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.1 });
+        list.build(&p, &r);
+        let mut got: Vec<(u32, u32)> = list
+            .owners
+            .iter()
+            .zip(&list.partners)
+            .map(|(a, b)| (*a, *b))
+            .collect();
+        got.sort_unstable();
+        assert_eq!(got, brute_force(&p, &r, 0.1));
+        // the big body found its partners
+        assert!(list.offsets[601] - list.offsets[600] > 10);
+    }
+
+    #[test]
+    fn incoming_index_lists_every_contact_once() {
+        let (p, r) = lcg_points(300, 3);
+        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        list.build(&p, &r);
+        let mut seen = vec![0u32; list.len()];
+        for pp in 0..p.len() {
+            for &k in &list.incoming
+                [list.incoming_offsets[pp] as usize..list.incoming_offsets[pp + 1] as usize]
+            {
+                assert_eq!(list.partners[k as usize] as usize, pp);
+                seen[k as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn rebuild_triggers_after_half_skin_and_history_carries_over() {
+        let (mut p, r) = lcg_points(200, 11);
+        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        list.build(&p, &r);
+        assert!(!list.needs_rebuild(&p));
+        let hist: Vec<u64> = (0..list.len() as u64).map(|k| k + 1).collect();
+        let old_pairs: Vec<(u32, u32)> =
+            list.owners.iter().zip(&list.partners).map(|(a, b)| (*a, *b)).collect();
+        p[5].x += 0.11;
+        assert!(list.needs_rebuild(&p));
+        list.build(&p, &r);
+        let carried = list.carry_over(&hist);
+        for k in 0..list.len() {
+            let pair = (list.owners[k], list.partners[k]);
+            match old_pairs.iter().position(|q| *q == pair) {
+                Some(old_k) => assert_eq!(carried[k], hist[old_k]),
+                None => assert_eq!(carried[k], 0),
+            }
+        }
+    }
+
+    #[test]
+    fn nan_position_forces_rebuild() {
+        let (mut p, r) = lcg_points(10, 1);
+        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        list.build(&p, &r);
+        p[3].x = f64::NAN;
+        assert!(list.needs_rebuild(&p));
+    }
+}
