@@ -1,0 +1,185 @@
+//! The MCAP writer.
+
+use crate::frame::{log_time_ns, ParticleFrame, POINT_CLOUD_SCHEMA};
+use crate::IoError;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::Path;
+
+/// What makes a recording self-describing (stored as the MCAP metadata record `tribodem`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RecordingMetadata {
+    /// Full text of the scenario file that was run.
+    pub scenario: String,
+    /// Where the scenario came from (path or `bundled:NAME`).
+    pub scenario_source: String,
+    /// Version of tribodem that wrote the file.
+    pub tool_version: String,
+    /// Random seed of the scenario.
+    pub seed: u64,
+    /// Anything else (thread count, steps override, ...).
+    pub extra: BTreeMap<String, String>,
+}
+
+/// Writer settings.
+#[derive(Clone, Copy, Debug)]
+pub struct WriterOptions {
+    /// Uncompressed chunk size (bytes) at which a chunk is finished and written out.
+    pub chunk_size: u64,
+    /// Compress chunks with zstd.
+    pub compress: bool,
+}
+
+impl Default for WriterOptions {
+    fn default() -> Self {
+        Self {
+            chunk_size: 1 << 20,
+            compress: true,
+        }
+    }
+}
+
+/// Writes a tribodem recording.
+pub struct RecordingWriter {
+    path: String,
+    inner: Option<mcap::Writer<File>>,
+    channels: BTreeMap<String, u16>,
+    sequence: u32,
+}
+
+fn mcap_err(path: &str, e: impl std::fmt::Display) -> IoError {
+    IoError::Mcap {
+        path: path.to_owned(),
+        message: e.to_string(),
+    }
+}
+
+impl RecordingWriter {
+    /// Create the file and write its header and metadata.
+    pub fn create(
+        path: &Path,
+        metadata: &RecordingMetadata,
+        options: WriterOptions,
+    ) -> Result<Self, IoError> {
+        let p = path.display().to_string();
+        let file = File::create(path).map_err(|source| IoError::File {
+            path: p.clone(),
+            source,
+        })?;
+        let compression = options.compress.then_some(mcap::Compression::Zstd);
+        let mut inner = mcap::WriteOptions::new()
+            .compression(compression)
+            .compression_threads(0)
+            .chunk_size(Some(options.chunk_size))
+            .profile("")
+            .library(format!("tribodem {}", metadata.tool_version))
+            .create(file)
+            .map_err(|e| mcap_err(&p, e))?;
+        let mut record = BTreeMap::new();
+        record.insert("scenario".into(), metadata.scenario.clone());
+        record.insert("scenario_source".into(), metadata.scenario_source.clone());
+        record.insert("tool_version".into(), metadata.tool_version.clone());
+        record.insert("seed".into(), metadata.seed.to_string());
+        for (k, v) in &metadata.extra {
+            record.insert(k.clone(), v.clone());
+        }
+        inner
+            .write_metadata(&mcap::records::Metadata {
+                name: "tribodem".into(),
+                metadata: record,
+            })
+            .map_err(|e| mcap_err(&p, e))?;
+        let mut writer = Self {
+            path: p,
+            inner: Some(inner),
+            channels: BTreeMap::new(),
+            sequence: 0,
+        };
+        writer.add_channel("/particles", "foxglove.PointCloud", POINT_CLOUD_SCHEMA)?;
+        Ok(writer)
+    }
+
+    /// Add a JSON channel with a JSON Schema (`schema_name` names the schema, e.g.
+    /// `tribodem.Scalars`). Adding an existing topic again is a no-op.
+    pub fn add_channel(
+        &mut self,
+        topic: &str,
+        schema_name: &str,
+        json_schema: &str,
+    ) -> Result<(), IoError> {
+        if self.channels.contains_key(topic) {
+            return Ok(());
+        }
+        let inner = self.inner.as_mut().ok_or_else(|| finished(&self.path))?;
+        let schema = inner
+            .add_schema(schema_name, "jsonschema", json_schema.as_bytes())
+            .map_err(|e| mcap_err(&self.path, e))?;
+        let id = inner
+            .add_channel(schema, topic, "json", &BTreeMap::new())
+            .map_err(|e| mcap_err(&self.path, e))?;
+        self.channels.insert(topic.to_owned(), id);
+        Ok(())
+    }
+
+    /// Whether a channel exists.
+    pub fn has_channel(&self, topic: &str) -> bool {
+        self.channels.contains_key(topic)
+    }
+
+    /// Write one message (already JSON-encoded) at simulated time `time` (s).
+    pub fn write(&mut self, topic: &str, time: f64, data: &[u8]) -> Result<(), IoError> {
+        let id = *self.channels.get(topic).ok_or_else(|| {
+            IoError::Format(format!("{}: channel {topic} was never added", self.path))
+        })?;
+        let inner = self.inner.as_mut().ok_or_else(|| finished(&self.path))?;
+        let t = log_time_ns(time);
+        inner
+            .write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id: id,
+                    sequence: self.sequence,
+                    log_time: t,
+                    publish_time: t,
+                },
+                data,
+            )
+            .map_err(|e| mcap_err(&self.path, e))?;
+        self.sequence = self.sequence.wrapping_add(1);
+        Ok(())
+    }
+
+    /// Write a particle frame on `/particles`.
+    pub fn write_frame(&mut self, frame: &ParticleFrame) -> Result<(), IoError> {
+        self.write("/particles", frame.time, &frame.to_json())
+    }
+
+    /// Finish the current chunk and push it to the file.
+    pub fn flush(&mut self) -> Result<(), IoError> {
+        let inner = self.inner.as_mut().ok_or_else(|| finished(&self.path))?;
+        inner.flush().map_err(|e| mcap_err(&self.path, e))
+    }
+
+    /// Write the summary and footer. Further writes fail.
+    pub fn finish(&mut self) -> Result<(), IoError> {
+        if let Some(mut inner) = self.inner.take() {
+            inner.finish().map_err(|e| mcap_err(&self.path, e))?;
+        }
+        Ok(())
+    }
+
+    /// Path of the file.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+}
+
+fn finished(path: &str) -> IoError {
+    IoError::Format(format!("{path}: recording already finished"))
+}
+
+impl Drop for RecordingWriter {
+    fn drop(&mut self) {
+        // A writer dropped on an error path still leaves a complete file.
+        let _ = self.finish();
+    }
+}
