@@ -1,1 +1,10 @@
-//! placeholder
+//! Solvers for tribodem, as systems plugged into the step timeline of `tribodem-core`.
+//!
+//! * [`explicit`]: soft-contact DEM, velocity Verlet (LAMMPS `fix nve/sphere`, PFC cycle),
+//!   contact laws from `tribodem-contact-laws`.
+//! * [`timestep`]: critical time-step estimates (SPEC.md EX-2, EX-5).
+
+pub mod explicit;
+pub mod timestep;
+
+pub use explicit::add_explicit_solver;

@@ -1,0 +1,232 @@
+//! Resources: configuration (`…Config`), stores of solver arrays (`…Store`), tables (`…Table`).
+
+use bevy_ecs::prelude::*;
+use std::sync::Arc;
+use tribodem_contact_laws::{ContactHistory, ContactLaw};
+use tribodem_geometry::{NeighbourList, Vector, WallCandidate};
+use tribodem_materials::Material;
+
+/// Shape of the particles in the plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParticleShape {
+    /// Discs (cylinders) of out-of-plane thickness t (m): m = ρπr²t, I = ½mr².
+    Disc {
+        /// Out-of-plane thickness t (m).
+        thickness: f64,
+    },
+    /// Spheres held in the plane: m = (4/3)ρπr³, I = (2/5)mr² (Chung & Ooi tests).
+    Sphere,
+}
+
+impl ParticleShape {
+    /// Mass (kg) of a particle of radius r (m) and density ρ (kg/m³).
+    pub fn mass(&self, radius: f64, density: f64) -> f64 {
+        match self {
+            ParticleShape::Disc { thickness } => {
+                density * std::f64::consts::PI * radius * radius * thickness
+            }
+            ParticleShape::Sphere => density * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
+        }
+    }
+
+    /// Moment of inertia (kg·m²) of a particle of mass m (kg) and radius r (m).
+    pub fn inertia(&self, mass: f64, radius: f64) -> f64 {
+        match self {
+            ParticleShape::Disc { .. } => 0.5 * mass * radius * radius,
+            ParticleShape::Sphere => 0.4 * mass * radius * radius,
+        }
+    }
+
+    /// Out-of-plane thickness for stresses and line loads (m); 2r-free unit for spheres.
+    pub fn thickness(&self) -> Option<f64> {
+        match self {
+            ParticleShape::Disc { thickness } => Some(*thickness),
+            ParticleShape::Sphere => None,
+        }
+    }
+}
+
+/// Settings of the explicit integrator (velocity Verlet).
+#[derive(Resource, Clone, Debug, PartialEq)]
+pub struct IntegratorConfig {
+    /// Time step h (s).
+    pub dt: f64,
+    /// Gravitational acceleration (m/s²).
+    pub gravity: Vector,
+    /// Cundall local damping coefficient α (PFC `ball damp`), 0 ≤ α < 1: each force component
+    /// is reduced by α|F| against the velocity.
+    pub local_damping: f64,
+    /// Global viscous damping rate c (1/s): F −= c m v.
+    pub viscous_damping: f64,
+    /// Mass-scaling factor applied to every mass and inertia (1 = none).
+    pub mass_scaling: f64,
+    /// Particle shape (disc or sphere).
+    pub shape: ParticleShape,
+}
+
+/// Step counter and simulated time.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct SimulationClock {
+    /// Steps completed.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time: f64,
+}
+
+/// Materials by index; a wall may be rigid (no term in E*).
+#[derive(Resource, Clone, Debug, Default)]
+pub struct MaterialTable {
+    /// Materials; index = [`crate::MaterialIndex`].
+    pub materials: Vec<Material>,
+    /// Whether each entry is a rigid counter-face.
+    pub rigid: Vec<bool>,
+}
+
+impl MaterialTable {
+    /// Index of a material by name.
+    pub fn index_of(&self, name: &str) -> Option<u16> {
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u16)
+    }
+}
+
+/// Which law acts between each pair of materials.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct PairTable {
+    /// Number of materials M.
+    pub count: usize,
+    /// M×M indices into `laws` (symmetric).
+    pub table: Vec<u16>,
+    /// The laws.
+    pub laws: Vec<Arc<dyn ContactLaw>>,
+}
+
+impl PairTable {
+    /// The law between materials a and b.
+    #[inline]
+    pub fn law(&self, a: u16, b: u16) -> &dyn ContactLaw {
+        &*self.laws[self.table[a as usize * self.count + b as usize] as usize]
+    }
+
+    /// Largest distance at which any law acts across a gap (m).
+    pub fn max_range(&self) -> f64 {
+        self.laws.iter().map(|l| l.range()).fold(0.0, f64::max)
+    }
+}
+
+/// Contiguous per-particle arrays indexed by [`crate::ParticleId`], gathered from the
+/// components each step for the hot loops (the solver's working copy, not the truth).
+#[derive(Resource, Clone, Debug, Default)]
+pub struct ParticleStore {
+    /// Positions (m).
+    pub position: Vec<Vector>,
+    /// Velocities (m/s).
+    pub velocity: Vec<Vector>,
+    /// Angular velocities (rad/s).
+    pub angular_velocity: Vec<f64>,
+    /// Radii (m).
+    pub radius: Vec<f64>,
+    /// Mass seen by contacts (kg): infinite for fixed and kinematic particles.
+    pub contact_mass: Vec<f64>,
+    /// Material indices.
+    pub material: Vec<u16>,
+    /// Contact + bond force this step (N).
+    pub force: Vec<Vector>,
+    /// Contact + bond torque this step (N·m).
+    pub torque: Vec<f64>,
+}
+
+impl ParticleStore {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Resize every array to n particles.
+    pub fn resize(&mut self, n: usize) {
+        self.position.resize(n, Vector::ZERO);
+        self.velocity.resize(n, Vector::ZERO);
+        self.angular_velocity.resize(n, 0.0);
+        self.radius.resize(n, 0.0);
+        self.contact_mass.resize(n, 0.0);
+        self.material.resize(n, 0);
+        self.force.resize(n, Vector::ZERO);
+        self.torque.resize(n, 0.0);
+    }
+}
+
+/// Per-contact data of particle–particle contacts, aligned with the neighbour list.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct ContactStore {
+    /// The Verlet list of candidate pairs.
+    pub neighbours: NeighbourList,
+    /// History of each candidate pair.
+    pub history: Vec<ContactHistory>,
+    /// Force on the owner of each pair this step (N); the partner gets the opposite.
+    pub force: Vec<Vector>,
+    /// Torque on the partner of each pair this step (N·m).
+    pub partner_torque: Vec<f64>,
+    /// Normal force of each pair this step (N), for force chains.
+    pub normal_force: Vec<f64>,
+}
+
+/// Walls as solver arrays, and the (particle, wall) candidates of the last rebuild.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct WallStore {
+    /// Current shapes.
+    pub shapes: Vec<crate::WallShape>,
+    /// Current velocities (m/s).
+    pub velocities: Vec<Vector>,
+    /// Material indices.
+    pub materials: Vec<u16>,
+    /// Displacement of each wall at the last rebuild (m).
+    pub displacement_at_build: Vec<Vector>,
+    /// Current displacement (m).
+    pub displacement: Vec<Vector>,
+    /// Candidates (sorted by particle, then wall).
+    pub candidates: Vec<WallCandidate>,
+    /// History per candidate.
+    pub history: Vec<ContactHistory>,
+    /// Force on the particle per candidate this step (N).
+    pub force: Vec<Vector>,
+    /// Force the particles exert on each wall this step (N).
+    pub reaction: Vec<Vector>,
+}
+
+/// The energy budget (J). At every step
+/// kinetic + stored + friction + damping + local_damping − external_work stays at its
+/// initial value up to the integration error.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct EnergyLedger {
+    /// Kinetic energy of free particles, translational + rotational.
+    pub kinetic: f64,
+    /// Rotational part of `kinetic`.
+    pub rotational: f64,
+    /// Elastic energy stored in contacts and bonds now.
+    pub stored: f64,
+    /// Cumulative energy dissipated by Coulomb sliding and rolling slip.
+    pub friction: f64,
+    /// Cumulative energy dissipated by contact dashpots.
+    pub damping: f64,
+    /// Cumulative energy dissipated by local and viscous (global) damping.
+    pub local_damping: f64,
+    /// Cumulative work done on the particles by gravity, walls, drives and applied forces.
+    pub external_work: f64,
+    /// Number of contacts with positive overlap (or active cohesion) this step.
+    pub contacts: u64,
+}
+
+impl EnergyLedger {
+    /// kinetic + stored + dissipated − external work (J).
+    pub fn balance(&self) -> f64 {
+        self.kinetic + self.stored + self.friction + self.damping + self.local_damping
+            - self.external_work
+    }
+}

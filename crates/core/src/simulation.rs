@@ -1,0 +1,109 @@
+//! The simulation runner: a world, its step schedule and a thread pool.
+
+use crate::health::Halt;
+use crate::recorder::Recorder;
+use crate::resources::SimulationClock;
+use bevy_ecs::prelude::*;
+
+/// A world and the schedule that advances it by one step.
+pub struct Simulation {
+    /// The ECS world: particles, walls, bodies, bonds and the resources.
+    pub world: World,
+    /// One step of the experiment.
+    pub schedule: Schedule,
+    /// The thread pool every parallel loop runs in (its size never changes the results).
+    pub pool: rayon::ThreadPool,
+    /// Total steps of the experiment (sum of its stages).
+    pub total_steps: u64,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunOutcome {
+    /// All steps done.
+    Completed {
+        /// Steps run.
+        steps: u64,
+    },
+    /// Stopped by a health check or a recording error.
+    Halted {
+        /// Step of the last good state.
+        last_good_step: u64,
+        /// What went wrong.
+        diagnosis: String,
+    },
+}
+
+impl Simulation {
+    /// A simulation over `world` with `schedule`, using `threads` threads (0 = all cores).
+    pub fn new(world: World, schedule: Schedule, threads: usize, total_steps: u64) -> Result<Self, String> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+        Ok(Self {
+            world,
+            schedule,
+            pool,
+            total_steps,
+        })
+    }
+
+    /// Advance one step.
+    pub fn step(&mut self) {
+        let Self {
+            world,
+            schedule,
+            pool,
+            ..
+        } = self;
+        pool.install(|| schedule.run(world));
+    }
+
+    /// The clock.
+    pub fn clock(&self) -> SimulationClock {
+        self.world
+            .get_resource::<SimulationClock>()
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// Run `steps` steps (or until a halt), calling `progress` after each step.
+    pub fn run(&mut self, steps: u64, mut progress: impl FnMut(&SimulationClock)) -> RunOutcome {
+        for _ in 0..steps {
+            self.step();
+            let clock = self.clock();
+            progress(&clock);
+            if let Some(diagnosis) = self.halt_reason() {
+                let last_good_step = self
+                    .world
+                    .get_resource::<Halt>()
+                    .map(|h| h.last_good_step)
+                    .unwrap_or(clock.step);
+                return RunOutcome::Halted {
+                    last_good_step,
+                    diagnosis,
+                };
+            }
+        }
+        RunOutcome::Completed { steps }
+    }
+
+    fn halt_reason(&self) -> Option<String> {
+        if let Some(d) = self.world.get_resource::<Halt>().and_then(|h| h.diagnosis.clone()) {
+            return Some(d);
+        }
+        self.world
+            .get_resource::<Recorder>()
+            .and_then(|r| r.error.clone())
+            .map(|e| format!("recording failed: {e}"))
+    }
+
+    /// Close the recording (summary and footer).
+    pub fn finish_recording(&mut self) -> Result<(), String> {
+        match self.world.get_resource_mut::<Recorder>() {
+            Some(mut r) => r.finish(),
+            None => Ok(()),
+        }
+    }
+}

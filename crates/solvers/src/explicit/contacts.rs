@@ -1,0 +1,408 @@
+//! Neighbour maintenance and contact forces of the explicit solver.
+
+use bevy_ecs::prelude::*;
+use rayon::prelude::*;
+use tribodem_contact_laws::{ContactHistory, ContactState};
+use tribodem_core::*;
+use tribodem_geometry::{cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate};
+
+/// Particles per parallel work item; fixed so reductions do not depend on the thread count.
+const CHUNK: usize = 512;
+
+/// Copy positions, velocities and contact masses into the solver arrays.
+pub fn gather_particles(
+    mut store: ResMut<ParticleStore>,
+    mut walls_store: ResMut<WallStore>,
+    particles: Query<(
+        &ParticleId,
+        &Position,
+        &Velocity,
+        &AngularVelocity,
+        &Radius,
+        &Mass,
+        &MaterialIndex,
+        &Motion,
+    )>,
+    walls: Query<&Wall>,
+) {
+    let n = particles.iter().len();
+    if store.len() != n {
+        store.resize(n);
+    }
+    let s = &mut *store;
+    for (id, x, v, w, r, m, mat, motion) in &particles {
+        let i = id.0 as usize;
+        s.position[i] = x.0;
+        s.velocity[i] = v.0;
+        s.angular_velocity[i] = w.0;
+        s.radius[i] = r.0;
+        s.contact_mass[i] = if motion.is_free() { m.0 } else { f64::INFINITY };
+        s.material[i] = mat.0;
+    }
+    let nw = walls.iter().len();
+    let ws = &mut *walls_store;
+    if ws.shapes.len() != nw {
+        ws.shapes.resize(nw, WallShape::Segment { start: Vector::ZERO, end: Vector::ZERO });
+        ws.velocities.resize(nw, Vector::ZERO);
+        ws.materials.resize(nw, 0);
+        ws.displacement.resize(nw, Vector::ZERO);
+        ws.displacement_at_build.resize(nw, Vector::splat(f64::INFINITY));
+        ws.reaction.resize(nw, Vector::ZERO);
+    }
+    for wall in &walls {
+        let k = wall.index as usize;
+        ws.shapes[k] = wall.current_shape();
+        ws.velocities[k] = wall.velocity;
+        ws.materials[k] = wall.material;
+        ws.displacement[k] = wall.displacement;
+    }
+}
+
+/// Settings for wall candidate search.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct WallRebuild {
+    /// Skin (m), the same as the particle list's.
+    pub skin: f64,
+}
+
+/// Gap between a particle and a wall shape (m).
+fn wall_gap(shape: &WallShape, x: Vector, r: f64) -> f64 {
+    match *shape {
+        WallShape::HalfPlane { point, normal } => -disc_half_plane(x, r, point, normal).overlap,
+        WallShape::Segment { start, end } => {
+            disc_segment(x, r, start, end).map_or(-r, |g| -g.overlap)
+        }
+    }
+}
+
+/// Rebuild the (particle, wall) candidates within `skin`, carrying history over.
+pub fn rebuild_wall_candidates(store: &ParticleStore, walls: &mut WallStore, skin: f64) {
+    let mut candidates = Vec::new();
+    for i in 0..store.len() {
+        for (w, shape) in walls.shapes.iter().enumerate() {
+            if wall_gap(shape, store.position[i], store.radius[i]) < skin {
+                candidates.push(WallCandidate {
+                    particle: i as u32,
+                    wall: w as u32,
+                });
+            }
+        }
+    }
+    // merge: both lists are sorted by (particle, wall)
+    let mut history = vec![ContactHistory::default(); candidates.len()];
+    let (mut a, mut b) = (0, 0);
+    while a < candidates.len() && b < walls.candidates.len() {
+        match candidates[a].cmp(&walls.candidates[b]) {
+            std::cmp::Ordering::Less => a += 1,
+            std::cmp::Ordering::Greater => b += 1,
+            std::cmp::Ordering::Equal => {
+                history[a] = walls.history[b];
+                a += 1;
+                b += 1;
+            }
+        }
+    }
+    walls.force = vec![Vector::ZERO; candidates.len()];
+    walls.candidates = candidates;
+    walls.history = history;
+    walls.displacement_at_build = walls.displacement.clone();
+}
+
+/// Rebuild the Verlet list when some particle or wall used up half the skin.
+pub fn update_neighbours(
+    store: Res<ParticleStore>,
+    mut contacts: ResMut<ContactStore>,
+    mut walls: ResMut<WallStore>,
+    settings: Res<WallRebuild>,
+) {
+    let half_skin2 = 0.25 * settings.skin * settings.skin;
+    let walls_moved = walls
+        .displacement
+        .iter()
+        .zip(&walls.displacement_at_build)
+        .any(|(d, d0)| !((*d - *d0).length_squared() <= half_skin2));
+    let particles_moved = contacts.neighbours.needs_rebuild(&store.position);
+    if !(particles_moved || walls_moved) {
+        return;
+    }
+    let c = &mut *contacts;
+    c.neighbours.build(&store.position, &store.radius);
+    c.history = c.neighbours.carry_over(&c.history);
+    let m = c.neighbours.len();
+    c.force.clear();
+    c.force.resize(m, Vector::ZERO);
+    c.partner_torque.clear();
+    c.partner_torque.resize(m, 0.0);
+    c.normal_force.clear();
+    c.normal_force.resize(m, 0.0);
+    rebuild_wall_candidates(&store, &mut walls, settings.skin);
+}
+
+/// Zero the force and torque accumulators.
+pub fn clear_forces(mut store: ResMut<ParticleStore>) {
+    let s = &mut *store;
+    s.force.iter_mut().for_each(|f| *f = Vector::ZERO);
+    s.torque.iter_mut().for_each(|t| *t = 0.0);
+}
+
+#[derive(Clone, Copy, Default)]
+struct Sums {
+    stored: f64,
+    friction: f64,
+    damping: f64,
+    contacts: u64,
+}
+
+impl Sums {
+    fn add(self, o: Sums) -> Sums {
+        Sums {
+            stored: self.stored + o.stored,
+            friction: self.friction + o.friction,
+            damping: self.damping + o.damping,
+            contacts: self.contacts + o.contacts,
+        }
+    }
+}
+
+/// Split `v` into consecutive pieces at the given boundaries.
+fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (head, tail) = v.split_at_mut(w[1] - w[0]);
+        out.push(head);
+        v = tail;
+    }
+    out
+}
+
+/// Particle–particle contact forces: parallel over owners (each owner's contacts are
+/// contiguous), then every particle adds its incoming contacts in index order.
+pub fn particle_contact_forces(
+    config: Res<IntegratorConfig>,
+    table: Res<PairTable>,
+    mut store: ResMut<ParticleStore>,
+    mut contacts: ResMut<ContactStore>,
+    mut ledger: ResMut<EnergyLedger>,
+) {
+    let dt = config.dt;
+    let n = store.len();
+    let ParticleStore {
+        position,
+        velocity,
+        angular_velocity,
+        radius,
+        contact_mass,
+        material,
+        force,
+        torque,
+    } = &mut *store;
+    let ContactStore {
+        neighbours,
+        history,
+        force: pair_force,
+        partner_torque,
+        normal_force,
+    } = &mut *contacts;
+    let chunks = n.div_ceil(CHUNK);
+    let particle_bounds: Vec<usize> = (0..=chunks).map(|c| (c * CHUNK).min(n)).collect();
+    let contact_bounds: Vec<usize> = particle_bounds
+        .iter()
+        .map(|&p| neighbours.offsets.get(p).copied().unwrap_or(0) as usize)
+        .collect();
+    let work: Vec<_> = split_at_bounds(force, &particle_bounds)
+        .into_iter()
+        .zip(split_at_bounds(torque, &particle_bounds))
+        .zip(split_at_bounds(history, &contact_bounds))
+        .zip(split_at_bounds(pair_force, &contact_bounds))
+        .zip(split_at_bounds(partner_torque, &contact_bounds))
+        .zip(split_at_bounds(normal_force, &contact_bounds))
+        .enumerate()
+        .collect();
+    let offsets = &neighbours.offsets;
+    let partners = &neighbours.partners;
+    let table = &*table;
+    let sums: Vec<Sums> = work
+        .into_par_iter()
+        .map(|(c, (((((f_out, t_out), hist), pf), pt), nf))| {
+            let p0 = particle_bounds[c];
+            let k0 = contact_bounds[c];
+            let mut sums = Sums::default();
+            for (local_i, (fi_out, ti_out)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
+                let i = p0 + local_i;
+                let (xi, vi, wi, ri, mi) = (
+                    position[i],
+                    velocity[i],
+                    angular_velocity[i],
+                    radius[i],
+                    contact_mass[i],
+                );
+                let mat_i = material[i];
+                let mut fi = Vector::ZERO;
+                let mut ti = 0.0;
+                for k in offsets[i] as usize..offsets[i + 1] as usize {
+                    let j = partners[k] as usize;
+                    let lk = k - k0;
+                    let law = table.law(mat_i, material[j]);
+                    let rj = radius[j];
+                    let d = xi - position[j];
+                    let dist2 = d.length_squared();
+                    let reach = ri + rj + law.range();
+                    if dist2 >= reach * reach || dist2 == 0.0 {
+                        hist[lk] = ContactHistory::default();
+                        pf[lk] = Vector::ZERO;
+                        pt[lk] = 0.0;
+                        nf[lk] = 0.0;
+                        continue;
+                    }
+                    let dist = dist2.sqrt();
+                    let normal = d / dist;
+                    let overlap = ri + rj - dist;
+                    let bi = -normal * (ri - 0.5 * overlap);
+                    let bj = normal * (rj - 0.5 * overlap);
+                    let vrel = (vi + cross_scalar(wi, bi))
+                        - (velocity[j] + cross_scalar(angular_velocity[j], bj));
+                    let mj = contact_mass[j];
+                    let state = ContactState {
+                        normal,
+                        overlap,
+                        relative_velocity: vrel,
+                        relative_angular_velocity: wi - angular_velocity[j],
+                        effective_radius: ri * rj / (ri + rj),
+                        effective_mass: tribodem_materials::effective_mass(mi, mj),
+                        dt,
+                    };
+                    let r = law.response(&state, &mut hist[lk]);
+                    fi += r.force;
+                    ti += cross(bi, r.force) + r.rolling_torque;
+                    pf[lk] = r.force;
+                    pt[lk] = cross(bj, -r.force) - r.rolling_torque;
+                    nf[lk] = r.normal_force;
+                    sums.stored += r.energy.stored;
+                    sums.friction += r.energy.friction;
+                    sums.damping += r.energy.damping;
+                    sums.contacts += (r.normal_force != 0.0 || overlap > 0.0) as u64;
+                }
+                *fi_out += fi;
+                *ti_out += ti;
+            }
+            sums
+        })
+        .collect();
+
+    // incoming contacts, each particle in parallel, in index order
+    let incoming_offsets = &neighbours.incoming_offsets;
+    let incoming = &neighbours.incoming;
+    force
+        .par_chunks_mut(CHUNK)
+        .zip(torque.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each(|(c, (fs, ts))| {
+            for (local, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
+                let p = c * CHUNK + local;
+                for &k in &incoming[incoming_offsets[p] as usize..incoming_offsets[p + 1] as usize]
+                {
+                    *f -= pair_force[k as usize];
+                    *t += partner_torque[k as usize];
+                }
+            }
+        });
+    let total = sums.into_iter().fold(Sums::default(), Sums::add);
+    ledger.stored = total.stored;
+    ledger.friction += total.friction;
+    ledger.damping += total.damping;
+    ledger.contacts = total.contacts;
+}
+
+/// Particle–wall contact forces; reactions summed per wall in candidate order.
+pub fn wall_contact_forces(
+    config: Res<IntegratorConfig>,
+    table: Res<PairTable>,
+    mut store: ResMut<ParticleStore>,
+    mut walls: ResMut<WallStore>,
+    mut ledger: ResMut<EnergyLedger>,
+) {
+    let dt = config.dt;
+    let WallStore {
+        shapes,
+        velocities,
+        materials,
+        candidates,
+        history,
+        force: wall_force,
+        reaction,
+        ..
+    } = &mut *walls;
+    let s = &*store;
+    let table = &*table;
+    let results: Vec<(Vector, f64, Sums)> = candidates
+        .par_iter()
+        .zip(history.par_iter_mut())
+        .map(|(cand, hist)| {
+            let i = cand.particle as usize;
+            let w = cand.wall as usize;
+            let (x, r) = (s.position[i], s.radius[i]);
+            let geometry = match shapes[w] {
+                WallShape::HalfPlane { point, normal } => Some(disc_half_plane(x, r, point, normal)),
+                WallShape::Segment { start, end } => disc_segment(x, r, start, end),
+            };
+            let law = table.law(s.material[i], materials[w]);
+            let Some(g) = geometry.filter(|g| g.overlap > -law.range()) else {
+                *hist = ContactHistory::default();
+                return (Vector::ZERO, 0.0, Sums::default());
+            };
+            let vrel = s.velocity[i] + cross_scalar(s.angular_velocity[i], g.branch_i) - velocities[w];
+            let state = ContactState {
+                normal: g.normal,
+                overlap: g.overlap,
+                relative_velocity: vrel,
+                relative_angular_velocity: s.angular_velocity[i],
+                effective_radius: r,
+                effective_mass: s.contact_mass[i],
+                dt,
+            };
+            let resp = law.response(&state, hist);
+            let torque = cross(g.branch_i, resp.force) + resp.rolling_torque;
+            let sums = Sums {
+                stored: resp.energy.stored,
+                friction: resp.energy.friction,
+                damping: resp.energy.damping,
+                contacts: (resp.normal_force != 0.0 || g.overlap > 0.0) as u64,
+            };
+            (resp.force, torque, sums)
+        })
+        .collect();
+    reaction.iter_mut().for_each(|r| *r = Vector::ZERO);
+    let mut total = Sums::default();
+    let sm = &mut *store;
+    for ((cand, (f, t, sums)), wf) in candidates.iter().zip(results).zip(wall_force.iter_mut()) {
+        let i = cand.particle as usize;
+        sm.force[i] += f;
+        sm.torque[i] += t;
+        reaction[cand.wall as usize] -= f;
+        *wf = f;
+        total = total.add(sums);
+    }
+    ledger.stored += total.stored;
+    ledger.friction += total.friction;
+    ledger.damping += total.damping;
+    ledger.contacts += total.contacts;
+}
+
+/// Reactions on rigid bodies (their contact force) and walls, for servos and the recording.
+pub fn measure_reactions(
+    store: Res<ParticleStore>,
+    walls_store: Res<WallStore>,
+    mut bodies: Query<(&ParticleId, &mut Reaction), (With<RigidBody>, Without<Wall>)>,
+    mut walls: Query<(&Wall, &mut Reaction), Without<RigidBody>>,
+) {
+    for (id, mut r) in &mut bodies {
+        r.0 = store.force[id.0 as usize];
+    }
+    for (wall, mut r) in &mut walls {
+        r.0 = walls_store
+            .reaction
+            .get(wall.index as usize)
+            .copied()
+            .unwrap_or(Vector::ZERO);
+    }
+}

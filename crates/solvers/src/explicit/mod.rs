@@ -1,0 +1,55 @@
+//! The explicit (soft-contact) solver: velocity Verlet over the step timeline.
+//!
+//! Per step (h = time step):
+//! 1. `IntegrateFirstHalf`: v ← v + F/m·h/2, x ← x + v·h (free particles); kinematic bodies
+//!    and walls move with their drive's velocity;
+//! 2. `NeighbourSearch`: gather the solver arrays, rebuild the Verlet list when a particle
+//!    moved more than skin/2 (history carried over);
+//! 3. `ContactForces`: per candidate pair, geometry + law (fused: one pass over memory),
+//!    computed in parallel by owner, then gathered per particle in a fixed order;
+//! 4. `ExternalForces`: reactions on bodies and walls (servo input);
+//! 5. `IntegrateSecondHalf`: F ← F_contact + m g + F_applied − local/viscous damping,
+//!    v ← v + F/m·h/2;
+//! 6. `EndOfStep`, `Record`: clock, energy budget, health checks, recording.
+
+mod contacts;
+mod drives;
+mod integrate;
+mod record;
+mod step_end;
+
+pub use contacts::{rebuild_wall_candidates, WallRebuild};
+pub use drives::{drive_velocity, StagePlan, StageChange};
+pub use record::{particle_frame, record_initial_state, RunPlan};
+
+use bevy_ecs::prelude::*;
+use tribodem_core::StepSystems;
+
+/// Add the explicit solver's systems to a step schedule.
+pub fn add_explicit_solver(schedule: &mut Schedule) {
+    schedule.add_systems(drives::apply_stage_changes.in_set(StepSystems::StageChanges));
+    schedule.add_systems(
+        (integrate::integrate_first_half, integrate::move_kinematic_bodies, integrate::move_walls)
+            .chain()
+            .in_set(StepSystems::IntegrateFirstHalf),
+    );
+    schedule.add_systems(
+        (contacts::gather_particles, contacts::update_neighbours)
+            .chain()
+            .in_set(StepSystems::NeighbourSearch),
+    );
+    schedule.add_systems(contacts::clear_forces.in_set(StepSystems::ClearForces));
+    schedule.add_systems(
+        (contacts::particle_contact_forces, contacts::wall_contact_forces)
+            .chain()
+            .in_set(StepSystems::ContactForces),
+    );
+    schedule.add_systems(contacts::measure_reactions.in_set(StepSystems::ExternalForces));
+    schedule.add_systems(integrate::integrate_second_half.in_set(StepSystems::IntegrateSecondHalf));
+    schedule.add_systems(
+        (step_end::advance_clock, step_end::check_health)
+            .chain()
+            .in_set(StepSystems::EndOfStep),
+    );
+    schedule.add_systems(record::record_step.in_set(StepSystems::Record));
+}

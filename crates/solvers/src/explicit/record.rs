@@ -1,0 +1,155 @@
+//! Recording of every step (scalars, bodies, walls) and of particle frames at an interval.
+
+use bevy_ecs::prelude::*;
+use tribodem_core::*;
+use tribodem_io::ParticleFrame;
+
+/// Total steps of the run (the last step always gets a particle frame).
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunPlan {
+    /// Total steps.
+    pub total_steps: u64,
+}
+
+type FrameQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static ParticleId,
+        &'static Position,
+        &'static Velocity,
+        &'static Angle,
+        &'static AngularVelocity,
+        &'static Radius,
+        &'static Force,
+        &'static Torque,
+        &'static MaterialIndex,
+    ),
+>;
+
+/// The particle frame of the current state, rows ordered by particle id.
+pub fn particle_frame(clock: &SimulationClock, particles: &FrameQuery) -> ParticleFrame {
+    let n = particles.iter().len();
+    let mut rows = vec![[0.0; 13]; n];
+    for (id, x, v, a, w, r, f, t, m) in particles {
+        rows[id.0 as usize] = [
+            id.0 as f64, x.0.x, x.0.y, 0.0, r.0, v.0.x, v.0.y, a.0, w.0, f.0.x, f.0.y, t.0,
+            m.0 as f64,
+        ];
+    }
+    ParticleFrame {
+        step: clock.step,
+        time: clock.time,
+        rows,
+    }
+}
+
+fn write_bodies_and_walls(
+    recorder: &mut Recorder,
+    time: f64,
+    bodies: &Query<(&RigidBody, &Position, &Velocity, &AngularVelocity, &Reaction)>,
+    walls: &Query<(&Wall, &Reaction)>,
+) {
+    for (body, x, v, w, r) in bodies {
+        recorder.scalars(
+            &format!("/bodies/{}", body.name),
+            "tribodem.Body",
+            time,
+            &[
+                ("time", time),
+                ("x", x.0.x),
+                ("y", x.0.y),
+                ("vx", v.0.x),
+                ("vy", v.0.y),
+                ("omega", w.0),
+                ("fx", r.0.x),
+                ("fy", r.0.y),
+            ],
+        );
+    }
+    for (wall, r) in walls {
+        recorder.scalars(
+            &format!("/walls/{}", wall.name),
+            "tribodem.Wall",
+            time,
+            &[
+                ("time", time),
+                ("dx", wall.displacement.x),
+                ("dy", wall.displacement.y),
+                ("vx", wall.velocity.x),
+                ("vy", wall.velocity.y),
+                ("fx", r.0.x),
+                ("fy", r.0.y),
+            ],
+        );
+    }
+}
+
+/// Write this step: scalars, bodies and walls every step, particles at the interval.
+/// Nothing is written for a step that failed the health check, so the recording ends at
+/// the last good step.
+#[allow(clippy::too_many_arguments)]
+pub fn record_step(
+    clock: Res<SimulationClock>,
+    ledger: Res<EnergyLedger>,
+    contacts: Res<ContactStore>,
+    plan: Res<RunPlan>,
+    halt: Res<Halt>,
+    mut recorder: ResMut<Recorder>,
+    particles: FrameQuery,
+    bodies: Query<(&RigidBody, &Position, &Velocity, &AngularVelocity, &Reaction)>,
+    walls: Query<(&Wall, &Reaction)>,
+) {
+    if recorder.writer.is_none() {
+        return;
+    }
+    if halt.diagnosis.is_some() {
+        recorder.flush();
+        return;
+    }
+    let t = clock.time;
+    recorder.scalars(
+        "/scalars",
+        "tribodem.Scalars",
+        t,
+        &[
+            ("step", clock.step as f64),
+            ("time", t),
+            ("kinetic_energy", ledger.kinetic),
+            ("rotational_energy", ledger.rotational),
+            ("elastic_energy", ledger.stored),
+            ("friction_dissipation", ledger.friction),
+            ("damping_dissipation", ledger.damping),
+            ("local_damping_dissipation", ledger.local_damping),
+            ("external_work", ledger.external_work),
+            ("energy_balance", ledger.balance()),
+            ("contacts", ledger.contacts as f64),
+            ("neighbour_builds", contacts.neighbours.builds as f64),
+        ],
+    );
+    write_bodies_and_walls(&mut recorder, t, &bodies, &walls);
+    if clock.step % recorder.state_interval == 0 || clock.step == plan.total_steps {
+        let frame = particle_frame(&clock, &particles);
+        recorder.frame(&frame);
+    }
+}
+
+/// Write the initial state (step 0) before the first step.
+pub fn record_initial_state(world: &mut World) {
+    let mut state: bevy_ecs::system::SystemState<(
+        Res<SimulationClock>,
+        ResMut<Recorder>,
+        FrameQuery,
+        Query<(&RigidBody, &Position, &Velocity, &AngularVelocity, &Reaction)>,
+        Query<(&Wall, &Reaction)>,
+    )> = bevy_ecs::system::SystemState::new(world);
+    let Ok((clock, mut recorder, particles, bodies, walls)) = state.get_mut(world) else {
+        return;
+    };
+    if recorder.writer.is_none() {
+        return;
+    }
+    write_bodies_and_walls(&mut recorder, clock.time, &bodies, &walls);
+    let frame = particle_frame(&clock, &particles);
+    recorder.frame(&frame);
+}
