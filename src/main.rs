@@ -1,1 +1,56 @@
-fn main() {}
+//! `tribodem`: run, replay and inspect DEM experiments for tribology.
+
+mod inspect;
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Numerical tribology with the discrete element method.
+#[derive(Parser, Debug)]
+#[command(name = "tribodem", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run an experiment and record every step to MCAP.
+    Run(run::RunArgs),
+    /// Summarise a recording, export its channels, or re-run it and check it bit for bit.
+    Replay(inspect::ReplayArgs),
+    /// Show what a recording holds (metadata, channels, completeness).
+    Inspect {
+        /// The recording (.mcap).
+        file: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Replay(args) => inspect::replay(args),
+        Command::Inspect { file } => inspect::inspect(&file),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn cli_is_well_formed() {
+        Cli::command().debug_assert();
+    }
+}

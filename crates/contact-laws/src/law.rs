@@ -1,6 +1,6 @@
 //! The contact-law trait and the built-in law composed by role.
 
-use crate::damping::{lsd_damping_ratio, thornton_gamma};
+use crate::damping::{hertz_gamma_for_restitution, lsd_damping_ratio};
 use crate::registry::{LawError, PairContext};
 use crate::spec::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};
 use std::fmt::Debug;
@@ -207,7 +207,7 @@ impl ComposedLaw {
                         zeta: lsd_damping_ratio(*coefficient),
                     },
                     Normal::Hertz { .. } => Damping::HertzRestitution {
-                        gamma: thornton_gamma(*coefficient),
+                        gamma: hertz_gamma_for_restitution(*coefficient),
                     },
                 }
             }

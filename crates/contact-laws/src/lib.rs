@@ -15,7 +15,9 @@ pub mod mixing;
 pub mod registry;
 pub mod spec;
 
-pub use damping::{lsd_damping_ratio, lsd_restitution, thornton_gamma};
+pub use damping::{
+    hertz_gamma_for_restitution, hertz_restitution, lsd_damping_ratio, lsd_restitution, thornton_gamma,
+};
 pub use law::{build_law, 
     ComposedLaw, ContactEnergy, ContactHistory, ContactLaw, ContactResponse, ContactState,
     StiffnessEstimate,

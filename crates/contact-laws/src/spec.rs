@@ -29,7 +29,9 @@ pub enum DampingSpec {
     },
     /// Damping chosen to give the restitution coefficient e: for Hooke the linear
     /// spring–dashpot c = 2ζ√(m* k_n), ζ(e) of SPEC.md EX-3 (no tensile clipping); for Hertz
-    /// c = 2γ√(m* S_n), γ(e) of Thornton et al. (2013), total force clipped ≥ 0 (EX-4).
+    /// c = 2γ√(m* S_n) with the total force clipped ≥ 0 (the model of Thornton et al. 2013,
+    /// SPEC.md EX-4), γ(e) solved exactly from the dimensionless impact rather than from
+    /// their polynomial fit, which overdamps near e = 1 (see `hertz_gamma_for_restitution`).
     Restitution {
         /// Normal restitution coefficient e (0 < e ≤ 1).
         coefficient: f64,

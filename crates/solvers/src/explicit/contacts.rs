@@ -257,8 +257,11 @@ pub fn particle_contact_forces(
                     let dist = dist2.sqrt();
                     let normal = d / dist;
                     let overlap = ri + rj - dist;
-                    let bi = -normal * (ri - 0.5 * overlap);
-                    let bj = normal * (rj - 0.5 * overlap);
+                    // Branch vectors of full radius, as LAMMPS `gran/*` (torque arm and ω × r):
+                    // with the overlap-midpoint arm (R − δ/2) the CO-4 rebound angle at 35°
+                    // is 0.8 % off the rigid-body limit; with R it is within 0.5 %.
+                    let bi = -normal * ri;
+                    let bj = normal * rj;
                     let vrel = (vi + cross_scalar(wi, bi))
                         - (velocity[j] + cross_scalar(angular_velocity[j], bj));
                     let mj = contact_mass[j];
@@ -350,7 +353,8 @@ pub fn wall_contact_forces(
                 *hist = ContactHistory::default();
                 return (Vector::ZERO, 0.0, Sums::default());
             };
-            let vrel = s.velocity[i] + cross_scalar(s.angular_velocity[i], g.branch_i) - velocities[w];
+            let arm = -g.normal * r;
+            let vrel = s.velocity[i] + cross_scalar(s.angular_velocity[i], arm) - velocities[w];
             let state = ContactState {
                 normal: g.normal,
                 overlap: g.overlap,
@@ -361,7 +365,7 @@ pub fn wall_contact_forces(
                 dt,
             };
             let resp = law.response(&state, hist);
-            let torque = cross(g.branch_i, resp.force) + resp.rolling_torque;
+            let torque = cross(arm, resp.force) + resp.rolling_torque;
             let sums = Sums {
                 stored: resp.energy.stored,
                 friction: resp.energy.friction,

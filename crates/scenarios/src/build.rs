@@ -1,0 +1,574 @@
+//! Assemble a world and a step schedule from a scenario, refusing what is not physical.
+
+use crate::error::ScenarioError;
+use crate::generators::jittered_lattice;
+use crate::spec::*;
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::LogLevel;
+use tribodem_contact_laws::{build_law, mix_geometric, LawRegistry, LawSpec, MixingRule, PairContext};
+use tribodem_core::health::EnergyWatch;
+use tribodem_core::*;
+use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
+use tribodem_materials::{rayleigh_time_step, Material};
+use tribodem_solvers::explicit::{RunPlan, StageChange, StagePlan, WallRebuild};
+use tribodem_solvers::timestep::{pair_critical_time_step, Lightest};
+
+/// Options of a build.
+#[derive(Default)]
+pub struct BuildOptions<'a> {
+    /// File name for messages.
+    pub file: String,
+    /// Laws registered from outside the core crates.
+    pub registry: Option<&'a LawRegistry>,
+    /// Threads (0 = all cores).
+    pub threads: usize,
+    /// Where to record; `None` = no recording.
+    pub recorder: Option<Recorder>,
+    /// Override the total number of steps.
+    pub steps: Option<u64>,
+}
+
+/// Numbers found while building, for the run summary.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BuildInfo {
+    /// Particles, bodies included.
+    pub particles: usize,
+    /// Walls.
+    pub walls: usize,
+    /// Critical time step of the explicit scheme (s).
+    pub critical_time_step: f64,
+    /// The mode and pair that set it.
+    pub critical_mode: String,
+    /// Smallest Rayleigh time step over materials with Hertz/Mindlin laws (s).
+    pub rayleigh_time_step: Option<f64>,
+    /// Time step / critical time step.
+    pub time_step_ratio: f64,
+    /// Steps to run.
+    pub total_steps: u64,
+}
+
+/// A built experiment: the simulation and what was learned building it.
+pub struct Experiment {
+    /// The simulation.
+    pub simulation: Simulation,
+    /// Build numbers.
+    pub info: BuildInfo,
+}
+
+struct Ctx<'s> {
+    file: &'s str,
+}
+
+impl Ctx<'_> {
+    fn invalid(&self, path: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> ScenarioError {
+        ScenarioError::Invalid {
+            file: self.file.to_owned(),
+            path: path.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+    fn inconsistent(&self, message: impl Into<String>) -> ScenarioError {
+        ScenarioError::Inconsistent {
+            file: self.file.to_owned(),
+            message: message.into(),
+        }
+    }
+}
+
+fn finite_positive(ctx: &Ctx, path: &str, v: f64, what: &str) -> Result<(), ScenarioError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ctx.invalid(path, v, format!("{what} must be finite and > 0")))
+    }
+}
+
+/// One particle to spawn.
+struct Seed {
+    position: Vector,
+    radius: f64,
+    material: u16,
+    velocity: Vector,
+    angular_velocity: f64,
+    fixed: bool,
+}
+
+fn materials(s: &Scenario, ctx: &Ctx) -> Result<MaterialTable, ScenarioError> {
+    let mut table = MaterialTable::default();
+    for (k, m) in s.materials.iter().enumerate() {
+        let mat = Material::new(&m.name, m.youngs_modulus, m.poisson_ratio, m.density);
+        mat.validate().map_err(|e| ctx.invalid(format!("materials[{k}]"), &m.name, e.to_string()))?;
+        if table.index_of(&m.name).is_some() {
+            return Err(ctx.inconsistent(format!("material `{}` is defined twice", m.name)));
+        }
+        table.materials.push(mat);
+        table.rigid.push(m.rigid);
+    }
+    Ok(table)
+}
+
+fn material_index(table: &MaterialTable, name: &str, path: &str, ctx: &Ctx) -> Result<u16, ScenarioError> {
+    table.index_of(name).ok_or_else(|| {
+        let known: Vec<&str> = table.materials.iter().map(|m| m.name.as_str()).collect();
+        ctx.inconsistent(format!(
+            "{path}: unknown material `{name}`; defined materials: [{}]",
+            known.join(", ")
+        ))
+    })
+}
+
+fn particle_seeds(s: &Scenario, table: &MaterialTable, ctx: &Ctx) -> Result<Vec<Seed>, ScenarioError> {
+    let mut seeds = Vec::new();
+    for (k, p) in s.particles.iter().enumerate() {
+        let path = format!("particles[{k}]");
+        match p {
+            ParticleSpec::Single {
+                position,
+                radius,
+                material,
+                velocity,
+                angular_velocity,
+                fixed,
+            } => {
+                finite_positive(ctx, &format!("{path}.radius"), *radius, "a radius")?;
+                if !(position.is_finite() && velocity.is_finite() && angular_velocity.is_finite()) {
+                    return Err(ctx.invalid(&path, format!("{position:?}"), "position and velocity must be finite"));
+                }
+                seeds.push(Seed {
+                    position: *position,
+                    radius: *radius,
+                    material: material_index(table, material, &path, ctx)?,
+                    velocity: *velocity,
+                    angular_velocity: *angular_velocity,
+                    fixed: *fixed,
+                });
+            }
+            ParticleSpec::JitteredLattice {
+                origin,
+                columns,
+                rows,
+                spacing,
+                diameter,
+                material,
+                seed,
+            } => {
+                finite_positive(ctx, &format!("{path}.diameter.0"), diameter.0, "a diameter")?;
+                if !(diameter.1 >= diameter.0 && diameter.1.is_finite()) {
+                    return Err(ctx.invalid(format!("{path}.diameter"), format!("{diameter:?}"), "needs d_min ≤ d_max"));
+                }
+                if !(*spacing >= diameter.1) {
+                    return Err(ctx.invalid(
+                        format!("{path}.spacing"),
+                        spacing,
+                        format!("the lattice spacing must be at least d_max = {}", diameter.1),
+                    ));
+                }
+                let m = material_index(table, material, &path, ctx)?;
+                for (x, r) in jittered_lattice(*origin, *columns, *rows, *spacing, *diameter, seed.unwrap_or(s.seed)) {
+                    seeds.push(Seed {
+                        position: x,
+                        radius: r,
+                        material: m,
+                        velocity: Vector::ZERO,
+                        angular_velocity: 0.0,
+                        fixed: false,
+                    });
+                }
+            }
+        }
+    }
+    Ok(seeds)
+}
+
+fn pair_table(
+    s: &Scenario,
+    table: &MaterialTable,
+    used: &[(u16, u16)],
+    registry: &LawRegistry,
+    ctx: &Ctx,
+) -> Result<PairTable, ScenarioError> {
+    let n = table.materials.len();
+    let name = |i: u16| table.materials[i as usize].name.as_str();
+    let find = |a: &str, b: &str| -> Option<&LawSpec> {
+        s.laws
+            .iter()
+            .find(|l| (l.pair.0 == a && l.pair.1 == b) || (l.pair.0 == b && l.pair.1 == a))
+            .map(|l| &l.law)
+    };
+    for (k, l) in s.laws.iter().enumerate() {
+        for m in [&l.pair.0, &l.pair.1] {
+            material_index(table, m, &format!("laws[{k}].pair"), ctx)?;
+        }
+    }
+    let mut out = PairTable {
+        count: n,
+        table: vec![u16::MAX; n * n],
+        laws: Vec::new(),
+    };
+    for &(a, b) in used {
+        if out.table[a as usize * n + b as usize] != u16::MAX {
+            continue;
+        }
+        let (na, nb) = (name(a), name(b));
+        let spec = match find(na, nb) {
+            Some(spec) => spec.clone(),
+            None => match s.mixing {
+                MixingRule::Geometric => match (find(na, na), find(nb, nb)) {
+                    (Some(x), Some(y)) => mix_geometric(x, y).ok_or_else(|| {
+                        ctx.inconsistent(format!(
+                            "pair ({na}, {nb}) has no law and the laws of ({na}, {na}) and ({nb}, {nb}) use different models, so `geometric` mixing cannot combine them; add a `laws` entry for the pair"
+                        ))
+                    })?,
+                    _ => return Err(missing_pair(s, na, nb, ctx)),
+                },
+                MixingRule::None => return Err(missing_pair(s, na, nb, ctx)),
+            },
+        };
+        let (ma, mb) = (&table.materials[a as usize], &table.materials[b as usize]);
+        let rigid_b = table.rigid[b as usize];
+        let context = PairContext::new(na, ma, nb, (!rigid_b).then_some(mb));
+        let law = build_law(&spec, &context, registry).map_err(|e| ctx.inconsistent(e.to_string()))?;
+        let index = out.laws.len() as u16;
+        out.laws.push(law);
+        out.table[a as usize * n + b as usize] = index;
+        out.table[b as usize * n + a as usize] = index;
+    }
+    Ok(out)
+}
+
+fn missing_pair(s: &Scenario, a: &str, b: &str, ctx: &Ctx) -> ScenarioError {
+    let listed: Vec<String> = s.laws.iter().map(|l| format!("({}, {})", l.pair.0, l.pair.1)).collect();
+    ctx.inconsistent(format!(
+        "no contact law for the material pair ({a}, {b}), which can touch in this scenario; listed pairs: [{}]. \
+         Add `(pair: (\"{a}\", \"{b}\"), law: ...)` to `laws`, or set `mixing: geometric`",
+        listed.join(", ")
+    ))
+}
+
+fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    for (k, w) in s.walls.iter().enumerate() {
+        match w.shape {
+            WallShape::HalfPlane { point, normal } => {
+                if !(point.is_finite() && normal.is_finite() && (normal.length() - 1.0).abs() < 1e-9) {
+                    return Err(ctx.invalid(
+                        format!("walls[{k}].shape.normal"),
+                        format!("{normal:?}"),
+                        "a half-plane needs a finite point and a unit normal",
+                    ));
+                }
+            }
+            WallShape::Segment { start, end } => {
+                if !(start.is_finite() && end.is_finite()) || start == end {
+                    return Err(ctx.invalid(format!("walls[{k}].shape"), format!("{start:?}–{end:?}"), "a segment needs two distinct finite ends"));
+                }
+            }
+        }
+        for (k2, w2) in s.walls.iter().enumerate().skip(k + 1) {
+            if w.name == w2.name {
+                return Err(ctx.inconsistent(format!("walls[{k}] and walls[{k2}] share the name `{}`", w.name)));
+            }
+            if let (
+                WallShape::HalfPlane { point: p1, normal: n1 },
+                WallShape::HalfPlane { point: p2, normal: n2 },
+            ) = (w.shape, w2.shape)
+            {
+                let opposite = n1.dot(n2) < -1.0 + 1e-9;
+                if opposite && (p2 - p1).dot(n1) <= 0.0 {
+                    return Err(ctx.inconsistent(format!(
+                        "walls `{}` and `{}` overlap: they face each other with no space between them (their material sides do not intersect)",
+                        w.name, w2.name
+                    )));
+                }
+                if n1.dot(n2) > 1.0 - 1e-12 && ((p2 - p1).dot(n1)).abs() < 1e-15 {
+                    return Err(ctx.inconsistent(format!("walls `{}` and `{}` coincide", w.name, w2.name)));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_initial_overlaps(seeds: &[Seed], ctx: &Ctx) -> Result<(), ScenarioError> {
+    let positions: Vec<Vector> = seeds.iter().map(|s| s.position).collect();
+    let radii: Vec<f64> = seeds.iter().map(|s| s.radius).collect();
+    let mut list = NeighbourList::new(NeighbourSettings { skin: 0.0 });
+    list.build(&positions, &radii);
+    for (k, (&i, &j)) in list.owners.iter().zip(&list.partners).enumerate() {
+        let _ = k;
+        let (i, j) = (i as usize, j as usize);
+        let overlap = radii[i] + radii[j] - (positions[i] - positions[j]).length();
+        if overlap > 0.5 * radii[i].min(radii[j]) {
+            return Err(ctx.inconsistent(format!(
+                "particles {i} and {j} start overlapping by {overlap:.3e} m, more than half the smaller radius; \
+                 the run would explode. Space the particles further apart"
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn lightest(seeds: &[Seed], masses: &[f64], inertias: &[f64], material: u16) -> Option<Lightest> {
+    seeds
+        .iter()
+        .zip(masses.iter().zip(inertias))
+        .filter(|(s, _)| s.material == material && !s.fixed)
+        .map(|(s, (m, i))| Lightest { mass: *m, radius: s.radius, inertia: *i })
+        .min_by(|a, b| a.mass.total_cmp(&b.mass))
+}
+
+const WALL: Lightest = Lightest {
+    mass: f64::INFINITY,
+    radius: f64::INFINITY,
+    inertia: f64::INFINITY,
+};
+
+fn domain(s: &Scenario, seeds: &[Seed]) -> (Vector, Vector) {
+    if let DomainSpec::Box { min, max } = s.domain {
+        return (min, max);
+    }
+    let mut lo = Vector::splat(f64::INFINITY);
+    let mut hi = Vector::splat(f64::NEG_INFINITY);
+    for sd in seeds {
+        lo = lo.min(sd.position - Vector::splat(sd.radius));
+        hi = hi.max(sd.position + Vector::splat(sd.radius));
+    }
+    for w in &s.walls {
+        let pts = match w.shape {
+            WallShape::HalfPlane { point, .. } => [point, point],
+            WallShape::Segment { start, end } => [start, end],
+        };
+        for p in pts {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    let centre = 0.5 * (lo + hi);
+    let half = 0.5 * (hi - lo).max(Vector::splat((hi - lo).max_element()));
+    (centre - half * 10.0, centre + half * 10.0)
+}
+
+/// Build the experiment a scenario describes.
+pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, ScenarioError> {
+    let default_registry = LawRegistry::default();
+    let registry = options.registry.unwrap_or(&default_registry);
+    let ctx = Ctx { file: &options.file };
+    finite_positive(&ctx, "time_step", s.time_step, "the time step")?;
+    finite_positive(&ctx, "skin", s.skin, "the neighbour skin")?;
+    finite_positive(&ctx, "mass_scaling", s.mass_scaling, "the mass-scaling factor")?;
+    if !(0.0..1.0).contains(&s.damping.local) {
+        return Err(ctx.invalid("damping.local", s.damping.local, "Cundall local damping needs 0 ≤ α < 1"));
+    }
+    if !(s.damping.viscous >= 0.0 && s.damping.viscous.is_finite()) {
+        return Err(ctx.invalid("damping.viscous", s.damping.viscous, "must be finite and ≥ 0 (1/s)"));
+    }
+    if !s.gravity.is_finite() {
+        return Err(ctx.invalid("gravity", format!("{:?}", s.gravity), "must be finite"));
+    }
+    let shape = match s.shape {
+        ShapeSpec::Disc { thickness } => {
+            finite_positive(&ctx, "shape.thickness", thickness, "the disc thickness")?;
+            ParticleShape::Disc { thickness }
+        }
+        ShapeSpec::Sphere => ParticleShape::Sphere,
+    };
+    if s.stages.is_empty() {
+        return Err(ctx.inconsistent("`stages` is empty: give at least one stage, e.g. `stages: [(name: \"run\", steps: 1000)]`"));
+    }
+    let table = materials(s, &ctx)?;
+    let mut seeds = particle_seeds(s, &table, &ctx)?;
+    let first_body = seeds.len();
+    for (k, b) in s.bodies.iter().enumerate() {
+        finite_positive(&ctx, &format!("bodies[{k}].radius"), b.radius, "a radius")?;
+        seeds.push(Seed {
+            position: b.position,
+            radius: b.radius,
+            material: material_index(&table, &b.material, &format!("bodies[{k}]"), &ctx)?,
+            velocity: Vector::ZERO,
+            angular_velocity: 0.0,
+            fixed: false,
+        });
+    }
+    if seeds.is_empty() {
+        return Err(ctx.inconsistent("the scenario has no particles"));
+    }
+    for (k, sd) in seeds.iter().enumerate() {
+        if table.rigid[sd.material as usize] {
+            return Err(ctx.inconsistent(format!(
+                "particle {k} uses the rigid material `{}`; rigid materials are for walls",
+                table.materials[sd.material as usize].name
+            )));
+        }
+    }
+    check_walls(s, &ctx)?;
+    check_initial_overlaps(&seeds, &ctx)?;
+    let wall_materials: Vec<u16> = s
+        .walls
+        .iter()
+        .enumerate()
+        .map(|(k, w)| material_index(&table, &w.material, &format!("walls[{k}]"), &ctx))
+        .collect::<Result<_, _>>()?;
+
+    // which pairs can touch
+    let mut particle_materials: Vec<u16> = seeds.iter().map(|s| s.material).collect();
+    particle_materials.sort_unstable();
+    particle_materials.dedup();
+    let mut used = Vec::new();
+    for (x, &a) in particle_materials.iter().enumerate() {
+        for &b in &particle_materials[x..] {
+            used.push((a, b));
+        }
+        for &w in &wall_materials {
+            used.push((a, w));
+        }
+    }
+    let pairs = pair_table(s, &table, &used, registry, &ctx)?;
+
+    // masses
+    let masses: Vec<f64> = seeds
+        .iter()
+        .map(|sd| shape.mass(sd.radius, table.materials[sd.material as usize].density) * s.mass_scaling)
+        .collect();
+    let inertias: Vec<f64> = seeds.iter().zip(&masses).map(|(sd, m)| shape.inertia(*m, sd.radius)).collect();
+
+    // critical time step
+    let mut critical = f64::INFINITY;
+    let mut critical_mode = String::from("none");
+    let mut rayleigh: Option<f64> = None;
+    for &(a, b) in &used {
+        let la = lightest(&seeds, &masses, &inertias, a);
+        let is_wall_pair = wall_materials.contains(&b) && !particle_materials.contains(&b);
+        let lb = if is_wall_pair { Some(WALL) } else { lightest(&seeds, &masses, &inertias, b) };
+        let (Some(la), Some(lb)) = (la, lb) else { continue };
+        let law = pairs.law(a, b);
+        let (h, mode) = pair_critical_time_step(law, la, lb);
+        if h < critical {
+            critical = h;
+            critical_mode = format!(
+                "{mode} mode of the ({}, {}) law `{}`",
+                table.materials[a as usize].name,
+                table.materials[b as usize].name,
+                law.name()
+            );
+        }
+        if law.uses_material_moduli() {
+            let r = rayleigh_time_step(&table.materials[a as usize], la.radius);
+            rayleigh = Some(rayleigh.map_or(r, |x: f64| x.min(r)));
+        }
+    }
+    if s.time_step > critical {
+        return Err(ctx.invalid(
+            "time_step",
+            s.time_step,
+            format!(
+                "above the stability limit of velocity Verlet: the critical time step is {critical:.4e} s, set by the {critical_mode} \
+                 (h_c = (2/ω)(√(1+ζ²) − ζ), ω = √(k/m*), lightest particles); use at most {:.4e} s (0.2 h_c)",
+                0.2 * critical
+            ),
+        ));
+    }
+
+    // the world
+    let mut world = World::new();
+    for (k, sd) in seeds.iter().enumerate() {
+        let mut e = world.spawn((
+            ParticleId(k as u32),
+            Position(sd.position),
+            Velocity(sd.velocity),
+            Angle(0.0),
+            AngularVelocity(sd.angular_velocity),
+            Radius(sd.radius),
+            Mass(masses[k]),
+            MomentOfInertia(inertias[k]),
+            MaterialIndex(sd.material),
+            Force::default(),
+            Torque::default(),
+            if sd.fixed { Motion::Fixed } else { Motion::Free },
+        ));
+        if k >= first_body {
+            let spec = &s.bodies[k - first_body];
+            e.insert((
+                RigidBody { name: spec.name.clone() },
+                spec.drive.clone(),
+                DriveStart { time: 0.0, position: sd.position },
+                Reaction::default(),
+            ));
+        }
+    }
+    for (k, (w, &m)) in s.walls.iter().zip(&wall_materials).enumerate() {
+        world.spawn((
+            Wall {
+                name: w.name.clone(),
+                index: k as u32,
+                shape: w.shape,
+                material: m,
+                displacement: Vector::ZERO,
+                velocity: Vector::ZERO,
+            },
+            w.drive.clone(),
+            DriveStart::default(),
+            Reaction::default(),
+        ));
+    }
+    let targets: Vec<&str> = s.bodies.iter().map(|b| b.name.as_str()).chain(s.walls.iter().map(|w| w.name.as_str())).collect();
+    let mut plan = StagePlan::default();
+    let mut first = 0u64;
+    for (k, st) in s.stages.iter().enumerate() {
+        plan.stages.push((st.name.clone(), first));
+        for (c, ch) in st.drives.iter().enumerate() {
+            if !targets.contains(&ch.target.as_str()) {
+                return Err(ctx.inconsistent(format!(
+                    "stages[{k}].drives[{c}]: no body or wall named `{}`; known: [{}]",
+                    ch.target,
+                    targets.join(", ")
+                )));
+            }
+            plan.changes.push(StageChange { at_step: first, target: ch.target.clone(), drive: ch.drive.clone() });
+        }
+        first += st.steps;
+    }
+    let total_steps = options.steps.unwrap_or(first);
+    let skin_total = s.skin + pairs.max_range();
+    let (domain_min, domain_max) = domain(s, &seeds);
+    world.insert_resource(IntegratorConfig {
+        dt: s.time_step,
+        gravity: s.gravity,
+        local_damping: s.damping.local,
+        viscous_damping: s.damping.viscous,
+        mass_scaling: s.mass_scaling,
+        shape,
+    });
+    world.insert_resource(SimulationClock::default());
+    world.insert_resource(table);
+    world.insert_resource(pairs);
+    world.insert_resource(ParticleStore::default());
+    world.insert_resource(ContactStore {
+        neighbours: NeighbourList::new(NeighbourSettings { skin: skin_total }),
+        ..Default::default()
+    });
+    world.insert_resource(WallStore::default());
+    world.insert_resource(WallRebuild { skin: skin_total });
+    world.insert_resource(EnergyLedger::default());
+    world.insert_resource(HealthConfig { domain_min, domain_max, energy_tolerance: 0.1 });
+    world.insert_resource(EnergyWatch::default());
+    world.insert_resource(Halt::default());
+    world.insert_resource(plan);
+    world.insert_resource(RunPlan { total_steps });
+    world.insert_resource(options.recorder.unwrap_or_default());
+    let mut schedule = new_step_schedule(LogLevel::Ignore);
+    tribodem_solvers::add_explicit_solver(&mut schedule);
+    let simulation = Simulation::new(world, schedule, options.threads, total_steps)
+        .map_err(|e| ctx.inconsistent(e))?;
+    Ok(Experiment {
+        simulation,
+        info: BuildInfo {
+            particles: seeds.len(),
+            walls: s.walls.len(),
+            critical_time_step: critical,
+            critical_mode,
+            rayleigh_time_step: rayleigh,
+            time_step_ratio: s.time_step / critical,
+            total_steps,
+        },
+    })
+}

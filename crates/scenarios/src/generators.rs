@@ -1,0 +1,72 @@
+//! Deterministic particle generators.
+
+use tribodem_geometry::Vector;
+
+/// splitmix64 (Steele, Lea & Flood 2014), the stream of the shared benchmark's `gen_data.py`.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A stream from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// Next 64-bit value.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1) with 53 random bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+}
+
+/// Centres (m) and radii (m) of a jittered square lattice (see `ParticleSpec::JitteredLattice`).
+pub fn jittered_lattice(
+    origin: Vector,
+    columns: u32,
+    rows: u32,
+    spacing: f64,
+    diameter: (f64, f64),
+    seed: u64,
+) -> Vec<(Vector, f64)> {
+    let mut rng = SplitMix64::new(seed);
+    let mut out = Vec::with_capacity((columns * rows) as usize);
+    for j in 0..rows {
+        for i in 0..columns {
+            let d = diameter.0 + (diameter.1 - diameter.0) * rng.uniform();
+            let gap = spacing - d;
+            let x = (i as f64 + 0.5) * spacing + (rng.uniform() - 0.5) * gap;
+            let y = (j as f64 + 0.5) * spacing + (rng.uniform() - 0.5) * gap;
+            out.push((origin + Vector::new(x, y), 0.5 * d));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The first particles of the shared benchmark's data file (gen_data.py, seed 20240607,
+    /// A = 1.25, d ∈ [0.8, 1.2]; columns id, type, diameter, density, x, y, z): particle 1
+    /// has d = 0.95707098266240931 at (0.48898074537036956, 0.769396454813432).
+    #[test]
+    fn reproduces_the_benchmark_generator() {
+        let p = jittered_lattice(Vector::ZERO, 400, 50, 1.25, (0.8, 1.2), 20240607);
+        assert_eq!(p.len(), 20_000);
+        assert_eq!(2.0 * p[0].1, 0.95707098266240931);
+        assert_eq!(p[0].0, Vector::new(0.48898074537036956, 0.769396454813432));
+        assert_eq!(2.0 * p[1].1, 0.86831055566964155);
+        assert_eq!(p[1].0, Vector::new(1.799115587488628, 0.68609395272333995));
+        // total mass with areal density 1: 15862.12285 (data file header)
+        let mass: f64 = p.iter().map(|(_, r)| std::f64::consts::PI * r * r).sum();
+        assert!((mass - 15862.12285).abs() < 1e-4, "{mass}");
+    }
+}

@@ -1,0 +1,153 @@
+//! `tribodem inspect` and `tribodem replay`.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use tribodem_io::{ParticleFrame, ReadStatus, Recording};
+
+/// Arguments of `tribodem replay`.
+#[derive(Args, Debug)]
+pub struct ReplayArgs {
+    /// The recording (.mcap).
+    pub file: PathBuf,
+    /// Export every JSON channel as CSV into this directory.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Re-run the embedded scenario and check every particle frame bit for bit.
+    #[arg(long)]
+    pub verify: bool,
+    /// Threads for --verify (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+fn open(file: &Path) -> Result<Recording> {
+    let rec = tribodem_io::read(file)?;
+    if let Some(ReadStatus::Truncated { chunks, reason, .. }) = &rec.status {
+        eprintln!(
+            "warning: {} is incomplete ({reason}); read {} messages from {chunks} complete chunk(s)",
+            file.display(),
+            rec.messages.len()
+        );
+    }
+    Ok(rec)
+}
+
+fn print_summary(file: &Path, rec: &Recording) {
+    println!("recording: {}", file.display());
+    match &rec.status {
+        Some(ReadStatus::Complete) => println!("status: complete"),
+        Some(ReadStatus::Truncated { chunks, reason, .. }) => {
+            println!("status: truncated after {chunks} complete chunk(s): {reason}")
+        }
+        None => {}
+    }
+    for key in ["scenario_source", "tool_version", "seed", "steps"] {
+        if let Some(v) = rec.metadata.get(key) {
+            println!("{key}: {v}");
+        }
+    }
+    let counts = rec.counts();
+    println!("channels:");
+    for (topic, schema) in &rec.channels {
+        println!("  {topic:<28} {schema:<22} {:>8} messages", counts.get(topic).copied().unwrap_or(0));
+    }
+    let frames: Vec<&tribodem_io::RecordedMessage> = rec.topic("/particles").collect();
+    if let (Some(first), Some(last)) = (frames.first(), frames.last()) {
+        if let (Ok(a), Ok(b)) = (ParticleFrame::from_json(&first.data), ParticleFrame::from_json(&last.data)) {
+            println!(
+                "particle frames: {} from step {} (t = {:.6e} s) to step {} (t = {:.6e} s), {} particles",
+                frames.len(),
+                a.step,
+                a.time,
+                b.step,
+                b.time,
+                b.rows.len()
+            );
+        }
+    }
+}
+
+pub fn inspect(file: &Path) -> Result<ExitCode> {
+    let rec = open(file)?;
+    print_summary(file, &rec);
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn replay(args: ReplayArgs) -> Result<ExitCode> {
+    let rec = open(&args.file)?;
+    print_summary(&args.file, &rec);
+    if let Some(dir) = &args.csv {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        for topic in rec.channels.keys().filter(|t| *t != "/particles") {
+            let name = topic.trim_start_matches('/').replace('/', "_");
+            let path = dir.join(format!("{name}.csv"));
+            std::fs::write(&path, tribodem_io::csv::channel_to_csv(rec.topic(topic)))
+                .with_context(|| format!("cannot write {}", path.display()))?;
+            println!("wrote {}", path.display());
+        }
+    }
+    if args.verify {
+        return verify(&rec, args.threads);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The first difference between two frames: (particle, field).
+pub fn first_difference(a: &ParticleFrame, b: &ParticleFrame) -> Option<(usize, &'static str)> {
+    if a.rows.len() != b.rows.len() {
+        return Some((a.rows.len().min(b.rows.len()), "particle count"));
+    }
+    for (p, (ra, rb)) in a.rows.iter().zip(&b.rows).enumerate() {
+        for (k, (x, y)) in ra.iter().zip(rb).enumerate() {
+            if x.to_bits() != y.to_bits() {
+                return Some((p, tribodem_io::PARTICLE_FIELDS[k]));
+            }
+        }
+    }
+    None
+}
+
+fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
+    let Some(text) = rec.metadata.get("scenario") else {
+        bail!("the recording has no embedded scenario (metadata record `tribodem`)");
+    };
+    let source = rec.metadata.get("scenario_source").cloned().unwrap_or_default();
+    let steps = rec.metadata.get("steps").and_then(|s| s.parse::<u64>().ok());
+    let recorded: Vec<ParticleFrame> = rec
+        .topic("/particles")
+        .map(|m| ParticleFrame::from_json(&m.data))
+        .collect::<Result<_, _>>()?;
+    let Some(last_step) = recorded.last().map(|f| f.step) else {
+        bail!("the recording has no particle frame to verify");
+    };
+    let tmp = std::env::temp_dir().join(format!("tribodem-verify-{}.mcap", std::process::id()));
+    let (_, mut experiment) = crate::run::prepare(text, &source, threads, steps, Some(&tmp))?;
+    let sim = &mut experiment.simulation;
+    tribodem_solvers::explicit::record_initial_state(&mut sim.world);
+    let _ = sim.run(last_step, |_| {});
+    sim.finish_recording().map_err(anyhow::Error::msg)?;
+    let rerun = tribodem_io::read(&tmp)?;
+    let _ = std::fs::remove_file(&tmp);
+    let fresh: Vec<ParticleFrame> = rerun
+        .topic("/particles")
+        .map(|m| ParticleFrame::from_json(&m.data))
+        .collect::<Result<_, _>>()?;
+    for (a, b) in recorded.iter().zip(&fresh) {
+        if a.step != b.step {
+            println!("verify: FAILED: frame steps differ ({} recorded, {} re-run)", a.step, b.step);
+            return Ok(ExitCode::from(1));
+        }
+        if let Some((particle, field)) = first_difference(a, b) {
+            println!("verify: FAILED: first difference at step {} (t = {:.6e} s), particle {particle}, field `{field}`", a.step, a.time);
+            return Ok(ExitCode::from(1));
+        }
+    }
+    if fresh.len() < recorded.len() {
+        println!("verify: FAILED: the re-run produced {} frames, the recording {}", fresh.len(), recorded.len());
+        return Ok(ExitCode::from(1));
+    }
+    println!("verify: OK: all {} particle frames (steps 0..={last_step}) are bit-identical", recorded.len());
+    Ok(ExitCode::SUCCESS)
+}

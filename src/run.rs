@@ -1,0 +1,244 @@
+//! `tribodem run`.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+use tribodem_core::{EnergyLedger, Reaction, Recorder, RigidBody, Position, RunOutcome};
+use tribodem_io::{RecordingMetadata, RecordingWriter, WriterOptions};
+use tribodem_scenarios::{BuildOptions, Experiment, Scenario};
+
+/// Arguments of `tribodem run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Scenario file (.ron); the bundled default experiment when absent. `bundled:NAME`
+    /// picks another bundled scenario.
+    pub scenario: Option<String>,
+    /// Recording to write (default: NAME.mcap in the current directory).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (0 = all cores); results are identical for any value.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Run this many steps instead of the scenario's total.
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Write a JSON summary here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Do not record (for benchmarks).
+    #[arg(long)]
+    pub no_record: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// The scenario text and where it came from.
+pub fn load_scenario(arg: Option<&str>) -> Result<(String, String)> {
+    match arg {
+        None => Ok((
+            tribodem_scenarios::bundled("default").unwrap().to_owned(),
+            "bundled:default".into(),
+        )),
+        Some(name) if name.starts_with("bundled:") => {
+            let key = &name["bundled:".len()..];
+            let text = tribodem_scenarios::bundled(key).with_context(|| {
+                let names: Vec<&str> = tribodem_scenarios::BUNDLED.iter().map(|(n, _)| *n).collect();
+                format!("no bundled scenario `{key}`; bundled: {}", names.join(", "))
+            })?;
+            Ok((text.to_owned(), name.to_owned()))
+        }
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read scenario {path}"))?;
+            Ok((text, path.to_owned()))
+        }
+    }
+}
+
+/// A run summary (`--json`).
+#[derive(Serialize, Debug)]
+pub struct Summary {
+    pub scenario: String,
+    pub name: String,
+    pub completed: bool,
+    pub diagnosis: Option<String>,
+    pub steps: u64,
+    pub time: f64,
+    pub particles: usize,
+    pub threads: usize,
+    pub wall_seconds: f64,
+    pub particle_steps_per_second: f64,
+    pub time_step: f64,
+    pub critical_time_step: f64,
+    pub critical_mode: String,
+    pub rayleigh_time_step: Option<f64>,
+    pub energy: EnergySummary,
+    pub bodies: Vec<BodySummary>,
+    pub recording: Option<String>,
+}
+
+#[derive(Serialize, Debug)]
+pub struct EnergySummary {
+    pub kinetic: f64,
+    pub elastic: f64,
+    pub friction: f64,
+    pub damping: f64,
+    pub local_damping: f64,
+    pub external_work: f64,
+    pub balance_error: f64,
+}
+
+#[derive(Serialize, Debug)]
+pub struct BodySummary {
+    pub name: String,
+    pub x: f64,
+    pub y: f64,
+    pub reaction_x: f64,
+    pub reaction_y: f64,
+}
+
+/// Build the experiment of a scenario text, with an optional recording.
+pub fn prepare(
+    text: &str,
+    source: &str,
+    threads: usize,
+    steps: Option<u64>,
+    out: Option<&Path>,
+) -> Result<(Scenario, Experiment)> {
+    let scenario = tribodem_scenarios::parse(text, source)?;
+    let recorder = match out {
+        Some(path) => {
+            let meta = RecordingMetadata {
+                scenario: text.to_owned(),
+                scenario_source: source.to_owned(),
+                tool_version: env!("CARGO_PKG_VERSION").to_owned(),
+                seed: scenario.seed,
+                extra: [("steps".to_string(), steps.map_or("scenario".into(), |s| s.to_string()))].into(),
+            };
+            let writer = RecordingWriter::create(path, &meta, WriterOptions::default())?;
+            Some(Recorder::new(writer, scenario.recording.state_interval))
+        }
+        None => None,
+    };
+    let experiment = tribodem_scenarios::build(
+        &scenario,
+        BuildOptions {
+            file: source.to_owned(),
+            registry: None,
+            threads,
+            recorder,
+            steps,
+        },
+    )?;
+    Ok((scenario, experiment))
+}
+
+pub fn run(args: RunArgs) -> Result<ExitCode> {
+    let (text, source) = load_scenario(args.scenario.as_deref())?;
+    let name = tribodem_scenarios::parse(&text, &source)?.name;
+    let out = (!args.no_record).then(|| args.out.clone().unwrap_or_else(|| PathBuf::from(format!("{name}.mcap"))));
+    let (scenario, mut experiment) = prepare(&text, &source, args.threads, args.steps, out.as_deref())?;
+    let info = experiment.info.clone();
+    let sim = &mut experiment.simulation;
+    let threads = sim.pool.current_num_threads();
+    if !args.quiet {
+        eprintln!(
+            "{}: {} particles, {} walls, {} steps of {:.3e} s ({:.3} of the critical {:.3e} s, {}), {} thread(s)",
+            scenario.name,
+            info.particles,
+            info.walls,
+            info.total_steps,
+            scenario.time_step,
+            info.time_step_ratio,
+            info.critical_time_step,
+            info.critical_mode,
+            threads
+        );
+    }
+    tribodem_solvers::explicit::record_initial_state(&mut sim.world);
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(info.total_steps) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} steps  t = {msg}  {per_sec}  eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    let update = (info.total_steps / 200).max(1);
+    let outcome = sim.run(info.total_steps, |clock| {
+        if clock.step % update == 0 {
+            bar.set_position(clock.step);
+            bar.set_message(format!("{:.4e} s", clock.time));
+        }
+    });
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    let finish = sim.finish_recording();
+    let clock = sim.clock();
+    let ledger = *sim.world.resource::<EnergyLedger>();
+    let mut bodies = Vec::new();
+    let mut q = sim.world.query::<(&RigidBody, &Position, &Reaction)>();
+    for (b, x, r) in q.iter(&sim.world) {
+        bodies.push(BodySummary { name: b.name.clone(), x: x.0.x, y: x.0.y, reaction_x: r.0.x, reaction_y: r.0.y });
+    }
+    let scale = (ledger.kinetic + ledger.stored + ledger.friction + ledger.damping + ledger.local_damping + ledger.external_work.abs()).max(f64::MIN_POSITIVE);
+    let (completed, diagnosis) = match &outcome {
+        RunOutcome::Completed { .. } => (true, None),
+        RunOutcome::Halted { diagnosis, .. } => (false, Some(diagnosis.clone())),
+    };
+    let summary = Summary {
+        scenario: source,
+        name: scenario.name.clone(),
+        completed,
+        diagnosis: diagnosis.clone(),
+        steps: clock.step,
+        time: clock.time,
+        particles: info.particles,
+        threads,
+        wall_seconds: wall,
+        particle_steps_per_second: info.particles as f64 * clock.step as f64 / wall.max(1e-9),
+        time_step: scenario.time_step,
+        critical_time_step: info.critical_time_step,
+        critical_mode: info.critical_mode.clone(),
+        rayleigh_time_step: info.rayleigh_time_step,
+        energy: EnergySummary {
+            kinetic: ledger.kinetic,
+            elastic: ledger.stored,
+            friction: ledger.friction,
+            damping: ledger.damping,
+            local_damping: ledger.local_damping,
+            external_work: ledger.external_work,
+            balance_error: ledger.balance() / scale,
+        },
+        bodies,
+        recording: out.as_ref().map(|p| p.display().to_string()),
+    };
+    if let Some(path) = &args.json {
+        std::fs::write(path, serde_json::to_string_pretty(&summary)?).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if !args.quiet {
+        eprintln!(
+            "{} steps in {:.2} s: {:.3e} particle-steps/s; energy balance error {:.2e} of the largest energy",
+            clock.step, wall, summary.particle_steps_per_second, summary.energy.balance_error
+        );
+        for b in &summary.bodies {
+            eprintln!("  body {}: position ({:.6e}, {:.6e}) m, reaction ({:.4e}, {:.4e}) N", b.name, b.x, b.y, b.reaction_x, b.reaction_y);
+        }
+        if let Some(p) = &summary.recording {
+            eprintln!("recording: {p}");
+        }
+    }
+    if let Err(e) = finish {
+        anyhow::bail!("the recording could not be completed: {e}");
+    }
+    if let Some(d) = diagnosis {
+        eprintln!("error: the run stopped: {d}");
+        if let Some(p) = &summary.recording {
+            eprintln!("the recording {p} is valid up to the last good step");
+        }
+        return Ok(ExitCode::from(3));
+    }
+    Ok(ExitCode::SUCCESS)
+}

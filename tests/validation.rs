@@ -1,0 +1,39 @@
+//! SPEC.md cases as tests, one per id (expected values, sources and tolerances are in
+//! `crates/validation`).
+
+fn assert_case(id: &str) {
+    let checks = tribodem_validation::run(id);
+    assert!(!checks.is_empty(), "{id}: no checks ran");
+    let failed: Vec<String> = checks
+        .iter()
+        .filter(|c| !c.passed)
+        .map(|c| format!("{} {}: expected {:.6e}, got {:.6e} ({:?}) [{}]", c.id, c.quantity, c.expected, c.got, c.tolerance, c.source))
+        .collect();
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+}
+
+macro_rules! case {
+    ($name:ident, $id:expr) => {
+        #[test]
+        fn $name() {
+            assert_case($id);
+        }
+    };
+}
+
+case!(benchmark_co_1a_glass_spheres, "CO-1a");
+case!(benchmark_co_1b_limestone_spheres, "CO-1b");
+case!(benchmark_co_2a_al_alloy_on_plane, "CO-2a");
+case!(benchmark_co_2b_mg_alloy_on_plane, "CO-2b");
+case!(benchmark_co_3a_restitution_al_oxide, "CO-3a");
+case!(benchmark_co_3b_restitution_cast_iron, "CO-3b");
+case!(benchmark_co_4a_oblique_al_oxide, "CO-4a");
+case!(benchmark_co_4b_oblique_al_alloy, "CO-4b");
+case!(analytic_ex_1_energy_conservation, "EX-1");
+case!(analytic_ex_2_critical_time_step, "EX-2");
+case!(analytic_ex_3_lsd_restitution, "EX-3");
+case!(analytic_ex_4_hertz_damping, "EX-4");
+case!(analytic_ex_5_rayleigh_time_step, "EX-5");
+case!(analytic_ex_6_hertz_duration, "EX-6");
+case!(analytic_ex_7_slip_to_roll, "EX-7");
+case!(analytic_ex_8_static_stack, "EX-8");
