@@ -350,7 +350,8 @@ impl ContactLaw for ComposedLaw {
                 if ft_mag > cap {
                     ft *= cap / ft_mag;
                     xi_new = -(ft + damp) / stiffness;
-                    friction_energy += 0.5 * stiffness * (xi.length_squared() - xi_new.length_squared());
+                    // slip energy = spring force · slip (PFC): k ξ_new · (ξ_trial − ξ_new)
+                    friction_energy += stiffness * xi_new.dot(xi - xi_new);
                 } else {
                     damping_energy += damp.dot(vt) * s.dt;
                 }
@@ -369,7 +370,8 @@ impl ContactLaw for ComposedLaw {
                 let mag = trial.length();
                 let ft = if mag > cap { trial * (cap / mag) } else { trial };
                 if kt > 0.0 {
-                    friction_energy += (trial.length_squared() - ft.length_squared()) / (2.0 * kt);
+                    // slip energy = F_cap · (F_trial − F_cap) / k_t
+                    friction_energy += ft.dot(trial - ft) / kt;
                     stored += ft.length_squared() / (2.0 * kt);
                 }
                 h.tangential = ft;
@@ -385,7 +387,7 @@ impl ContactLaw for ComposedLaw {
                 let cap = mu_r * s.effective_radius * normal_force.abs();
                 let m = trial.clamp(-cap, cap);
                 if kr > 0.0 {
-                    friction_energy += (trial * trial - m * m) / (2.0 * kr);
+                    friction_energy += m * (trial - m) / kr;
                     stored += m * m / (2.0 * kr);
                 }
                 h.rolling = m;

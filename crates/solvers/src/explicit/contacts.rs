@@ -393,20 +393,35 @@ pub fn wall_contact_forces(
 }
 
 /// Reactions on rigid bodies (their contact force) and walls, for servos and the recording.
+/// The work that kinematic bodies and moving walls do on the particles over the step is
+/// booked here as external work, with the trapezoid of the old and new reactions:
+/// W += −½(R_old + R_new) · v h.
+#[allow(clippy::type_complexity)]
 pub fn measure_reactions(
+    config: Res<IntegratorConfig>,
     store: Res<ParticleStore>,
     walls_store: Res<WallStore>,
-    mut bodies: Query<(&ParticleId, &mut Reaction), (With<RigidBody>, Without<Wall>)>,
+    mut ledger: ResMut<EnergyLedger>,
+    mut bodies: Query<(&ParticleId, &Velocity, &Motion, &mut Reaction), (With<RigidBody>, Without<Wall>)>,
     mut walls: Query<(&Wall, &mut Reaction), Without<RigidBody>>,
 ) {
-    for (id, mut r) in &mut bodies {
-        r.0 = store.force[id.0 as usize];
+    let h = config.dt;
+    let mut work = 0.0;
+    for (id, v, motion, mut r) in &mut bodies {
+        let new = store.force[id.0 as usize];
+        if !motion.is_free() {
+            work -= 0.5 * (r.0 + new).dot(v.0) * h;
+        }
+        r.0 = new;
     }
     for (wall, mut r) in &mut walls {
-        r.0 = walls_store
+        let new = walls_store
             .reaction
             .get(wall.index as usize)
             .copied()
             .unwrap_or(Vector::ZERO);
+        work -= 0.5 * (r.0 + new).dot(wall.velocity) * h;
+        r.0 = new;
     }
+    ledger.external_work += work;
 }

@@ -60,12 +60,11 @@ pub fn integrate_first_half(
     ledger.external_work += gravity_work;
 }
 
-/// Kinematically driven rigid bodies take their drive's velocity for this step; their work
-/// on the particles (−reaction · Δx) is external work.
+/// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
+/// the particles is booked in `measure_reactions`, once the new reaction is known).
 pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
-    mut ledger: ResMut<EnergyLedger>,
     mut bodies: Query<
         (
             &mut Position,
@@ -96,10 +95,8 @@ pub fn move_kinematic_bodies(
                 };
                 v.0 = velocity;
                 omega.0 = angular_velocity;
-                let dx = velocity * h;
-                x.0 += dx;
+                x.0 += velocity * h;
                 angle.0 += angular_velocity * h;
-                ledger.external_work -= reaction.0.dot(dx);
             }
             None => {
                 if !motion.is_free() {
@@ -111,11 +108,10 @@ pub fn move_kinematic_bodies(
     }
 }
 
-/// Walls move with their drive's velocity; their work on the particles is external work.
+/// Walls move with their drive's velocity (work booked in `measure_reactions`).
 pub fn move_walls(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
-    mut ledger: ResMut<EnergyLedger>,
     mut walls: Query<(&mut Wall, &Drive, &DriveStart, &Reaction)>,
 ) {
     let h = config.dt;
@@ -124,7 +120,6 @@ pub fn move_walls(
             .unwrap_or(Vector::ZERO);
         wall.velocity = v;
         wall.displacement += v * h;
-        ledger.external_work -= reaction.0.dot(v * h);
     }
 }
 
