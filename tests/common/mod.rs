@@ -1,0 +1,63 @@
+//! Helpers for the workspace tests: run the `tribodem` binary, make scratch files.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Path of the built binary.
+pub fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_tribodem"))
+}
+
+/// A fresh scratch directory for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tribodem-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Run the binary with arguments.
+pub fn tribodem(args: &[&str]) -> Output {
+    Command::new(bin()).args(args).output().expect("the tribodem binary runs")
+}
+
+/// stdout + stderr as text.
+pub fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// Whether Python with the `mcap` package is available (the independent reader).
+pub fn python_mcap() -> bool {
+    Command::new("python3")
+        .args(["-c", "import mcap"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+/// Read a recording with Python's `mcap` and return "schema_names|message_count" or the error.
+pub fn python_read(path: &std::path::Path) -> Result<String, String> {
+    let script = r#"
+import sys
+from mcap.reader import NonSeekingReader
+names = set(); n = 0
+with open(sys.argv[1], "rb") as f:
+    # the streaming reader: it needs no footer, so it also reads a truncated file
+    r = NonSeekingReader(f)
+    try:
+        for schema, channel, message in r.iter_messages(log_time_order=False):
+            n += 1
+            if schema is not None: names.add(channel.topic + "=" + schema.name)
+    except Exception as e:
+        if n == 0: raise
+        print("TRUNCATED:", type(e).__name__, file=sys.stderr)
+print(",".join(sorted(names)) + "|" + str(n))
+"#;
+    let o = Command::new("python3").args(["-c", script, path.to_str().unwrap()]).output().map_err(|e| e.to_string())?;
+    if o.status.success() {
+        Ok(String::from_utf8_lossy(&o.stdout).trim().to_string())
+    } else {
+        Err(String::from_utf8_lossy(&o.stderr).to_string())
+    }
+}
