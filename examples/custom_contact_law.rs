@@ -40,7 +40,11 @@ impl ContactLaw for LinearCohesive {
     }
 
     fn stiffness(&self, _r: f64, _m: f64, _d: f64) -> StiffnessEstimate {
-        StiffnessEstimate { normal: self.stiffness, tangential: 0.0, damping_ratio: 0.0 }
+        StiffnessEstimate {
+            normal: self.stiffness,
+            tangential: 0.0,
+            damping_ratio: 0.0,
+        }
     }
 
     fn range(&self) -> f64 {
@@ -51,17 +55,24 @@ impl ContactLaw for LinearCohesive {
 /// The registry with the new law.
 pub fn registry() -> LawRegistry {
     let mut r = LawRegistry::default();
-    r.register("linear_cohesive", &["stiffness", "cohesion", "range"], |spec, _ctx| {
-        let law = LinearCohesive {
-            stiffness: spec.parameter("stiffness")?,
-            cohesion: spec.parameter("cohesion")?,
-            range: spec.parameter("range")?,
-        };
-        if law.cohesion < 0.0 || law.range < 0.0 {
-            return Err(LawError::Invalid { law: "linear_cohesive".into(), message: "cohesion and range must be ≥ 0".into() });
-        }
-        Ok(Arc::new(law))
-    });
+    r.register(
+        "linear_cohesive",
+        &["stiffness", "cohesion", "range"],
+        |spec, _ctx| {
+            let law = LinearCohesive {
+                stiffness: spec.parameter("stiffness")?,
+                cohesion: spec.parameter("cohesion")?,
+                range: spec.parameter("range")?,
+            };
+            if law.cohesion < 0.0 || law.range < 0.0 {
+                return Err(LawError::Invalid {
+                    law: "linear_cohesive".into(),
+                    message: "cohesion and range must be ≥ 0".into(),
+                });
+            }
+            Ok(Arc::new(law))
+        },
+    );
     r
 }
 
@@ -84,7 +95,11 @@ pub fn run(cohesion: f64) -> f64 {
     let registry = registry();
     let mut experiment = build(
         &scenario,
-        BuildOptions { file: "cohesive.ron".into(), registry: Some(&registry), ..Default::default() },
+        BuildOptions {
+            file: "cohesive.ron".into(),
+            registry: Some(&registry),
+            ..Default::default()
+        },
     )
     .expect("buildable");
     let sim = &mut experiment.simulation;
@@ -94,7 +109,11 @@ pub fn run(cohesion: f64) -> f64 {
 }
 
 fn main() {
-    println!("height after 0.2 s: with cohesion {:.4e} m, without {:.4e} m", run(0.5), run(0.0));
+    println!(
+        "height after 0.2 s: with cohesion {:.4e} m, without {:.4e} m",
+        run(0.5),
+        run(0.0)
+    );
 }
 
 #[test]

@@ -16,7 +16,7 @@ fn measure_pile(
     mut recorder: ResMut<Recorder>,
     particles: Query<(&Position, &Radius), Without<RigidBody>>,
 ) {
-    if clock.step % 100 != 0 {
+    if !clock.step.is_multiple_of(100) {
         return;
     }
     let (mut top, mut n) = (f64::NEG_INFINITY, 0usize);
@@ -29,7 +29,11 @@ fn measure_pile(
         "/measurements/pile",
         "example.Pile",
         clock.time,
-        &[("time", clock.time), ("top", top), ("coordination", coordination)],
+        &[
+            ("time", clock.time),
+            ("top", top),
+            ("coordination", coordination),
+        ],
     );
 }
 
@@ -38,7 +42,11 @@ fn measure_pile(
 pub fn run(steps: u64, out: &std::path::Path) -> std::path::PathBuf {
     let text = bundled("default").unwrap();
     let scenario = parse(text, "default.ron").unwrap();
-    let meta = RecordingMetadata { scenario: text.into(), tool_version: "example".into(), ..Default::default() };
+    let meta = RecordingMetadata {
+        scenario: text.into(),
+        tool_version: "example".into(),
+        ..Default::default()
+    };
     let writer = RecordingWriter::create(out, &meta, Default::default()).unwrap();
     let mut experiment = build(
         &scenario,
@@ -51,7 +59,8 @@ pub fn run(steps: u64, out: &std::path::Path) -> std::path::PathBuf {
     )
     .unwrap();
     let sim = &mut experiment.simulation;
-    sim.schedule.add_systems(measure_pile.in_set(StepSystems::Measure));
+    sim.schedule
+        .add_systems(measure_pile.in_set(StepSystems::Measure));
     sim.run(steps, |_| {});
     sim.finish_recording().unwrap();
     out.to_path_buf()
@@ -61,7 +70,11 @@ fn main() {
     let out = std::env::temp_dir().join("tribodem-measurement-example.mcap");
     run(3000, &out);
     let rec = tribodem_io::read(&out).unwrap();
-    println!("{} messages on /measurements/pile in {}", rec.topic("/measurements/pile").count(), out.display());
+    println!(
+        "{} messages on /measurements/pile in {}",
+        rec.topic("/measurements/pile").count(),
+        out.display()
+    );
 }
 
 #[test]

@@ -37,12 +37,27 @@ const SCENARIO: &str = r#"Scenario(
 /// Run the experiment; returns (law names in use, contacts at the end).
 pub fn run() -> (Vec<String>, u64) {
     let scenario = parse(SCENARIO, "mixed-laws.ron").expect("valid scenario");
-    let mut experiment = build(&scenario, BuildOptions { file: "mixed-laws.ron".into(), ..Default::default() })
-        .expect("buildable scenario");
+    let mut experiment = build(
+        &scenario,
+        BuildOptions {
+            file: "mixed-laws.ron".into(),
+            ..Default::default()
+        },
+    )
+    .expect("buildable scenario");
     let sim = &mut experiment.simulation;
     let outcome = sim.run(scenario.total_steps(), |_| {});
-    assert!(matches!(outcome, tribodem_core::RunOutcome::Completed { .. }), "{outcome:?}");
-    let laws = sim.world.resource::<PairTable>().laws.iter().map(|l| l.name().to_string()).collect();
+    assert!(
+        matches!(outcome, tribodem_core::RunOutcome::Completed { .. }),
+        "{outcome:?}"
+    );
+    let laws = sim
+        .world
+        .resource::<PairTable>()
+        .laws
+        .iter()
+        .map(|l| l.name().to_string())
+        .collect();
     (laws, sim.world.resource::<EnergyLedger>().contacts)
 }
 
@@ -54,7 +69,16 @@ fn main() {
 #[test]
 fn two_laws_act_in_one_experiment() {
     let (laws, contacts) = run();
-    assert!(laws.contains(&"hertz+restitution+mindlin+none".to_string()), "{laws:?}");
-    assert!(laws.contains(&"hooke+restitution+linear_history+none".to_string()), "{laws:?}");
-    assert!(contacts > 8, "the beads rest on the floor and on each other: {contacts}");
+    assert!(
+        laws.contains(&"hertz+restitution+mindlin+none".to_string()),
+        "{laws:?}"
+    );
+    assert!(
+        laws.contains(&"hooke+restitution+linear_history+none".to_string()),
+        "{laws:?}"
+    );
+    assert!(
+        contacts > 8,
+        "the beads rest on the floor and on each other: {contacts}"
+    );
 }

@@ -51,11 +51,17 @@ fn print_summary(file: &Path, rec: &Recording) {
     let counts = rec.counts();
     println!("channels:");
     for (topic, schema) in &rec.channels {
-        println!("  {topic:<28} {schema:<22} {:>8} messages", counts.get(topic).copied().unwrap_or(0));
+        println!(
+            "  {topic:<28} {schema:<22} {:>8} messages",
+            counts.get(topic).copied().unwrap_or(0)
+        );
     }
     let frames: Vec<&tribodem_io::RecordedMessage> = rec.topic("/particles").collect();
     if let (Some(first), Some(last)) = (frames.first(), frames.last()) {
-        if let (Ok(a), Ok(b)) = (ParticleFrame::from_json(&first.data), ParticleFrame::from_json(&last.data)) {
+        if let (Ok(a), Ok(b)) = (
+            ParticleFrame::from_json(&first.data),
+            ParticleFrame::from_json(&last.data),
+        ) {
             println!(
                 "particle frames: {} from step {} (t = {:.6e} s) to step {} (t = {:.6e} s), {} particles",
                 frames.len(),
@@ -113,8 +119,15 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
     let Some(text) = rec.metadata.get("scenario") else {
         bail!("the recording has no embedded scenario (metadata record `tribodem`)");
     };
-    let source = rec.metadata.get("scenario_source").cloned().unwrap_or_default();
-    let steps = rec.metadata.get("steps").and_then(|s| s.parse::<u64>().ok());
+    let source = rec
+        .metadata
+        .get("scenario_source")
+        .cloned()
+        .unwrap_or_default();
+    let steps = rec
+        .metadata
+        .get("steps")
+        .and_then(|s| s.parse::<u64>().ok());
     let recorded: Vec<ParticleFrame> = rec
         .topic("/particles")
         .map(|m| ParticleFrame::from_json(&m.data))
@@ -136,7 +149,10 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
         .collect::<Result<_, _>>()?;
     for (a, b) in recorded.iter().zip(&fresh) {
         if a.step != b.step {
-            println!("verify: FAILED: frame steps differ ({} recorded, {} re-run)", a.step, b.step);
+            println!(
+                "verify: FAILED: frame steps differ ({} recorded, {} re-run)",
+                a.step, b.step
+            );
             return Ok(ExitCode::from(1));
         }
         if let Some((particle, field)) = first_difference(a, b) {
@@ -145,9 +161,16 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
         }
     }
     if fresh.len() < recorded.len() {
-        println!("verify: FAILED: the re-run produced {} frames, the recording {}", fresh.len(), recorded.len());
+        println!(
+            "verify: FAILED: the re-run produced {} frames, the recording {}",
+            fresh.len(),
+            recorded.len()
+        );
         return Ok(ExitCode::from(1));
     }
-    println!("verify: OK: all {} particle frames (steps 0..={last_step}) are bit-identical", recorded.len());
+    println!(
+        "verify: OK: all {} particle frames (steps 0..={last_step}) are bit-identical",
+        recorded.len()
+    );
     Ok(ExitCode::SUCCESS)
 }

@@ -7,7 +7,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use tribodem_core::{EnergyLedger, Reaction, Recorder, RigidBody, Position, RunOutcome};
+use tribodem_core::{EnergyLedger, Position, Reaction, Recorder, RigidBody, RunOutcome};
 use tribodem_io::{RecordingMetadata, RecordingWriter, WriterOptions};
 use tribodem_scenarios::{BuildOptions, Experiment, Scenario};
 
@@ -47,13 +47,17 @@ pub fn load_scenario(arg: Option<&str>) -> Result<(String, String)> {
         Some(name) if name.starts_with("bundled:") => {
             let key = &name["bundled:".len()..];
             let text = tribodem_scenarios::bundled(key).with_context(|| {
-                let names: Vec<&str> = tribodem_scenarios::BUNDLED.iter().map(|(n, _)| *n).collect();
+                let names: Vec<&str> = tribodem_scenarios::BUNDLED
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect();
                 format!("no bundled scenario `{key}`; bundled: {}", names.join(", "))
             })?;
             Ok((text.to_owned(), name.to_owned()))
         }
         Some(path) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read scenario {path}"))?;
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read scenario {path}"))?;
             Ok((text, path.to_owned()))
         }
     }
@@ -117,7 +121,11 @@ pub fn prepare(
                 scenario_source: source.to_owned(),
                 tool_version: env!("CARGO_PKG_VERSION").to_owned(),
                 seed: scenario.seed,
-                extra: [("steps".to_string(), steps.map_or("scenario".into(), |s| s.to_string()))].into(),
+                extra: [(
+                    "steps".to_string(),
+                    steps.map_or("scenario".into(), |s| s.to_string()),
+                )]
+                .into(),
             };
             let writer = RecordingWriter::create(path, &meta, WriterOptions::default())?;
             Some(Recorder::new(writer, scenario.recording.state_interval))
@@ -140,8 +148,13 @@ pub fn prepare(
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (text, source) = load_scenario(args.scenario.as_deref())?;
     let name = tribodem_scenarios::parse(&text, &source)?.name;
-    let out = (!args.no_record).then(|| args.out.clone().unwrap_or_else(|| PathBuf::from(format!("{name}.mcap"))));
-    let (scenario, mut experiment) = prepare(&text, &source, args.threads, args.steps, out.as_deref())?;
+    let out = (!args.no_record).then(|| {
+        args.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("{name}.mcap")))
+    });
+    let (scenario, mut experiment) =
+        prepare(&text, &source, args.threads, args.steps, out.as_deref())?;
     let info = experiment.info.clone();
     let sim = &mut experiment.simulation;
     let threads = sim.pool.current_num_threads();
@@ -160,7 +173,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         );
     }
     tribodem_solvers::explicit::record_initial_state(&mut sim.world);
-    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(info.total_steps) };
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(info.total_steps)
+    };
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} steps  t = {msg}  {per_sec}  eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
@@ -181,9 +198,21 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let mut bodies = Vec::new();
     let mut q = sim.world.query::<(&RigidBody, &Position, &Reaction)>();
     for (b, x, r) in q.iter(&sim.world) {
-        bodies.push(BodySummary { name: b.name.clone(), x: x.0.x, y: x.0.y, reaction_x: r.0.x, reaction_y: r.0.y });
+        bodies.push(BodySummary {
+            name: b.name.clone(),
+            x: x.0.x,
+            y: x.0.y,
+            reaction_x: r.0.x,
+            reaction_y: r.0.y,
+        });
     }
-    let scale = (ledger.kinetic + ledger.stored + ledger.friction + ledger.damping + ledger.local_damping + ledger.external_work.abs()).max(f64::MIN_POSITIVE);
+    let scale = (ledger.kinetic
+        + ledger.stored
+        + ledger.friction
+        + ledger.damping
+        + ledger.local_damping
+        + ledger.external_work.abs())
+    .max(f64::MIN_POSITIVE);
     let (completed, diagnosis) = match &outcome {
         RunOutcome::Completed { .. } => (true, None),
         RunOutcome::Halted { diagnosis, .. } => (false, Some(diagnosis.clone())),
@@ -216,7 +245,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         recording: out.as_ref().map(|p| p.display().to_string()),
     };
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&summary)?).with_context(|| format!("cannot write {}", path.display()))?;
+        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if !args.quiet {
         eprintln!(
@@ -224,7 +254,10 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             clock.step, wall, summary.particle_steps_per_second, summary.energy.balance_error
         );
         for b in &summary.bodies {
-            eprintln!("  body {}: position ({:.6e}, {:.6e}) m, reaction ({:.4e}, {:.4e}) N", b.name, b.x, b.y, b.reaction_x, b.reaction_y);
+            eprintln!(
+                "  body {}: position ({:.6e}, {:.6e}) m, reaction ({:.4e}, {:.4e}) N",
+                b.name, b.x, b.y, b.reaction_x, b.reaction_y
+            );
         }
         if let Some(p) = &summary.recording {
             eprintln!("recording: {p}");

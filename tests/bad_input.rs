@@ -27,7 +27,13 @@ fn run_text(name: &str, scenario: &str) -> (i32, String) {
     let file = dir.join(format!("{name}.ron"));
     std::fs::write(&file, scenario).unwrap();
     let out = dir.join("out.mcap");
-    let o = tribodem(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    let o = tribodem(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     let t = text(&o);
     assert!(!t.contains("panicked"), "{name} panicked:\n{t}");
     (o.status.code().unwrap_or(-1), t)
@@ -68,20 +74,44 @@ fn issue_unknown_law_names_list_the_valid_ones() {
         "law: custom((name: \"jkr\", parameters: {\"work_of_adhesion\": 0.1}))",
         1,
     );
-    refused("custom", &bad, &["unknown contact law `jkr`", "registered laws", "composed"]);
+    refused(
+        "custom",
+        &bad,
+        &["unknown contact law `jkr`", "registered laws", "composed"],
+    );
 }
 
 #[test]
 fn issue_non_physical_values_are_refused_with_the_reason() {
-    refused("poisson", &GOOD.replacen("poisson_ratio: 0.3", "poisson_ratio: 0.5", 1), &["poisson_ratio", "0.5", "ν < 0.5"]);
-    refused("radius", &GOOD.replace("radius: 0.01,", "radius: -0.01,"), &["particles[0].radius", "-0.01", "> 0"]);
-    refused("mass", &GOOD.replacen("density: 1000.0", "density: -1000.0", 1), &["density", "> 0"]);
-    refused("stiffness", &GOOD.replacen("hooke(stiffness: 1e4)", "hooke(stiffness: -1e4)", 1), &["stiffness", "(a, a)", "> 0"]);
+    refused(
+        "poisson",
+        &GOOD.replacen("poisson_ratio: 0.3", "poisson_ratio: 0.5", 1),
+        &["poisson_ratio", "0.5", "ν < 0.5"],
+    );
+    refused(
+        "radius",
+        &GOOD.replace("radius: 0.01,", "radius: -0.01,"),
+        &["particles[0].radius", "-0.01", "> 0"],
+    );
+    refused(
+        "mass",
+        &GOOD.replacen("density: 1000.0", "density: -1000.0", 1),
+        &["density", "> 0"],
+    );
+    refused(
+        "stiffness",
+        &GOOD.replacen("hooke(stiffness: 1e4)", "hooke(stiffness: -1e4)", 1),
+        &["stiffness", "(a, a)", "> 0"],
+    );
 }
 
 #[test]
 fn issue_unstable_time_step_is_refused_with_the_numbers() {
-    refused("dt", &GOOD.replace("time_step: 1e-6", "time_step: 1e-2"), &["time_step", "critical time step", "use at most"]);
+    refused(
+        "dt",
+        &GOOD.replace("time_step: 1e-6", "time_step: 1e-2"),
+        &["time_step", "critical time step", "use at most"],
+    );
 }
 
 #[test]
@@ -100,12 +130,23 @@ fn issue_missing_pair_law_is_refused_with_the_pair() {
         "        (pair: (\"a\", \"w\"), law: composed(normal: hooke(stiffness: 1e4), damping: none, tangential: none, rolling: none)),\n",
         "",
     );
-    refused("pair", &bad, &["no contact law for the material pair (a, w)", "mixing: geometric"]);
+    refused(
+        "pair",
+        &bad,
+        &[
+            "no contact law for the material pair (a, w)",
+            "mixing: geometric",
+        ],
+    );
 }
 
 #[test]
 fn issue_unknown_material_lists_the_defined_ones() {
-    refused("material", &GOOD.replace("material: \"a\", velocity", "material: \"glas\", velocity"), &["unknown material `glas`", "[a, w]"]);
+    refused(
+        "material",
+        &GOOD.replace("material: \"a\", velocity", "material: \"glas\", velocity"),
+        &["unknown material `glas`", "[a, w]"],
+    );
 }
 
 /// A run whose time step passes the single-contact check but is unstable for a disc squeezed
@@ -128,15 +169,28 @@ fn issue_blow_up_stops_with_a_diagnosis_and_a_valid_recording() {
     let file = dir.join("blowup.ron");
     std::fs::write(&file, &squeeze).unwrap();
     let out = dir.join("blowup.mcap");
-    let o = tribodem(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    let o = tribodem(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     let t = text(&o);
     assert_eq!(o.status.code(), Some(3), "{t}");
-    assert!(t.contains("the run stopped") && (t.contains("energy grows") || t.contains("escaped") || t.contains("non-finite")), "{t}");
+    assert!(
+        t.contains("the run stopped")
+            && (t.contains("energy grows") || t.contains("escaped") || t.contains("non-finite")),
+        "{t}"
+    );
     let rec = tribodem_io::read(&out).unwrap();
     assert!(rec.is_complete(), "the recording is closed properly");
     for m in rec.topic("/particles") {
         let f = tribodem_io::ParticleFrame::from_json(&m.data).unwrap();
-        assert!(f.rows.iter().all(|r| r.iter().all(|v| v.is_finite())), "only good steps are recorded");
+        assert!(
+            f.rows.iter().all(|r| r.iter().all(|v| v.is_finite())),
+            "only good steps are recorded"
+        );
     }
 }
 
@@ -144,7 +198,11 @@ fn issue_blow_up_stops_with_a_diagnosis_and_a_valid_recording() {
 fn issue_bad_files_are_reported_not_panicked() {
     let o = tribodem(&["run", "/nonexistent/scenario.ron"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).contains("cannot read scenario /nonexistent/scenario.ron"), "{}", text(&o));
+    assert!(
+        text(&o).contains("cannot read scenario /nonexistent/scenario.ron"),
+        "{}",
+        text(&o)
+    );
     let dir = scratch("notmcap");
     let f = dir.join("x.mcap");
     std::fs::write(&f, b"hello").unwrap();

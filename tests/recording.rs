@@ -6,7 +6,11 @@ use common::*;
 use tribodem_io::{read, ParticleFrame, ReadStatus};
 
 fn frames(path: &std::path::Path) -> Vec<ParticleFrame> {
-    read(path).unwrap().topic("/particles").map(|m| ParticleFrame::from_json(&m.data).unwrap()).collect()
+    read(path)
+        .unwrap()
+        .topic("/particles")
+        .map(|m| ParticleFrame::from_json(&m.data).unwrap())
+        .collect()
 }
 
 /// The default scenario with --threads 1 and --threads 2 gives identical particle frames.
@@ -15,7 +19,16 @@ fn determinism_default_scenario_threads_1_and_2() {
     let dir = scratch("determinism");
     let (a, b) = (dir.join("t1.mcap"), dir.join("t2.mcap"));
     for (threads, out) in [("1", &a), ("2", &b)] {
-        let o = tribodem(&["run", "--steps", "6000", "--threads", threads, "--out", out.to_str().unwrap(), "-q"]);
+        let o = tribodem(&[
+            "run",
+            "--steps",
+            "6000",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ]);
         assert!(o.status.success(), "{}", text(&o));
     }
     let (fa, fb) = (frames(&a), frames(&b));
@@ -46,12 +59,25 @@ fn python_mcap_reads_the_recording_with_foxglove_schema() {
     }
     let dir = scratch("python");
     let out = dir.join("default.mcap");
-    let o = tribodem(&["run", "--steps", "2000", "--out", out.to_str().unwrap(), "-q"]);
+    let o = tribodem(&[
+        "run",
+        "--steps",
+        "2000",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let summary = python_read(&out).unwrap();
-    assert!(summary.contains("/particles=foxglove.PointCloud"), "{summary}");
+    assert!(
+        summary.contains("/particles=foxglove.PointCloud"),
+        "{summary}"
+    );
     assert!(summary.contains("/scalars=tribodem.Scalars"), "{summary}");
-    assert!(summary.contains("/bodies/indenter=tribodem.Body"), "{summary}");
+    assert!(
+        summary.contains("/bodies/indenter=tribodem.Body"),
+        "{summary}"
+    );
 }
 
 /// A run killed with SIGKILL mid-way is read back to its last complete chunk, by
@@ -73,15 +99,25 @@ fn killed_run_is_readable_to_its_last_chunk() {
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
     let rec = read(&out).unwrap();
-    assert!(matches!(rec.status, Some(ReadStatus::Truncated { .. })), "{:?}", rec.status);
-    let f: Vec<ParticleFrame> = rec.topic("/particles").map(|m| ParticleFrame::from_json(&m.data).unwrap()).collect();
+    assert!(
+        matches!(rec.status, Some(ReadStatus::Truncated { .. })),
+        "{:?}",
+        rec.status
+    );
+    let f: Vec<ParticleFrame> = rec
+        .topic("/particles")
+        .map(|m| ParticleFrame::from_json(&m.data).unwrap())
+        .collect();
     assert!(!f.is_empty());
     let o = tribodem(&["inspect", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("truncated"), "{}", text(&o));
     if python_mcap() {
         let summary = python_read(&out).unwrap();
-        assert!(summary.contains("/particles=foxglove.PointCloud"), "{summary}");
+        assert!(
+            summary.contains("/particles=foxglove.PointCloud"),
+            "{summary}"
+        );
     } else {
         eprintln!("SKIPPED the Python half: python3 with `mcap` is not installed");
     }
@@ -92,7 +128,13 @@ fn killed_run_is_readable_to_its_last_chunk() {
 fn replay_verify_passes_and_detects_tampering() {
     let dir = scratch("verify");
     let out = dir.join("co1.mcap");
-    let o = tribodem(&["run", "bundled:chung-ooi-1", "--out", out.to_str().unwrap(), "-q"]);
+    let o = tribodem(&[
+        "run",
+        "bundled:chung-ooi-1",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let o = tribodem(&["replay", out.to_str().unwrap(), "--verify"]);
     assert!(o.status.success(), "{}", text(&o));
@@ -120,7 +162,10 @@ fn replay_verify_passes_and_detects_tampering() {
     let o = tribodem(&["replay", bad.to_str().unwrap(), "--verify"]);
     assert!(!o.status.success());
     let t = text(&o);
-    assert!(t.contains("step 300") && t.contains("particle 1") && t.contains("`x`"), "{t}");
+    assert!(
+        t.contains("step 300") && t.contains("particle 1") && t.contains("`x`"),
+        "{t}"
+    );
 }
 
 /// `replay --csv` exports every JSON channel.
@@ -128,9 +173,22 @@ fn replay_verify_passes_and_detects_tampering() {
 fn replay_exports_csv() {
     let dir = scratch("csv");
     let out = dir.join("co2.mcap");
-    assert!(tribodem(&["run", "bundled:chung-ooi-2", "--out", out.to_str().unwrap(), "-q"]).status.success());
+    assert!(tribodem(&[
+        "run",
+        "bundled:chung-ooi-2",
+        "--out",
+        out.to_str().unwrap(),
+        "-q"
+    ])
+    .status
+    .success());
     let csv = dir.join("csv");
-    let o = tribodem(&["replay", out.to_str().unwrap(), "--csv", csv.to_str().unwrap()]);
+    let o = tribodem(&[
+        "replay",
+        out.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let scalars = std::fs::read_to_string(csv.join("scalars.csv")).unwrap();
     assert!(scalars.starts_with("step,time,"), "{}", &scalars[..80]);

@@ -7,7 +7,12 @@ fn assert_case(id: &str) {
     let failed: Vec<String> = checks
         .iter()
         .filter(|c| !c.passed)
-        .map(|c| format!("{} {}: expected {:.6e}, got {:.6e} ({:?}) [{}]", c.id, c.quantity, c.expected, c.got, c.tolerance, c.source))
+        .map(|c| {
+            format!(
+                "{} {}: expected {:.6e}, got {:.6e} ({:?}) [{}]",
+                c.id, c.quantity, c.expected, c.got, c.tolerance, c.source
+            )
+        })
         .collect();
     assert!(failed.is_empty(), "{}", failed.join("\n"));
 }

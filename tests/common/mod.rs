@@ -19,12 +19,19 @@ pub fn scratch(name: &str) -> PathBuf {
 
 /// Run the binary with arguments.
 pub fn tribodem(args: &[&str]) -> Output {
-    Command::new(bin()).args(args).output().expect("the tribodem binary runs")
+    Command::new(bin())
+        .args(args)
+        .output()
+        .expect("the tribodem binary runs")
 }
 
 /// stdout + stderr as text.
 pub fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
 }
 
 /// Whether Python with the `mcap` package is available (the independent reader).
@@ -54,7 +61,10 @@ with open(sys.argv[1], "rb") as f:
         print("TRUNCATED:", type(e).__name__, file=sys.stderr)
 print(",".join(sorted(names)) + "|" + str(n))
 "#;
-    let o = Command::new("python3").args(["-c", script, path.to_str().unwrap()]).output().map_err(|e| e.to_string())?;
+    let o = Command::new("python3")
+        .args(["-c", script, path.to_str().unwrap()])
+        .output()
+        .map_err(|e| e.to_string())?;
     if o.status.success() {
         Ok(String::from_utf8_lossy(&o.stdout).trim().to_string())
     } else {

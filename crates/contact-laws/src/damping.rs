@@ -44,7 +44,12 @@ mod tests {
     /// SPEC.md EX-3: ζ(0.2) = 0.45595, ζ(0.5) = 0.21545, ζ(0.8) = 0.07085, ζ(0.98) = 0.00643.
     #[test]
     fn analytic_lsd_damping_ratio() {
-        for (e, z) in [(0.2, 0.45595), (0.5, 0.21545), (0.8, 0.07085), (0.98, 0.00643)] {
+        for (e, z) in [
+            (0.2, 0.45595),
+            (0.5, 0.21545),
+            (0.8, 0.07085),
+            (0.98, 0.00643),
+        ] {
             assert!((lsd_damping_ratio(e) - z).abs() < 1e-5, "e={e}");
             assert!((lsd_restitution(lsd_damping_ratio(e)) - e).abs() < 1e-12);
         }
@@ -61,7 +66,11 @@ mod tests {
             (0.8, 0.06790),
             (0.98, 0.00819),
         ] {
-            assert!((thornton_gamma(e) - g).abs() < 2e-5, "e={e}: {}", thornton_gamma(e));
+            assert!(
+                (thornton_gamma(e) - g).abs() < 2e-5,
+                "e={e}: {}",
+                thornton_gamma(e)
+            );
         }
         assert_eq!(thornton_gamma(1.0), 0.0);
     }
@@ -84,8 +93,14 @@ pub fn hertz_restitution(gamma: f64) -> f64 {
     let (mut x, mut v) = (0.0f64, 1.0f64);
     for _ in 0..1_000_000 {
         let (k1x, k1v) = (v, accel(x, v));
-        let (k2x, k2v) = (v + 0.5 * h * k1v, accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
-        let (k3x, k3v) = (v + 0.5 * h * k2v, accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
+        let (k2x, k2v) = (
+            v + 0.5 * h * k1v,
+            accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v),
+        );
+        let (k3x, k3v) = (
+            v + 0.5 * h * k2v,
+            accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v),
+        );
         let (k4x, k4v) = (v + h * k3v, accel(x + h * k3x, v + h * k3v));
         let nx = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
         let nv = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -139,7 +154,10 @@ mod exact_tests {
         for e in [0.2, 0.4, 0.6, 0.8] {
             let exact = hertz_gamma_for_restitution(e);
             let poly = thornton_gamma(e);
-            assert!((exact - poly).abs() / poly < 5e-3, "e = {e}: exact {exact}, polynomial {poly}");
+            assert!(
+                (exact - poly).abs() / poly < 5e-3,
+                "e = {e}: exact {exact}, polynomial {poly}"
+            );
             assert!((hertz_restitution(exact) - e).abs() < 1e-9);
         }
         // near e = 1 the polynomial gives too much damping

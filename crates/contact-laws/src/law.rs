@@ -82,8 +82,12 @@ pub trait ContactLaw: Send + Sync + Debug {
     fn response(&self, state: &ContactState, history: &mut ContactHistory) -> ContactResponse;
     /// Stiffness for the time-step check, at a contact of effective radius R* (m) and mass
     /// m* (kg) loaded to overlap δ (m).
-    fn stiffness(&self, effective_radius: f64, effective_mass: f64, overlap: f64)
-        -> StiffnessEstimate;
+    fn stiffness(
+        &self,
+        effective_radius: f64,
+        effective_mass: f64,
+        overlap: f64,
+    ) -> StiffnessEstimate;
     /// Distance (m) up to which the law acts across a gap (0 for purely repulsive laws).
     fn range(&self) -> f64 {
         0.0
@@ -131,8 +135,15 @@ enum Damping {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Tangential {
     None,
-    LinearHistory { stiffness: f64, gamma_t: f64, friction: f64 },
-    Mindlin { shear_modulus: f64, friction: f64 },
+    LinearHistory {
+        stiffness: f64,
+        gamma_t: f64,
+        friction: f64,
+    },
+    Mindlin {
+        shear_modulus: f64,
+        friction: f64,
+    },
 }
 
 /// The built-in law: normal + damping + tangential + rolling, chosen by keyword.
@@ -368,7 +379,11 @@ impl ContactLaw for ComposedLaw {
                 let trial = project(h.tangential) - vt * (kt * s.dt);
                 let cap = limit(friction);
                 let mag = trial.length();
-                let ft = if mag > cap { trial * (cap / mag) } else { trial };
+                let ft = if mag > cap {
+                    trial * (cap / mag)
+                } else {
+                    trial
+                };
                 if kt > 0.0 {
                     // slip energy = F_cap · (F_trial − F_cap) / k_t
                     friction_energy += ft.dot(trial - ft) / kt;
@@ -406,7 +421,12 @@ impl ContactLaw for ComposedLaw {
         }
     }
 
-    fn stiffness(&self, effective_radius: f64, effective_mass: f64, overlap: f64) -> StiffnessEstimate {
+    fn stiffness(
+        &self,
+        effective_radius: f64,
+        effective_mass: f64,
+        overlap: f64,
+    ) -> StiffnessEstimate {
         let (_, kn, _) = self.elastic_normal(overlap.max(0.0), effective_radius);
         let damping_ratio = match self.damping {
             Damping::None => 0.0,
@@ -499,7 +519,10 @@ mod tests {
     #[test]
     fn separated_contact_forgets_history() {
         let law = hooke_law(1e4, 0.0, 0.3);
-        let mut h = ContactHistory { tangential: Vector::X, ..Default::default() };
+        let mut h = ContactHistory {
+            tangential: Vector::X,
+            ..Default::default()
+        };
         let r = law.response(&state(-1e-4, Vector::ZERO), &mut h);
         assert_eq!(r, ContactResponse::default());
         assert_eq!(h, ContactHistory::default());
@@ -523,12 +546,22 @@ mod tests {
         let r = 0.15e-3;
         let delta = 1.6498e-6; // HZ-2, P = 5 N
         let mut h = ContactHistory::default();
-        let s = ContactState { effective_radius: r, overlap: delta, ..state(delta, Vector::ZERO) };
+        let s = ContactState {
+            effective_radius: r,
+            overlap: delta,
+            ..state(delta, Vector::ZERO)
+        };
         let f = law.response(&s, &mut h).normal_force;
         assert!((f - 4.0 / 3.0 * e_star * r.sqrt() * delta.powf(1.5)).abs() / f < 1e-12);
-        assert!((f - 5.0).abs() / 5.0 < 1e-3, "HZ-2: 5 N at 1.650 µm, got {f}");
+        assert!(
+            (f - 5.0).abs() / 5.0 < 1e-3,
+            "HZ-2: 5 N at 1.650 µm, got {f}"
+        );
         let k = law.stiffness(r, 1.0, delta).normal;
-        assert!((k - 4.546e6).abs() / 4.546e6 < 1e-3, "HZ-6 tangent stiffness {k}");
+        assert!(
+            (k - 4.546e6).abs() / 4.546e6 < 1e-3,
+            "HZ-6 tangent stiffness {k}"
+        );
     }
 
     #[test]
@@ -541,7 +574,12 @@ mod tests {
             tangential: TangentialSpec::None,
             rolling: RollingSpec::None,
         };
-        let err = build_law(&spec, &ctx, &LawRegistry::default()).unwrap_err().to_string();
-        assert!(err.contains("grain") && err.contains("steel") && err.contains("(0, 1]"), "{err}");
+        let err = build_law(&spec, &ctx, &LawRegistry::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("grain") && err.contains("steel") && err.contains("(0, 1]"),
+            "{err}"
+        );
     }
 }

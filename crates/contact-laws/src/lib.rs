@@ -16,11 +16,12 @@ pub mod registry;
 pub mod spec;
 
 pub use damping::{
-    hertz_gamma_for_restitution, hertz_restitution, lsd_damping_ratio, lsd_restitution, thornton_gamma,
+    hertz_gamma_for_restitution, hertz_restitution, lsd_damping_ratio, lsd_restitution,
+    thornton_gamma,
 };
-pub use law::{build_law, 
-    ComposedLaw, ContactEnergy, ContactHistory, ContactLaw, ContactResponse, ContactState,
-    StiffnessEstimate,
+pub use law::{
+    build_law, ComposedLaw, ContactEnergy, ContactHistory, ContactLaw, ContactResponse,
+    ContactState, StiffnessEstimate,
 };
 pub use mixing::{mix_geometric, MixingRule};
 pub use registry::{CustomLawSpec, LawError, LawRegistry, PairContext};

@@ -40,7 +40,9 @@ pub fn mix_geometric(a: &LawSpec, b: &LawSpec) -> Option<LawSpec> {
     };
     let normal = match (na, nb) {
         (NormalSpec::Hooke { stiffness: x }, NormalSpec::Hooke { stiffness: y }) => {
-            NormalSpec::Hooke { stiffness: g(*x, *y) }
+            NormalSpec::Hooke {
+                stiffness: g(*x, *y),
+            }
         }
         (NormalSpec::Hertz, NormalSpec::Hertz) => NormalSpec::Hertz,
         _ => return None,
@@ -53,7 +55,9 @@ pub fn mix_geometric(a: &LawSpec, b: &LawSpec) -> Option<LawSpec> {
         (
             DampingSpec::Restitution { coefficient: x },
             DampingSpec::Restitution { coefficient: y },
-        ) => DampingSpec::Restitution { coefficient: g(*x, *y) },
+        ) => DampingSpec::Restitution {
+            coefficient: g(*x, *y),
+        },
         _ => return None,
     };
     let tangential = match (ta, tb) {
@@ -75,14 +79,18 @@ pub fn mix_geometric(a: &LawSpec, b: &LawSpec) -> Option<LawSpec> {
             friction: g(*m1, *m2),
         },
         (TangentialSpec::Mindlin { friction: x }, TangentialSpec::Mindlin { friction: y }) => {
-            TangentialSpec::Mindlin { friction: g(*x, *y) }
+            TangentialSpec::Mindlin {
+                friction: g(*x, *y),
+            }
         }
         _ => return None,
     };
     let rolling = match (ra, rb) {
         (RollingSpec::None, RollingSpec::None) => RollingSpec::None,
         (RollingSpec::Elastic { coefficient: x }, RollingSpec::Elastic { coefficient: y }) => {
-            RollingSpec::Elastic { coefficient: g(*x, *y) }
+            RollingSpec::Elastic {
+                coefficient: g(*x, *y),
+            }
         }
         _ => return None,
     };
@@ -103,11 +111,19 @@ mod tests {
         let law = |k: f64, mu: f64| LawSpec::Composed {
             normal: NormalSpec::Hooke { stiffness: k },
             damping: DampingSpec::None,
-            tangential: TangentialSpec::LinearHistory { stiffness: k, gamma_t: 0.0, friction: mu },
+            tangential: TangentialSpec::LinearHistory {
+                stiffness: k,
+                gamma_t: 0.0,
+                friction: mu,
+            },
             rolling: RollingSpec::None,
         };
         let mixed = mix_geometric(&law(1e4, 0.1), &law(1e6, 0.4)).unwrap();
-        let LawSpec::Composed { normal: NormalSpec::Hooke { stiffness }, .. } = mixed else {
+        let LawSpec::Composed {
+            normal: NormalSpec::Hooke { stiffness },
+            ..
+        } = mixed
+        else {
             panic!()
         };
         assert!((stiffness - 1e5).abs() < 1e-6);

@@ -38,17 +38,22 @@ impl Recorder {
 
     /// Write a flat record of named numbers on `topic` (channel and schema made on first use).
     pub fn scalars(&mut self, topic: &str, schema_name: &str, time: f64, values: &[(&str, f64)]) {
-        let Some(w) = self.writer.as_mut() else { return };
+        let Some(w) = self.writer.as_mut() else {
+            return;
+        };
         if !w.has_channel(topic) {
             let props: BTreeMap<&str, serde_json::Value> = values
                 .iter()
                 .map(|(k, _)| (*k, serde_json::json!({"type": "number"})))
                 .collect();
-            let schema = serde_json::json!({"title": schema_name, "type": "object", "properties": props});
+            let schema =
+                serde_json::json!({"title": schema_name, "type": "object", "properties": props});
             let r = w.add_channel(topic, schema_name, &schema.to_string());
             self.keep(r);
         }
-        let Some(w) = self.writer.as_mut() else { return };
+        let Some(w) = self.writer.as_mut() else {
+            return;
+        };
         let map: serde_json::Map<String, serde_json::Value> = values
             .iter()
             .map(|(k, v)| {
@@ -65,20 +70,26 @@ impl Recorder {
 
     /// Write any JSON value on `topic` with a permissive schema named `schema_name`.
     pub fn json(&mut self, topic: &str, schema_name: &str, time: f64, value: &serde_json::Value) {
-        let Some(w) = self.writer.as_mut() else { return };
+        let Some(w) = self.writer.as_mut() else {
+            return;
+        };
         if !w.has_channel(topic) {
             let schema = serde_json::json!({"title": schema_name, "type": "object"});
             let r = w.add_channel(topic, schema_name, &schema.to_string());
             self.keep(r);
         }
-        let Some(w) = self.writer.as_mut() else { return };
+        let Some(w) = self.writer.as_mut() else {
+            return;
+        };
         let r = w.write(topic, time, &serde_json::to_vec(value).unwrap_or_default());
         self.keep(r);
     }
 
     /// Write a particle frame.
     pub fn frame(&mut self, frame: &ParticleFrame) {
-        let Some(w) = self.writer.as_mut() else { return };
+        let Some(w) = self.writer.as_mut() else {
+            return;
+        };
         let r = w.write_frame(frame);
         self.keep(r);
         self.frames_written += 1;

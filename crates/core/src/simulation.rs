@@ -36,7 +36,12 @@ pub enum RunOutcome {
 
 impl Simulation {
     /// A simulation over `world` with `schedule`, using `threads` threads (0 = all cores).
-    pub fn new(world: World, schedule: Schedule, threads: usize, total_steps: u64) -> Result<Self, String> {
+    pub fn new(
+        world: World,
+        schedule: Schedule,
+        threads: usize,
+        total_steps: u64,
+    ) -> Result<Self, String> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -90,7 +95,11 @@ impl Simulation {
     }
 
     fn halt_reason(&self) -> Option<String> {
-        if let Some(d) = self.world.get_resource::<Halt>().and_then(|h| h.diagnosis.clone()) {
+        if let Some(d) = self
+            .world
+            .get_resource::<Halt>()
+            .and_then(|h| h.diagnosis.clone())
+        {
             return Some(d);
         }
         self.world

@@ -112,8 +112,13 @@ mod tests {
 
     #[test]
     fn segment_end_gives_radial_normal() {
-        let g = disc_segment(Vector::new(2.0, 1.0), 1.5, Vector::ZERO, Vector::new(1.0, 0.0))
-            .unwrap();
+        let g = disc_segment(
+            Vector::new(2.0, 1.0),
+            1.5,
+            Vector::ZERO,
+            Vector::new(1.0, 0.0),
+        )
+        .unwrap();
         let expected = Vector::new(1.0, 1.0).normalize();
         assert!((g.normal - expected).length() < 1e-15);
         assert!((g.overlap - (1.5 - 2f64.sqrt())).abs() < 1e-15);

@@ -95,7 +95,7 @@ impl NeighbourList {
             .any(|(p, r)| {
                 p.iter()
                     .zip(r)
-                    .any(|(a, b)| !((*a - *b).length_squared() <= limit2))
+                    .any(|(a, b)| moved_beyond((*a - *b).length_squared(), limit2))
             })
     }
 
@@ -220,6 +220,13 @@ impl NeighbourList {
         });
         new
     }
+}
+
+/// Whether a squared displacement exceeds the limit; NaN counts as exceeding (so a
+/// non-finite state forces a rebuild instead of hiding).
+#[inline]
+pub fn moved_beyond(displacement2: f64, limit2: f64) -> bool {
+    displacement2.is_nan() || displacement2 > limit2
 }
 
 /// Whether particle i owns the pair with j: the larger (radius, index) key owns it.
@@ -363,7 +370,9 @@ mod tests {
     fn lcg_points(n: usize, seed: u64) -> (Vec<Vector>, Vec<f64>) {
         let mut s = seed;
         let mut next = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut p = Vec::new();
@@ -419,17 +428,21 @@ mod tests {
         list.build(&p, &r);
         assert!(!list.needs_rebuild(&p));
         let hist: Vec<u64> = (0..list.len() as u64).map(|k| k + 1).collect();
-        let old_pairs: Vec<(u32, u32)> =
-            list.owners.iter().zip(&list.partners).map(|(a, b)| (*a, *b)).collect();
+        let old_pairs: Vec<(u32, u32)> = list
+            .owners
+            .iter()
+            .zip(&list.partners)
+            .map(|(a, b)| (*a, *b))
+            .collect();
         p[5].x += 0.11;
         assert!(list.needs_rebuild(&p));
         list.build(&p, &r);
         let carried = list.carry_over(&hist);
-        for k in 0..list.len() {
+        for (k, value) in carried.iter().enumerate() {
             let pair = (list.owners[k], list.partners[k]);
             match old_pairs.iter().position(|q| *q == pair) {
-                Some(old_k) => assert_eq!(carried[k], hist[old_k]),
-                None => assert_eq!(carried[k], 0),
+                Some(old_k) => assert_eq!(*value, hist[old_k]),
+                None => assert_eq!(*value, 0),
             }
         }
     }

@@ -99,8 +99,17 @@ impl ParticleFrame {
             },
             frame_id: "world".into(),
             pose: Pose {
-                position: Vec3 { x: 0.0, y: 0.0, z: 0.0 },
-                orientation: Quat { x: 0.0, y: 0.0, z: 0.0, w: 1.0 },
+                position: Vec3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                orientation: Quat {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                    w: 1.0,
+                },
             },
             point_stride: 13 * 8,
             fields: PARTICLE_FIELDS
@@ -165,7 +174,21 @@ mod tests {
         let frame = ParticleFrame {
             step: 7,
             time: 1.0e-7 / 3.0,
-            rows: vec![[0.1, 1.0 / 3.0, -2.5e-9, 0.0, 1e-3, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 1.0]],
+            rows: vec![[
+                0.1,
+                1.0 / 3.0,
+                -2.5e-9,
+                0.0,
+                1e-3,
+                1.0,
+                2.0,
+                3.0,
+                4.0,
+                5.0,
+                6.0,
+                7.0,
+                1.0,
+            ]],
         };
         let back = ParticleFrame::from_json(&frame.to_json()).unwrap();
         assert_eq!(back, frame);

@@ -19,7 +19,7 @@ pub mod read;
 pub mod write;
 
 pub use frame::{ParticleFrame, PARTICLE_FIELDS};
-pub use read::{read, ReadStatus, Recording, RecordedMessage};
+pub use read::{read, ReadStatus, RecordedMessage, Recording};
 pub use write::{RecordingMetadata, RecordingWriter, WriterOptions};
 
 /// Errors of the recording layer.

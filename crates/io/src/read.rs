@@ -84,7 +84,11 @@ struct Channels {
 }
 
 impl Channels {
-    fn take(&mut self, record: &mcap::records::Record, out: &mut Recording) -> Option<(u16, u64, Vec<u8>)> {
+    fn take(
+        &mut self,
+        record: &mcap::records::Record,
+        out: &mut Recording,
+    ) -> Option<(u16, u64, Vec<u8>)> {
         use mcap::records::Record;
         match record {
             Record::Schema { header, .. } => {
@@ -213,7 +217,10 @@ mod tests {
         let mut w = RecordingWriter::create(
             path,
             &meta,
-            WriterOptions { chunk_size: 4096, compress: true },
+            WriterOptions {
+                chunk_size: 4096,
+                compress: true,
+            },
         )
         .unwrap();
         for s in 0..frames {
@@ -253,7 +260,10 @@ mod tests {
                 panic!("cut at {cut} should be truncated")
             };
             let n = rec.topic("/particles").count();
-            assert!(n > 0 && n <= 200, "cut {cut}: {n} messages in {chunks} chunks");
+            assert!(
+                n > 0 && n <= 200,
+                "cut {cut}: {n} messages in {chunks} chunks"
+            );
             // every message read is intact and in order
             for (k, m) in rec.topic("/particles").enumerate() {
                 let f = ParticleFrame::from_json(&m.data).unwrap();

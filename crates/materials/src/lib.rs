@@ -100,7 +100,10 @@ mod tests {
     fn poisson_half_is_refused_with_reason() {
         let m = Material::new("rubber", 1e6, 0.5, 1000.0);
         let err = m.validate().unwrap_err().to_string();
-        assert!(err.contains("poisson_ratio") && err.contains("0.5"), "{err}");
+        assert!(
+            err.contains("poisson_ratio") && err.contains("0.5"),
+            "{err}"
+        );
     }
 
     #[test]

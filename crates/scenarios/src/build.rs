@@ -5,7 +5,9 @@ use crate::generators::jittered_lattice;
 use crate::spec::*;
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::LogLevel;
-use tribodem_contact_laws::{build_law, mix_geometric, LawRegistry, LawSpec, MixingRule, PairContext};
+use tribodem_contact_laws::{
+    build_law, mix_geometric, LawRegistry, LawSpec, MixingRule, PairContext,
+};
 use tribodem_core::health::EnergyWatch;
 use tribodem_core::*;
 use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
@@ -60,7 +62,12 @@ struct Ctx<'s> {
 }
 
 impl Ctx<'_> {
-    fn invalid(&self, path: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> ScenarioError {
+    fn invalid(
+        &self,
+        path: impl Into<String>,
+        value: impl ToString,
+        reason: impl Into<String>,
+    ) -> ScenarioError {
         ScenarioError::Invalid {
             file: self.file.to_owned(),
             path: path.into(),
@@ -98,7 +105,8 @@ fn materials(s: &Scenario, ctx: &Ctx) -> Result<MaterialTable, ScenarioError> {
     let mut table = MaterialTable::default();
     for (k, m) in s.materials.iter().enumerate() {
         let mat = Material::new(&m.name, m.youngs_modulus, m.poisson_ratio, m.density);
-        mat.validate().map_err(|e| ctx.invalid(format!("materials[{k}]"), &m.name, e.to_string()))?;
+        mat.validate()
+            .map_err(|e| ctx.invalid(format!("materials[{k}]"), &m.name, e.to_string()))?;
         if table.index_of(&m.name).is_some() {
             return Err(ctx.inconsistent(format!("material `{}` is defined twice", m.name)));
         }
@@ -108,7 +116,12 @@ fn materials(s: &Scenario, ctx: &Ctx) -> Result<MaterialTable, ScenarioError> {
     Ok(table)
 }
 
-fn material_index(table: &MaterialTable, name: &str, path: &str, ctx: &Ctx) -> Result<u16, ScenarioError> {
+fn material_index(
+    table: &MaterialTable,
+    name: &str,
+    path: &str,
+    ctx: &Ctx,
+) -> Result<u16, ScenarioError> {
     table.index_of(name).ok_or_else(|| {
         let known: Vec<&str> = table.materials.iter().map(|m| m.name.as_str()).collect();
         ctx.inconsistent(format!(
@@ -118,7 +131,11 @@ fn material_index(table: &MaterialTable, name: &str, path: &str, ctx: &Ctx) -> R
     })
 }
 
-fn particle_seeds(s: &Scenario, table: &MaterialTable, ctx: &Ctx) -> Result<Vec<Seed>, ScenarioError> {
+fn particle_seeds(
+    s: &Scenario,
+    table: &MaterialTable,
+    ctx: &Ctx,
+) -> Result<Vec<Seed>, ScenarioError> {
     let mut seeds = Vec::new();
     for (k, p) in s.particles.iter().enumerate() {
         let path = format!("particles[{k}]");
@@ -133,7 +150,11 @@ fn particle_seeds(s: &Scenario, table: &MaterialTable, ctx: &Ctx) -> Result<Vec<
             } => {
                 finite_positive(ctx, &format!("{path}.radius"), *radius, "a radius")?;
                 if !(position.is_finite() && velocity.is_finite() && angular_velocity.is_finite()) {
-                    return Err(ctx.invalid(&path, format!("{position:?}"), "position and velocity must be finite"));
+                    return Err(ctx.invalid(
+                        &path,
+                        format!("{position:?}"),
+                        "position and velocity must be finite",
+                    ));
                 }
                 seeds.push(Seed {
                     position: *position,
@@ -155,17 +176,31 @@ fn particle_seeds(s: &Scenario, table: &MaterialTable, ctx: &Ctx) -> Result<Vec<
             } => {
                 finite_positive(ctx, &format!("{path}.diameter.0"), diameter.0, "a diameter")?;
                 if !(diameter.1 >= diameter.0 && diameter.1.is_finite()) {
-                    return Err(ctx.invalid(format!("{path}.diameter"), format!("{diameter:?}"), "needs d_min ≤ d_max"));
+                    return Err(ctx.invalid(
+                        format!("{path}.diameter"),
+                        format!("{diameter:?}"),
+                        "needs d_min ≤ d_max",
+                    ));
                 }
-                if !(*spacing >= diameter.1) {
+                if spacing.is_nan() || *spacing < diameter.1 {
                     return Err(ctx.invalid(
                         format!("{path}.spacing"),
                         spacing,
-                        format!("the lattice spacing must be at least d_max = {}", diameter.1),
+                        format!(
+                            "the lattice spacing must be at least d_max = {}",
+                            diameter.1
+                        ),
                     ));
                 }
                 let m = material_index(table, material, &path, ctx)?;
-                for (x, r) in jittered_lattice(*origin, *columns, *rows, *spacing, *diameter, seed.unwrap_or(s.seed)) {
+                for (x, r) in jittered_lattice(
+                    *origin,
+                    *columns,
+                    *rows,
+                    *spacing,
+                    *diameter,
+                    seed.unwrap_or(s.seed),
+                ) {
                     seeds.push(Seed {
                         position: x,
                         radius: r,
@@ -228,7 +263,8 @@ fn pair_table(
         let (ma, mb) = (&table.materials[a as usize], &table.materials[b as usize]);
         let rigid_b = table.rigid[b as usize];
         let context = PairContext::new(na, ma, nb, (!rigid_b).then_some(mb));
-        let law = build_law(&spec, &context, registry).map_err(|e| ctx.inconsistent(e.to_string()))?;
+        let law =
+            build_law(&spec, &context, registry).map_err(|e| ctx.inconsistent(e.to_string()))?;
         let index = out.laws.len() as u16;
         out.laws.push(law);
         out.table[a as usize * n + b as usize] = index;
@@ -238,7 +274,11 @@ fn pair_table(
 }
 
 fn missing_pair(s: &Scenario, a: &str, b: &str, ctx: &Ctx) -> ScenarioError {
-    let listed: Vec<String> = s.laws.iter().map(|l| format!("({}, {})", l.pair.0, l.pair.1)).collect();
+    let listed: Vec<String> = s
+        .laws
+        .iter()
+        .map(|l| format!("({}, {})", l.pair.0, l.pair.1))
+        .collect();
     ctx.inconsistent(format!(
         "no contact law for the material pair ({a}, {b}), which can touch in this scenario; listed pairs: [{}]. \
          Add `(pair: (\"{a}\", \"{b}\"), law: ...)` to `laws`, or set `mixing: geometric`",
@@ -250,7 +290,10 @@ fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
     for (k, w) in s.walls.iter().enumerate() {
         match w.shape {
             WallShape::HalfPlane { point, normal } => {
-                if !(point.is_finite() && normal.is_finite() && (normal.length() - 1.0).abs() < 1e-9) {
+                if !(point.is_finite()
+                    && normal.is_finite()
+                    && (normal.length() - 1.0).abs() < 1e-9)
+                {
                     return Err(ctx.invalid(
                         format!("walls[{k}].shape.normal"),
                         format!("{normal:?}"),
@@ -260,17 +303,30 @@ fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
             }
             WallShape::Segment { start, end } => {
                 if !(start.is_finite() && end.is_finite()) || start == end {
-                    return Err(ctx.invalid(format!("walls[{k}].shape"), format!("{start:?}–{end:?}"), "a segment needs two distinct finite ends"));
+                    return Err(ctx.invalid(
+                        format!("walls[{k}].shape"),
+                        format!("{start:?}–{end:?}"),
+                        "a segment needs two distinct finite ends",
+                    ));
                 }
             }
         }
         for (k2, w2) in s.walls.iter().enumerate().skip(k + 1) {
             if w.name == w2.name {
-                return Err(ctx.inconsistent(format!("walls[{k}] and walls[{k2}] share the name `{}`", w.name)));
+                return Err(ctx.inconsistent(format!(
+                    "walls[{k}] and walls[{k2}] share the name `{}`",
+                    w.name
+                )));
             }
             if let (
-                WallShape::HalfPlane { point: p1, normal: n1 },
-                WallShape::HalfPlane { point: p2, normal: n2 },
+                WallShape::HalfPlane {
+                    point: p1,
+                    normal: n1,
+                },
+                WallShape::HalfPlane {
+                    point: p2,
+                    normal: n2,
+                },
             ) = (w.shape, w2.shape)
             {
                 let opposite = n1.dot(n2) < -1.0 + 1e-9;
@@ -281,7 +337,9 @@ fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
                     )));
                 }
                 if n1.dot(n2) > 1.0 - 1e-12 && ((p2 - p1).dot(n1)).abs() < 1e-15 {
-                    return Err(ctx.inconsistent(format!("walls `{}` and `{}` coincide", w.name, w2.name)));
+                    return Err(
+                        ctx.inconsistent(format!("walls `{}` and `{}` coincide", w.name, w2.name))
+                    );
                 }
             }
         }
@@ -313,7 +371,11 @@ fn lightest(seeds: &[Seed], masses: &[f64], inertias: &[f64], material: u16) -> 
         .iter()
         .zip(masses.iter().zip(inertias))
         .filter(|(s, _)| s.material == material && !s.fixed)
-        .map(|(s, (m, i))| Lightest { mass: *m, radius: s.radius, inertia: *i })
+        .map(|(s, (m, i))| Lightest {
+            mass: *m,
+            radius: s.radius,
+            inertia: *i,
+        })
         .min_by(|a, b| a.mass.total_cmp(&b.mass))
 }
 
@@ -352,15 +414,30 @@ fn domain(s: &Scenario, seeds: &[Seed]) -> (Vector, Vector) {
 pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, ScenarioError> {
     let default_registry = LawRegistry::default();
     let registry = options.registry.unwrap_or(&default_registry);
-    let ctx = Ctx { file: &options.file };
+    let ctx = Ctx {
+        file: &options.file,
+    };
     finite_positive(&ctx, "time_step", s.time_step, "the time step")?;
     finite_positive(&ctx, "skin", s.skin, "the neighbour skin")?;
-    finite_positive(&ctx, "mass_scaling", s.mass_scaling, "the mass-scaling factor")?;
+    finite_positive(
+        &ctx,
+        "mass_scaling",
+        s.mass_scaling,
+        "the mass-scaling factor",
+    )?;
     if !(0.0..1.0).contains(&s.damping.local) {
-        return Err(ctx.invalid("damping.local", s.damping.local, "Cundall local damping needs 0 ≤ α < 1"));
+        return Err(ctx.invalid(
+            "damping.local",
+            s.damping.local,
+            "Cundall local damping needs 0 ≤ α < 1",
+        ));
     }
     if !(s.damping.viscous >= 0.0 && s.damping.viscous.is_finite()) {
-        return Err(ctx.invalid("damping.viscous", s.damping.viscous, "must be finite and ≥ 0 (1/s)"));
+        return Err(ctx.invalid(
+            "damping.viscous",
+            s.damping.viscous,
+            "must be finite and ≥ 0 (1/s)",
+        ));
     }
     if !s.gravity.is_finite() {
         return Err(ctx.invalid("gravity", format!("{:?}", s.gravity), "must be finite"));
@@ -427,9 +504,15 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     // masses
     let masses: Vec<f64> = seeds
         .iter()
-        .map(|sd| shape.mass(sd.radius, table.materials[sd.material as usize].density) * s.mass_scaling)
+        .map(|sd| {
+            shape.mass(sd.radius, table.materials[sd.material as usize].density) * s.mass_scaling
+        })
         .collect();
-    let inertias: Vec<f64> = seeds.iter().zip(&masses).map(|(sd, m)| shape.inertia(*m, sd.radius)).collect();
+    let inertias: Vec<f64> = seeds
+        .iter()
+        .zip(&masses)
+        .map(|(sd, m)| shape.inertia(*m, sd.radius))
+        .collect();
 
     // critical time step
     let mut critical = f64::INFINITY;
@@ -438,8 +521,14 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     for &(a, b) in &used {
         let la = lightest(&seeds, &masses, &inertias, a);
         let is_wall_pair = wall_materials.contains(&b) && !particle_materials.contains(&b);
-        let lb = if is_wall_pair { Some(WALL) } else { lightest(&seeds, &masses, &inertias, b) };
-        let (Some(la), Some(lb)) = (la, lb) else { continue };
+        let lb = if is_wall_pair {
+            Some(WALL)
+        } else {
+            lightest(&seeds, &masses, &inertias, b)
+        };
+        let (Some(la), Some(lb)) = (la, lb) else {
+            continue;
+        };
         let law = pairs.law(a, b);
         let (h, mode) = pair_critical_time_step(law, la, lb);
         if h < critical {
@@ -483,14 +572,23 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             MaterialIndex(sd.material),
             Force::default(),
             Torque::default(),
-            if sd.fixed { Motion::Fixed } else { Motion::Free },
+            if sd.fixed {
+                Motion::Fixed
+            } else {
+                Motion::Free
+            },
         ));
         if k >= first_body {
             let spec = &s.bodies[k - first_body];
             e.insert((
-                RigidBody { name: spec.name.clone() },
+                RigidBody {
+                    name: spec.name.clone(),
+                },
                 spec.drive.clone(),
-                DriveStart { time: 0.0, position: sd.position },
+                DriveStart {
+                    time: 0.0,
+                    position: sd.position,
+                },
                 Reaction::default(),
             ));
         }
@@ -510,7 +608,12 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             Reaction::default(),
         ));
     }
-    let targets: Vec<&str> = s.bodies.iter().map(|b| b.name.as_str()).chain(s.walls.iter().map(|w| w.name.as_str())).collect();
+    let targets: Vec<&str> = s
+        .bodies
+        .iter()
+        .map(|b| b.name.as_str())
+        .chain(s.walls.iter().map(|w| w.name.as_str()))
+        .collect();
     let mut plan = StagePlan::default();
     let mut first = 0u64;
     for (k, st) in s.stages.iter().enumerate() {
@@ -523,7 +626,11 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
                     targets.join(", ")
                 )));
             }
-            plan.changes.push(StageChange { at_step: first, target: ch.target.clone(), drive: ch.drive.clone() });
+            plan.changes.push(StageChange {
+                at_step: first,
+                target: ch.target.clone(),
+                drive: ch.drive.clone(),
+            });
         }
         first += st.steps;
     }
@@ -549,7 +656,11 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     world.insert_resource(WallStore::default());
     world.insert_resource(WallRebuild { skin: skin_total });
     world.insert_resource(EnergyLedger::default());
-    world.insert_resource(HealthConfig { domain_min, domain_max, energy_tolerance: 0.1 });
+    world.insert_resource(HealthConfig {
+        domain_min,
+        domain_max,
+        energy_tolerance: 0.1,
+    });
     world.insert_resource(EnergyWatch::default());
     world.insert_resource(Halt::default());
     world.insert_resource(plan);

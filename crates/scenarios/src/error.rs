@@ -49,7 +49,10 @@ fn field_before(text: &str, line: usize, column: usize) -> Option<String> {
             prefix.push_str(l);
             prefix.push('\n');
         } else if k + 1 == line {
-            let cut = l.char_indices().nth(column.saturating_sub(1)).map_or(l.len(), |(b, _)| b);
+            let cut = l
+                .char_indices()
+                .nth(column.saturating_sub(1))
+                .map_or(l.len(), |(b, _)| b);
             prefix.push_str(&l[..cut]);
             break;
         }

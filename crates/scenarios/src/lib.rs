@@ -19,11 +19,26 @@ pub use spec::*;
 /// Bundled scenarios by name.
 pub const BUNDLED: &[(&str, &str)] = &[
     ("default", include_str!("../../../scenarios/default.ron")),
-    ("chung-ooi-1", include_str!("../../../scenarios/chung-ooi/test1-glass.ron")),
-    ("chung-ooi-2", include_str!("../../../scenarios/chung-ooi/test2-al-alloy.ron")),
-    ("chung-ooi-3", include_str!("../../../scenarios/chung-ooi/test3-al-oxide.ron")),
-    ("chung-ooi-4", include_str!("../../../scenarios/chung-ooi/test4-al-oxide.ron")),
-    ("settle2d", include_str!("../../../scenarios/bench/settle2d.ron")),
+    (
+        "chung-ooi-1",
+        include_str!("../../../scenarios/chung-ooi/test1-glass.ron"),
+    ),
+    (
+        "chung-ooi-2",
+        include_str!("../../../scenarios/chung-ooi/test2-al-alloy.ron"),
+    ),
+    (
+        "chung-ooi-3",
+        include_str!("../../../scenarios/chung-ooi/test3-al-oxide.ron"),
+    ),
+    (
+        "chung-ooi-4",
+        include_str!("../../../scenarios/chung-ooi/test4-al-oxide.ron"),
+    ),
+    (
+        "settle2d",
+        include_str!("../../../scenarios/bench/settle2d.ron"),
+    ),
 ];
 
 /// The text of a bundled scenario.

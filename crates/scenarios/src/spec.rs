@@ -246,7 +246,9 @@ fn hundred() -> u64 {
 
 impl Default for RecordingSpec {
     fn default() -> Self {
-        Self { state_interval: 100 }
+        Self {
+            state_interval: 100,
+        }
     }
 }
 

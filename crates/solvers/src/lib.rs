@@ -4,6 +4,11 @@
 //!   contact laws from `tribodem-contact-laws`.
 //! * [`timestep`]: critical time-step estimates (SPEC.md EX-2, EX-5).
 
+#![allow(
+    clippy::type_complexity,
+    reason = "ECS systems name their queried components inline, as bevy does"
+)]
+
 pub mod explicit;
 pub mod timestep;
 

@@ -20,7 +20,11 @@ pub struct Lightest {
 }
 
 /// Critical time step (s) of one law between two bodies, with its limiting mode.
-pub fn pair_critical_time_step(law: &dyn ContactLaw, a: Lightest, b: Lightest) -> (f64, &'static str) {
+pub fn pair_critical_time_step(
+    law: &dyn ContactLaw,
+    a: Lightest,
+    b: Lightest,
+) -> (f64, &'static str) {
     let inv = |m: f64| if m.is_finite() { 1.0 / m } else { 0.0 };
     let inv_mass = inv(a.mass) + inv(b.mass);
     if inv_mass == 0.0 {
@@ -48,7 +52,11 @@ pub fn pair_critical_time_step(law: &dyn ContactLaw, a: Lightest, b: Lightest) -
         }
     };
     let omega_t = (k.tangential * (inv_mass + rot(a) + rot(b))).sqrt();
-    let tangential = if omega_t > 0.0 { 2.0 / omega_t } else { f64::INFINITY };
+    let tangential = if omega_t > 0.0 {
+        2.0 / omega_t
+    } else {
+        f64::INFINITY
+    };
     if tangential < normal {
         (tangential, "tangential")
     } else {
@@ -75,7 +83,11 @@ mod tests {
             &ctx,
         )
         .unwrap();
-        let p = Lightest { mass: 2.0, radius: 0.1, inertia: 0.01 };
+        let p = Lightest {
+            mass: 2.0,
+            radius: 0.1,
+            inertia: 0.01,
+        };
         let (h, mode) = pair_critical_time_step(&law, p, p);
         assert!((h - 2.0 * (1.0f64 / 1e4).sqrt()).abs() < 1e-15, "{h}");
         assert_eq!(mode, "normal");

@@ -4,65 +4,182 @@ use crate::explicit as ex;
 use crate::Case;
 
 fn unsupported(id: &'static str, name: &'static str, why: &'static str) -> Case {
-    Case { id, name, unsupported: Some(why), run: Vec::new }
+    Case {
+        id,
+        name,
+        unsupported: Some(why),
+        run: Vec::new,
+    }
 }
 
 /// All cases.
 pub fn all() -> Vec<Case> {
     let mut v = vec![
-        Case { id: "CO-1a", name: "elastic impact of two glass spheres", unsupported: None,
-               run: || ex::co1("CO-1a", 48e9, 0.20, 2800.0, 10.697e3, 40.34e-6) },
-        Case { id: "CO-1b", name: "elastic impact of two limestone spheres", unsupported: None,
-               run: || ex::co1("CO-1b", 20e9, 0.25, 2500.0, 7.108e3, 54.20e-6) },
-        Case { id: "CO-2a", name: "Al-alloy sphere on a rigid plane", unsupported: None,
-               run: || ex::co2("CO-2a", 70e9, 0.30, 2699.0, 11.370e3, 731.7e-6) },
-        Case { id: "CO-2b", name: "Mg-alloy sphere on a rigid plane", unsupported: None,
-               run: || ex::co2("CO-2b", 40e9, 0.35, 1800.0, 7.233e3, 767.1e-6) },
-        Case { id: "CO-3a", name: "restitution, Al oxide", unsupported: None,
-               run: || ex::co3("CO-3a", 380e9, 0.23, 4000.0) },
-        Case { id: "CO-3b", name: "restitution, cast iron", unsupported: None,
-               run: || ex::co3("CO-3b", 100e9, 0.25, 7000.0) },
-        Case { id: "CO-4a", name: "oblique impact, Al oxide (sliding branch)", unsupported: None,
-               run: || ex::co4("CO-4a", 380e9, 0.23, 4000.0) },
-        Case { id: "CO-4b", name: "oblique impact, Al alloy (sliding branch)", unsupported: None,
-               run: || ex::co4("CO-4b", 70e9, 0.33, 2700.0) },
-        unsupported("CO-5", "oblique impact, constant V_n", "not yet a test (the sliding branch needs a 10 µm sphere run)"),
+        Case {
+            id: "CO-1a",
+            name: "elastic impact of two glass spheres",
+            unsupported: None,
+            run: || ex::co1("CO-1a", 48e9, 0.20, 2800.0, 10.697e3, 40.34e-6),
+        },
+        Case {
+            id: "CO-1b",
+            name: "elastic impact of two limestone spheres",
+            unsupported: None,
+            run: || ex::co1("CO-1b", 20e9, 0.25, 2500.0, 7.108e3, 54.20e-6),
+        },
+        Case {
+            id: "CO-2a",
+            name: "Al-alloy sphere on a rigid plane",
+            unsupported: None,
+            run: || ex::co2("CO-2a", 70e9, 0.30, 2699.0, 11.370e3, 731.7e-6),
+        },
+        Case {
+            id: "CO-2b",
+            name: "Mg-alloy sphere on a rigid plane",
+            unsupported: None,
+            run: || ex::co2("CO-2b", 40e9, 0.35, 1800.0, 7.233e3, 767.1e-6),
+        },
+        Case {
+            id: "CO-3a",
+            name: "restitution, Al oxide",
+            unsupported: None,
+            run: || ex::co3("CO-3a", 380e9, 0.23, 4000.0),
+        },
+        Case {
+            id: "CO-3b",
+            name: "restitution, cast iron",
+            unsupported: None,
+            run: || ex::co3("CO-3b", 100e9, 0.25, 7000.0),
+        },
+        Case {
+            id: "CO-4a",
+            name: "oblique impact, Al oxide (sliding branch)",
+            unsupported: None,
+            run: || ex::co4("CO-4a", 380e9, 0.23, 4000.0),
+        },
+        Case {
+            id: "CO-4b",
+            name: "oblique impact, Al alloy (sliding branch)",
+            unsupported: None,
+            run: || ex::co4("CO-4b", 70e9, 0.33, 2700.0),
+        },
+        unsupported(
+            "CO-5",
+            "oblique impact, constant V_n",
+            "not yet a test (the sliding branch needs a 10 µm sphere run)",
+        ),
         unsupported("CO-6", "impact with spin, sphere–plane", "not yet a test"),
         unsupported("CO-7", "two spheres with co-moving spin", "not yet a test"),
-        unsupported("CO-8", "two differently sized spheres with spin", "not yet a test"),
-        Case { id: "EX-1", name: "energy conservation, elastic impact", unsupported: None, run: ex::ex1 },
-        Case { id: "EX-2", name: "critical time step", unsupported: None, run: ex::ex2 },
-        Case { id: "EX-3", name: "linear spring–dashpot restitution", unsupported: None, run: ex::ex3 },
-        Case { id: "EX-4", name: "Hertz damping calibration", unsupported: None,
-               run: || ex::co3("EX-4", 380e9, 0.23, 4000.0) },
-        Case { id: "EX-5", name: "Rayleigh time step", unsupported: None, run: crate::cases::ex5 },
-        Case { id: "EX-6", name: "Hertz contact duration", unsupported: None, run: ex::ex6 },
-        Case { id: "EX-7", name: "slip-to-roll transition", unsupported: None, run: ex::ex7 },
-        Case { id: "EX-8", name: "static stack, linear springs", unsupported: None, run: ex::ex8 },
+        unsupported(
+            "CO-8",
+            "two differently sized spheres with spin",
+            "not yet a test",
+        ),
+        Case {
+            id: "EX-1",
+            name: "energy conservation, elastic impact",
+            unsupported: None,
+            run: ex::ex1,
+        },
+        Case {
+            id: "EX-2",
+            name: "critical time step",
+            unsupported: None,
+            run: ex::ex2,
+        },
+        Case {
+            id: "EX-3",
+            name: "linear spring–dashpot restitution",
+            unsupported: None,
+            run: ex::ex3,
+        },
+        Case {
+            id: "EX-4",
+            name: "Hertz damping calibration",
+            unsupported: None,
+            run: || ex::co3("EX-4", 380e9, 0.23, 4000.0),
+        },
+        Case {
+            id: "EX-5",
+            name: "Rayleigh time step",
+            unsupported: None,
+            run: crate::cases::ex5,
+        },
+        Case {
+            id: "EX-6",
+            name: "Hertz contact duration",
+            unsupported: None,
+            run: ex::ex6,
+        },
+        Case {
+            id: "EX-7",
+            name: "slip-to-roll transition",
+            unsupported: None,
+            run: ex::ex7,
+        },
+        Case {
+            id: "EX-8",
+            name: "static stack, linear springs",
+            unsupported: None,
+            run: ex::ex8,
+        },
     ];
     for (id, name) in [
-        ("HZ-1", "effective modulus"), ("HZ-2", "Hertz point contact sizes"), ("HZ-3", "max subsurface shear"),
-        ("HZ-4", "max surface tensile stress"), ("HZ-5", "2D line contact"), ("HZ-6", "Hertz force–indentation"),
+        ("HZ-1", "effective modulus"),
+        ("HZ-2", "Hertz point contact sizes"),
+        ("HZ-3", "max subsurface shear"),
+        ("HZ-4", "max surface tensile stress"),
+        ("HZ-5", "2D line contact"),
+        ("HZ-6", "Hertz force–indentation"),
     ] {
-        v.push(unsupported(id, name, "Hertz analytics solver not built yet (issue 7)"));
+        v.push(unsupported(
+            id,
+            name,
+            "Hertz analytics solver not built yet (issue 7)",
+        ));
     }
     for (id, name) in [
-        ("BPM-1", "parallel bond, tension"), ("BPM-2", "parallel bond, bending"), ("BPM-3", "parallel bond, shear"),
-        ("BPM-4", "tension + bending"), ("BPM-5", "hexagonal lattice E, ν"), ("BPM-6", "cantilever chain"),
-        ("BPM-7", "UCS calibration"), ("BPM-8", "Brazilian disc"), ("BPM-9", "bending and SENB"),
+        ("BPM-1", "parallel bond, tension"),
+        ("BPM-2", "parallel bond, bending"),
+        ("BPM-3", "parallel bond, shear"),
+        ("BPM-4", "tension + bending"),
+        ("BPM-5", "hexagonal lattice E, ν"),
+        ("BPM-6", "cantilever chain"),
+        ("BPM-7", "UCS calibration"),
+        ("BPM-8", "Brazilian disc"),
+        ("BPM-9", "bending and SENB"),
     ] {
-        v.push(unsupported(id, name, "bonded-particle model not built yet (issue 4)"));
+        v.push(unsupported(
+            id,
+            name,
+            "bonded-particle model not built yet (issue 4)",
+        ));
     }
     for (id, name) in [
-        ("NS-1", "block on incline"), ("NS-2", "disc rolling on incline"), ("NS-3", "column of discs"),
-        ("NS-4", "binary collision"), ("NS-5", "Newton's cradle"), ("NS-6", "cohesive pull-off"),
-        ("NS-7", "cohesive incline"), ("NS-8", "free rolling"), ("NS-9", "local 2×2 solver"),
+        ("NS-1", "block on incline"),
+        ("NS-2", "disc rolling on incline"),
+        ("NS-3", "column of discs"),
+        ("NS-4", "binary collision"),
+        ("NS-5", "Newton's cradle"),
+        ("NS-6", "cohesive pull-off"),
+        ("NS-7", "cohesive incline"),
+        ("NS-8", "free rolling"),
+        ("NS-9", "local 2×2 solver"),
     ] {
         v.push(unsupported(id, name, "NSCD solver not built yet (issue 6)"));
     }
-    for (id, name) in [("AD-1", "DMT pull-off"), ("AD-2", "JKR load control"), ("AD-3", "JKR displacement control"),
-                       ("AD-4", "AFM adhesion inversion"), ("AD-5", "Tabor regime")] {
-        v.push(unsupported(id, name, "adhesive laws not built yet (issues 6, 8)"));
+    for (id, name) in [
+        ("AD-1", "DMT pull-off"),
+        ("AD-2", "JKR load control"),
+        ("AD-3", "JKR displacement control"),
+        ("AD-4", "AFM adhesion inversion"),
+        ("AD-5", "Tabor regime"),
+    ] {
+        v.push(unsupported(
+            id,
+            name,
+            "adhesive laws not built yet (issues 6, 8)",
+        ));
     }
     v
 }

@@ -85,7 +85,14 @@ fn sphere_mass(r: f64, rho: f64) -> f64 {
 }
 
 /// CO-1a/b: two identical spheres, head-on at ±10 m/s.
-pub fn co1(id: &str, e: f64, nu: f64, rho: f64, expected_fmax: f64, expected_tc: f64) -> Vec<Check> {
+pub fn co1(
+    id: &str,
+    e: f64,
+    nu: f64,
+    rho: f64,
+    expected_fmax: f64,
+    expected_tc: f64,
+) -> Vec<Check> {
     let mut s = probe::bundled("chung-ooi-1");
     set_material(&mut s, 0, e, nu, rho);
     let r = 0.010;
@@ -99,34 +106,99 @@ pub fn co1(id: &str, e: f64, nu: f64, rho: f64, expected_fmax: f64, expected_tc:
         |sim| probe::particle(sim, 0).force.length(),
     );
     let m = Material::new("m", e, nu, rho);
-    let (dmax, fmax, tc) = hertz_impact(sphere_mass(r, rho) / 2.0, r / 2.0, effective_modulus(&m, Some(&m)), 20.0);
+    let (dmax, fmax, tc) = hertz_impact(
+        sphere_mass(r, rho) / 2.0,
+        r / 2.0,
+        effective_modulus(&m, Some(&m)),
+        20.0,
+    );
     let src = "SPEC.md CO-1 (Chung & Ooi 2011 test 1; Hertz, Johnson 1985)";
     vec![
         Check::new(id, "analytic Fmax (N)", expected_fmax, fmax, REL(1e-3), src),
-        Check::new(id, "analytic contact time (s)", expected_tc, tc, REL(1e-3), src),
-        Check::new(id, "max contact force (N)", fmax, hit.max_force, REL(5e-3), src),
+        Check::new(
+            id,
+            "analytic contact time (s)",
+            expected_tc,
+            tc,
+            REL(1e-3),
+            src,
+        ),
+        Check::new(
+            id,
+            "max contact force (N)",
+            fmax,
+            hit.max_force,
+            REL(5e-3),
+            src,
+        ),
         Check::new(id, "contact time (s)", tc, hit.contact_time, REL(5e-3), src),
-        Check::new(id, "max total overlap (m)", dmax, hit.max_overlap, REL(5e-3), src),
-        Check::new(id, "rebound speed v_out/v_in", 1.0, -hit.after.velocity.x / 10.0, REL(1e-3), src),
+        Check::new(
+            id,
+            "max total overlap (m)",
+            dmax,
+            hit.max_overlap,
+            REL(5e-3),
+            src,
+        ),
+        Check::new(
+            id,
+            "rebound speed v_out/v_in",
+            1.0,
+            -hit.after.velocity.x / 10.0,
+            REL(1e-3),
+            src,
+        ),
     ]
 }
 
 /// CO-2a/b: sphere onto a rigid plane at 0.2 m/s.
-pub fn co2(id: &str, e: f64, nu: f64, rho: f64, expected_fmax: f64, expected_tc: f64) -> Vec<Check> {
+pub fn co2(
+    id: &str,
+    e: f64,
+    nu: f64,
+    rho: f64,
+    expected_fmax: f64,
+    expected_tc: f64,
+) -> Vec<Check> {
     let mut s = probe::bundled("chung-ooi-2");
     set_material(&mut s, 0, e, nu, rho);
     let r = 0.10;
-    let hit = impact(&s, |sim| r - probe::particle(sim, 0).position.y, |sim| probe::wall_reaction(sim, 0).length());
+    let hit = impact(
+        &s,
+        |sim| r - probe::particle(sim, 0).position.y,
+        |sim| probe::wall_reaction(sim, 0).length(),
+    );
     let m = Material::new("m", e, nu, rho);
     let (dmax, fmax, tc) = hertz_impact(sphere_mass(r, rho), r, effective_modulus(&m, None), 0.2);
     let src = "SPEC.md CO-2 (Chung & Ooi 2011 test 2)";
     vec![
         Check::new(id, "analytic Fmax (N)", expected_fmax, fmax, REL(1e-3), src),
-        Check::new(id, "analytic contact time (s)", expected_tc, tc, REL(1e-3), src),
-        Check::new(id, "max contact force (N)", fmax, hit.max_force, REL(5e-3), src),
+        Check::new(
+            id,
+            "analytic contact time (s)",
+            expected_tc,
+            tc,
+            REL(1e-3),
+            src,
+        ),
+        Check::new(
+            id,
+            "max contact force (N)",
+            fmax,
+            hit.max_force,
+            REL(5e-3),
+            src,
+        ),
         Check::new(id, "contact time (s)", tc, hit.contact_time, REL(5e-3), src),
         Check::new(id, "max overlap (m)", dmax, hit.max_overlap, REL(5e-3), src),
-        Check::new(id, "rebound speed v_out/v_in", 1.0, hit.after.velocity.y / 0.2, REL(1e-3), src),
+        Check::new(
+            id,
+            "rebound speed v_out/v_in",
+            1.0,
+            hit.after.velocity.y / 0.2,
+            REL(1e-3),
+            src,
+        ),
     ]
 }
 
@@ -151,7 +223,11 @@ pub fn co3(id: &str, e: f64, nu: f64, rho: f64) -> Vec<Check> {
                 rolling: RollingSpec::None,
             },
         );
-        let hit = impact(&s, |sim| 0.0025 - probe::particle(sim, 0).position.y, |sim| probe::wall_reaction(sim, 0).length());
+        let hit = impact(
+            &s,
+            |sim| 0.0025 - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
         checks.push(Check::new(
             id,
             &format!("e_out for e_in = {e_in}"),
@@ -172,18 +248,51 @@ pub fn co4(id: &str, e_mod: f64, nu: f64, rho: f64) -> Vec<Check> {
         let theta = (deg as f64).to_radians();
         let mut s = probe::bundled("chung-ooi-4");
         set_material(&mut s, 0, e_mod, nu, rho);
-        set_velocity(&mut s, 0, Vector::new(speed * theta.sin(), -speed * theta.cos()));
-        let hit = impact(&s, |sim| r - probe::particle(sim, 0).position.y, |sim| probe::wall_reaction(sim, 0).length());
+        set_velocity(
+            &mut s,
+            0,
+            Vector::new(speed * theta.sin(), -speed * theta.cos()),
+        );
+        let hit = impact(
+            &s,
+            |sim| r - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
         let (vt, vn) = (speed * theta.sin(), speed * theta.cos());
         let a = hit.after;
         let e_t = a.velocity.x / vt;
         let omega = a.angular_velocity;
-        let phi = ((a.velocity.x + r * omega) / a.velocity.y).atan().to_degrees();
+        let phi = ((a.velocity.x + r * omega) / a.velocity.y)
+            .atan()
+            .to_degrees();
         let src = "SPEC.md CO-4 §2.2 rigid-body sliding limits";
-        checks.push(Check::new(id, &format!("e_t at {deg}°"), 1.0 - mu * (1.0 + e) / theta.tan(), e_t, REL(5e-3), src));
-        checks.push(Check::new(id, &format!("ω' at {deg}° (rad/s)"), -2.5 * mu * (1.0 + e) * vn / r, omega, REL(5e-3), src));
-        let phi_limit = ((theta.tan() - 3.5 * mu * (1.0 + e)) / e).atan().to_degrees();
-        checks.push(Check::new(id, &format!("rebound angle φ at {deg}° (deg)"), phi_limit, phi, REL(5e-3), src));
+        checks.push(Check::new(
+            id,
+            &format!("e_t at {deg}°"),
+            1.0 - mu * (1.0 + e) / theta.tan(),
+            e_t,
+            REL(5e-3),
+            src,
+        ));
+        checks.push(Check::new(
+            id,
+            &format!("ω' at {deg}° (rad/s)"),
+            -2.5 * mu * (1.0 + e) * vn / r,
+            omega,
+            REL(5e-3),
+            src,
+        ));
+        let phi_limit = ((theta.tan() - 3.5 * mu * (1.0 + e)) / e)
+            .atan()
+            .to_degrees();
+        checks.push(Check::new(
+            id,
+            &format!("rebound angle φ at {deg}° (deg)"),
+            phi_limit,
+            phi,
+            REL(5e-3),
+            src,
+        ));
     }
     checks
 }
@@ -192,7 +301,13 @@ pub fn co4(id: &str, e_mod: f64, nu: f64, rho: f64) -> Vec<Check> {
 fn glass_drop(f: f64) -> Scenario {
     let mut s = probe::bundled("chung-ooi-2");
     set_material(&mut s, 0, 48e9, 0.20, 2800.0);
-    if let ParticleSpec::Single { position, radius, velocity, .. } = &mut s.particles[0] {
+    if let ParticleSpec::Single {
+        position,
+        radius,
+        velocity,
+        ..
+    } = &mut s.particles[0]
+    {
         *radius = 0.010;
         *position = Vector::new(0.0, 0.01001);
         *velocity = Vector::new(0.0, -10.0);
@@ -209,7 +324,11 @@ pub fn ex1() -> Vec<Check> {
     let mut checks = Vec::new();
     for f in [0.1, 0.01] {
         let s = glass_drop(f);
-        let hit = impact(&s, |sim| 0.010 - probe::particle(sim, 0).position.y, |sim| probe::wall_reaction(sim, 0).length());
+        let hit = impact(
+            &s,
+            |sim| 0.010 - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
         let ratio = (hit.after.velocity.y / 10.0).powi(2);
         checks.push(Check::new(
             "EX-1",
@@ -292,7 +411,11 @@ pub fn ex3() -> Vec<Check> {
         );
         // m = 11.3 kg, k = 1e7: tc ≈ π√(m/k) ≈ 3.3 ms; 3300 steps in contact
         s.stages[0].steps = 5000;
-        let hit = impact(&s, |sim| 0.1 - probe::particle(sim, 0).position.y, |sim| probe::wall_reaction(sim, 0).length());
+        let hit = impact(
+            &s,
+            |sim| 0.1 - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
         out.push(Check::new(
             "EX-3",
             &format!("e_out for e = {e}"),
@@ -312,15 +435,33 @@ pub fn ex6() -> Vec<Check> {
     for v in [0.2, 0.8] {
         let mut s = probe::bundled("chung-ooi-2");
         set_velocity(&mut s, 0, Vector::new(0.0, -v));
-        let hit = impact(&s, |sim| 0.1 - probe::particle(sim, 0).position.y, |sim| probe::wall_reaction(sim, 0).length());
+        let hit = impact(
+            &s,
+            |sim| 0.1 - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
         let al = Material::new("al", 70e9, 0.30, 2699.0);
         let m = sphere_mass(0.1, 2699.0);
         let e_star = effective_modulus(&al, None);
         let tc = 2.868 * (m * m / (0.1 * e_star * e_star * v)).powf(0.2);
-        out.push(Check::new("EX-6", &format!("contact time at {v} m/s (s)"), tc, hit.contact_time, REL(5e-3), "SPEC.md EX-6: tc = 2.868(m*²/(R*E*²v))^(1/5)"));
+        out.push(Check::new(
+            "EX-6",
+            &format!("contact time at {v} m/s (s)"),
+            tc,
+            hit.contact_time,
+            REL(5e-3),
+            "SPEC.md EX-6: tc = 2.868(m*²/(R*E*²v))^(1/5)",
+        ));
         durations.push(hit.contact_time);
     }
-    out.push(Check::new("EX-6", "tc(0.8)/tc(0.2) = 4^(−1/5)", 4f64.powf(-0.2), durations[1] / durations[0], REL(5e-3), "SPEC.md EX-6"));
+    out.push(Check::new(
+        "EX-6",
+        "tc(0.8)/tc(0.2) = 4^(−1/5)",
+        4f64.powf(-0.2),
+        durations[1] / durations[0],
+        REL(5e-3),
+        "SPEC.md EX-6",
+    ));
     out
 }
 
@@ -330,7 +471,11 @@ pub fn ex7() -> Vec<Check> {
     let mut out = Vec::new();
     for sphere in [true, false] {
         let r = 0.01;
-        let shape = if sphere { "sphere" } else { "disc(thickness: 0.01)" };
+        let shape = if sphere {
+            "sphere"
+        } else {
+            "disc(thickness: 0.01)"
+        };
         let text = format!(
             r#"Scenario(
     name: "ex7", shape: {shape}, time_step: 2e-6, gravity: (0.0, -{g}), skin: 1e-4,
@@ -365,8 +510,22 @@ pub fn ex7() -> Vec<Check> {
             (u0 / (3.0 * mu * g), 2.0 * u0 / 3.0, "disc")
         };
         let src = "SPEC.md EX-7 (MFIX DEM04)";
-        out.push(Check::new("EX-7", &format!("{label}: time to rolling (s)"), ts, t_stop, REL(1e-3), src));
-        out.push(Check::new("EX-7", &format!("{label}: final speed (m/s)"), uf, p.velocity.x, REL(1e-3), src));
+        out.push(Check::new(
+            "EX-7",
+            &format!("{label}: time to rolling (s)"),
+            ts,
+            t_stop,
+            REL(1e-3),
+            src,
+        ));
+        out.push(Check::new(
+            "EX-7",
+            &format!("{label}: final speed (m/s)"),
+            uf,
+            p.velocity.x,
+            REL(1e-3),
+            src,
+        ));
     }
     out
 }
@@ -377,7 +536,10 @@ pub fn ex8() -> Vec<Check> {
     let rho = m / (std::f64::consts::PI * r * r * t);
     let mut particles = String::new();
     for k in 0..5 {
-        particles.push_str(&format!("single(position: (0.0, {}), radius: {r}, material: \"a\"),", r + 2.0 * r * k as f64));
+        particles.push_str(&format!(
+            "single(position: (0.0, {}), radius: {r}, material: \"a\"),",
+            r + 2.0 * r * k as f64
+        ));
     }
     let text = format!(
         r#"Scenario(
@@ -395,13 +557,26 @@ pub fn ex8() -> Vec<Check> {
     let s = tribodem_scenarios::parse(&text, "ex8").expect("ex8 scenario");
     let mut sim = probe::build(&s);
     let _ = sim.run(s.total_steps(), |_| {});
-    let y: Vec<f64> = (0..5).map(|k| probe::particle(&mut sim, k).position.y).collect();
+    let y: Vec<f64> = (0..5)
+        .map(|k| probe::particle(&mut sim, k).position.y)
+        .collect();
     let mut out = Vec::new();
     let src = "SPEC.md EX-8: δ_k = k m g / kn";
     // contacts from the top: between discs 4–3 (k = 1) … floor–0 (k = 5)
     for k in 1..=5usize {
-        let overlap = if k == 5 { r - y[0] } else { 2.0 * r - (y[5 - k] - y[4 - k]) };
-        out.push(Check::new("EX-8", &format!("overlap of contact {k} from the top (m)"), k as f64 * m * g / kn, overlap, REL(1e-4), src));
+        let overlap = if k == 5 {
+            r - y[0]
+        } else {
+            2.0 * r - (y[5 - k] - y[4 - k])
+        };
+        out.push(Check::new(
+            "EX-8",
+            &format!("overlap of contact {k} from the top (m)"),
+            k as f64 * m * g / kn,
+            overlap,
+            REL(1e-4),
+            src,
+        ));
     }
     out
 }

@@ -41,7 +41,14 @@ pub struct Check {
 
 impl Check {
     /// A check, evaluated.
-    pub fn new(id: &str, quantity: &str, expected: f64, got: f64, tolerance: Tolerance, source: &str) -> Self {
+    pub fn new(
+        id: &str,
+        quantity: &str,
+        expected: f64,
+        got: f64,
+        tolerance: Tolerance,
+        source: &str,
+    ) -> Self {
         let error = (got - expected).abs();
         let passed = match tolerance {
             Tolerance::Relative(t) => error <= t * expected.abs(),

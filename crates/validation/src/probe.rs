@@ -39,7 +39,9 @@ pub struct ParticleState {
 
 /// State of particle `id`.
 pub fn particle(sim: &mut Simulation, id: u32) -> ParticleState {
-    let mut q = sim.world.query::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Force)>();
+    let mut q = sim
+        .world
+        .query::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Force)>();
     q.iter(&sim.world)
         .find(|(p, ..)| p.0 == id)
         .map(|(_, x, v, w, f)| ParticleState {
@@ -53,7 +55,12 @@ pub fn particle(sim: &mut Simulation, id: u32) -> ParticleState {
 
 /// Force the particles exert on wall `index` (N).
 pub fn wall_reaction(sim: &Simulation, index: usize) -> Vector {
-    sim.world.resource::<WallStore>().reaction.get(index).copied().unwrap_or(Vector::ZERO)
+    sim.world
+        .resource::<WallStore>()
+        .reaction
+        .get(index)
+        .copied()
+        .unwrap_or(Vector::ZERO)
 }
 
 /// Whether the run halted.

@@ -4,7 +4,9 @@ use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use tribodem_contact_laws::{ContactHistory, ContactState};
 use tribodem_core::*;
-use tribodem_geometry::{cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate};
+use tribodem_geometry::{
+    cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate,
+};
 
 /// Particles per parallel work item; fixed so reductions do not depend on the thread count.
 const CHUNK: usize = 512;
@@ -42,11 +44,18 @@ pub fn gather_particles(
     let nw = walls.iter().len();
     let ws = &mut *walls_store;
     if ws.shapes.len() != nw {
-        ws.shapes.resize(nw, WallShape::Segment { start: Vector::ZERO, end: Vector::ZERO });
+        ws.shapes.resize(
+            nw,
+            WallShape::Segment {
+                start: Vector::ZERO,
+                end: Vector::ZERO,
+            },
+        );
         ws.velocities.resize(nw, Vector::ZERO);
         ws.materials.resize(nw, 0);
         ws.displacement.resize(nw, Vector::ZERO);
-        ws.displacement_at_build.resize(nw, Vector::splat(f64::INFINITY));
+        ws.displacement_at_build
+            .resize(nw, Vector::splat(f64::INFINITY));
         ws.reaction.resize(nw, Vector::ZERO);
     }
     for wall in &walls {
@@ -120,7 +129,9 @@ pub fn update_neighbours(
         .displacement
         .iter()
         .zip(&walls.displacement_at_build)
-        .any(|(d, d0)| !((*d - *d0).length_squared() <= half_skin2));
+        .any(|(d, d0)| {
+            tribodem_geometry::neighbour::moved_beyond((*d - *d0).length_squared(), half_skin2)
+        });
     let particles_moved = contacts.neighbours.needs_rebuild(&store.position);
     if !(particles_moved || walls_moved) {
         return;
@@ -175,6 +186,10 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
     out
 }
 
+#[allow(
+    clippy::needless_range_loop,
+    reason = "k indexes the partner list and the per-contact arrays together"
+)]
 /// Particle–particle contact forces: parallel over owners (each owner's contacts are
 /// contiguous), then every particle adds its incoming contacts in index order.
 pub fn particle_contact_forces(
@@ -345,7 +360,9 @@ pub fn wall_contact_forces(
             let w = cand.wall as usize;
             let (x, r) = (s.position[i], s.radius[i]);
             let geometry = match shapes[w] {
-                WallShape::HalfPlane { point, normal } => Some(disc_half_plane(x, r, point, normal)),
+                WallShape::HalfPlane { point, normal } => {
+                    Some(disc_half_plane(x, r, point, normal))
+                }
                 WallShape::Segment { start, end } => disc_segment(x, r, start, end),
             };
             let law = table.law(s.material[i], materials[w]);
@@ -402,7 +419,10 @@ pub fn measure_reactions(
     store: Res<ParticleStore>,
     walls_store: Res<WallStore>,
     mut ledger: ResMut<EnergyLedger>,
-    mut bodies: Query<(&ParticleId, &Velocity, &Motion, &mut Reaction), (With<RigidBody>, Without<Wall>)>,
+    mut bodies: Query<
+        (&ParticleId, &Velocity, &Motion, &mut Reaction),
+        (With<RigidBody>, Without<Wall>),
+    >,
     mut walls: Query<(&Wall, &mut Reaction), Without<RigidBody>>,
 ) {
     let h = config.dt;

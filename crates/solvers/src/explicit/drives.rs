@@ -141,8 +141,15 @@ mod tests {
         let v = drive_velocity(&drive, &start, Vector::ZERO, Vector::ZERO, 0.0, 1e-3).unwrap();
         assert_eq!(v, Vector::new(0.0, -0.1));
         // reaction pushes up with exactly the target force: no motion
-        let v = drive_velocity(&drive, &start, Vector::ZERO, Vector::new(0.0, 1.0), 0.0, 1e-3)
-            .unwrap();
+        let v = drive_velocity(
+            &drive,
+            &start,
+            Vector::ZERO,
+            Vector::new(0.0, 1.0),
+            0.0,
+            1e-3,
+        )
+        .unwrap();
         assert_eq!(v, Vector::ZERO);
     }
 

@@ -19,7 +19,7 @@ mod record;
 mod step_end;
 
 pub use contacts::{rebuild_wall_candidates, WallRebuild};
-pub use drives::{drive_velocity, StagePlan, StageChange};
+pub use drives::{drive_velocity, StageChange, StagePlan};
 pub use record::{particle_frame, record_initial_state, RunPlan};
 
 use bevy_ecs::prelude::*;
@@ -29,7 +29,11 @@ use tribodem_core::StepSystems;
 pub fn add_explicit_solver(schedule: &mut Schedule) {
     schedule.add_systems(drives::apply_stage_changes.in_set(StepSystems::StageChanges));
     schedule.add_systems(
-        (integrate::integrate_first_half, integrate::move_kinematic_bodies, integrate::move_walls)
+        (
+            integrate::integrate_first_half,
+            integrate::move_kinematic_bodies,
+            integrate::move_walls,
+        )
             .chain()
             .in_set(StepSystems::IntegrateFirstHalf),
     );
@@ -40,7 +44,10 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
     );
     schedule.add_systems(contacts::clear_forces.in_set(StepSystems::ClearForces));
     schedule.add_systems(
-        (contacts::particle_contact_forces, contacts::wall_contact_forces)
+        (
+            contacts::particle_contact_forces,
+            contacts::wall_contact_forces,
+        )
             .chain()
             .in_set(StepSystems::ContactForces),
     );

@@ -33,7 +33,18 @@ pub fn particle_frame(clock: &SimulationClock, particles: &FrameQuery) -> Partic
     let mut rows = vec![[0.0; 13]; n];
     for (id, x, v, a, w, r, f, t, m) in particles {
         rows[id.0 as usize] = [
-            id.0 as f64, x.0.x, x.0.y, 0.0, r.0, v.0.x, v.0.y, a.0, w.0, f.0.x, f.0.y, t.0,
+            id.0 as f64,
+            x.0.x,
+            x.0.y,
+            0.0,
+            r.0,
+            v.0.x,
+            v.0.y,
+            a.0,
+            w.0,
+            f.0.x,
+            f.0.y,
+            t.0,
             m.0 as f64,
         ];
     }
@@ -47,7 +58,13 @@ pub fn particle_frame(clock: &SimulationClock, particles: &FrameQuery) -> Partic
 fn write_bodies_and_walls(
     recorder: &mut Recorder,
     time: f64,
-    bodies: &Query<(&RigidBody, &Position, &Velocity, &AngularVelocity, &Reaction)>,
+    bodies: &Query<(
+        &RigidBody,
+        &Position,
+        &Velocity,
+        &AngularVelocity,
+        &Reaction,
+    )>,
     walls: &Query<(&Wall, &Reaction)>,
 ) {
     for (body, x, v, w, r) in bodies {
@@ -97,7 +114,13 @@ pub fn record_step(
     halt: Res<Halt>,
     mut recorder: ResMut<Recorder>,
     particles: FrameQuery,
-    bodies: Query<(&RigidBody, &Position, &Velocity, &AngularVelocity, &Reaction)>,
+    bodies: Query<(
+        &RigidBody,
+        &Position,
+        &Velocity,
+        &AngularVelocity,
+        &Reaction,
+    )>,
     walls: Query<(&Wall, &Reaction)>,
 ) {
     if recorder.writer.is_none() {
@@ -128,7 +151,7 @@ pub fn record_step(
         ],
     );
     write_bodies_and_walls(&mut recorder, t, &bodies, &walls);
-    if clock.step % recorder.state_interval == 0 || clock.step == plan.total_steps {
+    if clock.step.is_multiple_of(recorder.state_interval) || clock.step == plan.total_steps {
         let frame = particle_frame(&clock, &particles);
         recorder.frame(&frame);
     }
@@ -140,7 +163,13 @@ pub fn record_initial_state(world: &mut World) {
         Res<SimulationClock>,
         ResMut<Recorder>,
         FrameQuery,
-        Query<(&RigidBody, &Position, &Velocity, &AngularVelocity, &Reaction)>,
+        Query<(
+            &RigidBody,
+            &Position,
+            &Velocity,
+            &AngularVelocity,
+            &Reaction,
+        )>,
         Query<(&Wall, &Reaction)>,
     )> = bevy_ecs::system::SystemState::new(world);
     let Ok((clock, mut recorder, particles, bodies, walls)) = state.get_mut(world) else {

@@ -48,7 +48,10 @@ pub fn check_health(
     }
     let balance = ledger.balance();
     if !balance.is_finite() {
-        halt.stop(format!("energy budget is not finite at step {}", clock.step));
+        halt.stop(format!(
+            "energy budget is not finite at step {}",
+            clock.step
+        ));
         return;
     }
     let size = ledger.kinetic
