@@ -1,5 +1,6 @@
 //! `tribodem`: run, replay and inspect DEM experiments for tribology.
 
+mod analytics;
 mod inspect;
 mod run;
 
@@ -26,6 +27,10 @@ enum Command {
         /// The recording (.mcap).
         file: PathBuf,
     },
+    /// Hertz contact analytics: contact size, pressures, stresses, indentation, cone crack.
+    Hertz(analytics::HertzArgs),
+    /// Run the validation suite (SPEC.md cases) and print expected vs obtained.
+    Validate(analytics::ValidateArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +39,8 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Replay(args) => inspect::replay(args),
         Command::Inspect { file } => inspect::inspect(&file),
+        Command::Hertz(args) => analytics::hertz(args),
+        Command::Validate(args) => analytics::validate(args),
     };
     match result {
         Ok(code) => code,

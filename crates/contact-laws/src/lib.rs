@@ -10,6 +10,7 @@
 //! implements [`ContactLaw`] and is registered by name in a [`LawRegistry`].
 
 pub mod damping;
+pub mod hertz;
 pub mod law;
 pub mod mixing;
 pub mod registry;

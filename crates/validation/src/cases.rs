@@ -124,20 +124,44 @@ pub fn all() -> Vec<Case> {
             run: ex::ex8,
         },
     ];
-    for (id, name) in [
-        ("HZ-1", "effective modulus"),
-        ("HZ-2", "Hertz point contact sizes"),
-        ("HZ-3", "max subsurface shear"),
-        ("HZ-4", "max surface tensile stress"),
-        ("HZ-5", "2D line contact"),
-        ("HZ-6", "Hertz force–indentation"),
-    ] {
-        v.push(unsupported(
-            id,
-            name,
-            "Hertz analytics solver not built yet (issue 7)",
-        ));
-    }
+    v.extend([
+        Case {
+            id: "HZ-1",
+            name: "effective modulus",
+            unsupported: None,
+            run: crate::hertz::hz1,
+        },
+        Case {
+            id: "HZ-2",
+            name: "Hertz point contact sizes",
+            unsupported: None,
+            run: crate::hertz::hz2,
+        },
+        Case {
+            id: "HZ-3",
+            name: "max subsurface shear",
+            unsupported: None,
+            run: crate::hertz::hz3,
+        },
+        Case {
+            id: "HZ-4",
+            name: "max surface tensile stress",
+            unsupported: None,
+            run: crate::hertz::hz4,
+        },
+        Case {
+            id: "HZ-5",
+            name: "2D line contact",
+            unsupported: None,
+            run: crate::hertz::hz5,
+        },
+        Case {
+            id: "HZ-6",
+            name: "Hertz force–indentation in the DEM",
+            unsupported: None,
+            run: crate::hertz::hz6,
+        },
+    ]);
     for (id, name) in [
         ("BPM-1", "parallel bond, tension"),
         ("BPM-2", "parallel bond, bending"),

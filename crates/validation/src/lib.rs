@@ -6,6 +6,7 @@
 
 pub mod cases;
 pub mod explicit;
+pub mod hertz;
 pub mod probe;
 
 use serde::Serialize;

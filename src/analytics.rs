@@ -1,0 +1,258 @@
+//! `tribodem hertz` and `tribodem validate`.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use tribodem_contact_laws::hertz::{analyse, HertzGeometry};
+use tribodem_materials::{effective_modulus, Material};
+use tribodem_validation::Tolerance;
+
+/// Arguments of `tribodem hertz`.
+#[derive(Args, Debug)]
+pub struct HertzArgs {
+    /// Normal load P (N); with --line, the total load on a length --thickness.
+    #[arg(long)]
+    pub load: f64,
+    /// Radius of the ball or cylinder R (m); the sample is flat.
+    #[arg(long)]
+    pub radius: f64,
+    /// Young's modulus of the ball (Pa).
+    #[arg(long)]
+    pub e1: f64,
+    /// Poisson ratio of the ball.
+    #[arg(long)]
+    pub nu1: f64,
+    /// Young's modulus of the sample (Pa).
+    #[arg(long)]
+    pub e2: f64,
+    /// Poisson ratio of the sample.
+    #[arg(long)]
+    pub nu2: f64,
+    /// Line contact (2D discs / cylinder on flat): the load acts on a length --thickness.
+    #[arg(long)]
+    pub line: bool,
+    /// Out-of-plane length of the line contact (m).
+    #[arg(long, default_value_t = 1.0)]
+    pub thickness: f64,
+    /// Fracture toughness K_IC of the sample (Pa·√m), for the cone-crack length.
+    #[arg(long)]
+    pub kic: Option<f64>,
+    /// Dimensionless cone-crack constant χ (0.1…1).
+    #[arg(long, default_value_t = 0.5)]
+    pub chi: f64,
+    /// Write the results as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+fn check(name: &str, v: f64, ok: bool, what: &str) -> Result<()> {
+    if ok && v.is_finite() {
+        Ok(())
+    } else {
+        anyhow::bail!("--{name} = {v}: {what}")
+    }
+}
+
+pub fn hertz(a: HertzArgs) -> Result<ExitCode> {
+    check("load", a.load, a.load >= 0.0, "the load must be ≥ 0 N")?;
+    check(
+        "radius",
+        a.radius,
+        a.radius > 0.0,
+        "the radius must be > 0 m",
+    )?;
+    check("e1", a.e1, a.e1 > 0.0, "Young's modulus must be > 0 Pa")?;
+    check("e2", a.e2, a.e2 > 0.0, "Young's modulus must be > 0 Pa")?;
+    check(
+        "nu1",
+        a.nu1,
+        a.nu1 > -1.0 && a.nu1 < 0.5,
+        "needs −1 < ν < 0.5",
+    )?;
+    check(
+        "nu2",
+        a.nu2,
+        a.nu2 > -1.0 && a.nu2 < 0.5,
+        "needs −1 < ν < 0.5",
+    )?;
+    check("thickness", a.thickness, a.thickness > 0.0, "must be > 0 m")?;
+    if let Some(k) = a.kic {
+        check("kic", k, k > 0.0, "K_IC must be > 0 Pa·√m")?;
+    }
+    let ball = Material::new("ball", a.e1, a.nu1, 1.0);
+    let sample = Material::new("sample", a.e2, a.nu2, 1.0);
+    let e_star = effective_modulus(&ball, Some(&sample));
+    let (geometry, load) = if a.line {
+        (HertzGeometry::Line, a.load / a.thickness)
+    } else {
+        (HertzGeometry::Point, a.load)
+    };
+    let r = analyse(
+        geometry,
+        load,
+        a.radius,
+        e_star,
+        a.nu2,
+        a.kic.map(|k| (k, a.chi)),
+    );
+    let size = if a.line {
+        "contact half-width b"
+    } else {
+        "contact radius a"
+    };
+    println!(
+        "Hertz {} contact, P = {} N{}",
+        if a.line { "line" } else { "point" },
+        a.load,
+        if a.line {
+            format!(" on {} m (P' = {:.6e} N/m)", a.thickness, load)
+        } else {
+            String::new()
+        }
+    );
+    println!(
+        "  {:<34} {:>14.6e} Pa",
+        "effective modulus E*", r.effective_modulus
+    );
+    println!("  {:<34} {:>14.6e} m", size, r.contact_radius);
+    println!(
+        "  {:<34} {:>14.6e} Pa",
+        "maximum pressure p0", r.max_pressure
+    );
+    println!(
+        "  {:<34} {:>14.6e} Pa",
+        "maximum tensile stress (edge)", r.max_tensile_stress
+    );
+    println!(
+        "  {:<34} {:>14.6e} Pa",
+        "maximum subsurface shear τ1", r.max_shear_stress
+    );
+    println!("  {:<34} {:>14.6e} m", "depth of τ1", r.max_shear_depth);
+    match r.indentation {
+        Some(d) => println!("  {:<34} {:>14.6e} m", "indentation δ", d),
+        None => println!(
+            "  {:<34} {:>14} (no unique P'–δ relation for a line contact, Johnson §5.6)",
+            "indentation δ", "—"
+        ),
+    }
+    if let Some(c) = r.cone_crack_length {
+        println!(
+            "  {:<34} {:>14.6e} m  (c = (χP/K_IC)^(2/3), χ = {})",
+            "cone-crack length c", c, a.chi
+        );
+    }
+    println!(
+        "E* uses 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2 (Johnson 1985); stresses are the sample's (ν2)."
+    );
+    if let Some(path) = a.json {
+        std::fs::write(&path, serde_json::to_string_pretty(&r)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `tribodem validate`.
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    /// Write the results as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Only cases whose id starts with this (e.g. `CO`, `HZ-2`).
+    #[arg(long)]
+    pub only: Option<String>,
+}
+
+#[derive(Serialize)]
+struct CaseRow<'a> {
+    id: &'a str,
+    quantity: &'a str,
+    passed: bool,
+    expected: f64,
+    got: f64,
+    tolerance: Tolerance,
+    source: &'a str,
+}
+
+#[derive(Serialize)]
+struct Unsupported<'a> {
+    id: &'a str,
+    name: &'a str,
+    reason: &'a str,
+}
+
+pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
+    let prefix = a.only.unwrap_or_default();
+    let cases: Vec<_> = tribodem_validation::all_cases()
+        .into_iter()
+        .filter(|c| c.id.starts_with(&prefix))
+        .collect();
+    let mut checks = Vec::new();
+    let mut unsupported = Vec::new();
+    for c in &cases {
+        match c.unsupported {
+            Some(reason) => unsupported.push(Unsupported {
+                id: c.id,
+                name: c.name,
+                reason,
+            }),
+            None => checks.extend((c.run)()),
+        }
+    }
+    println!(
+        "{:<7} {:<48} {:>14} {:>14} {:>16}  pass  source",
+        "id", "quantity", "expected", "got", "tolerance"
+    );
+    for c in &checks {
+        let tol = match c.tolerance {
+            Tolerance::Relative(t) => format!("rel {t:.0e}"),
+            Tolerance::Absolute(t) => format!("abs {t:.0e}"),
+        };
+        println!(
+            "{:<7} {:<48} {:>14.6e} {:>14.6e} {:>16}  {}  {}",
+            c.id,
+            c.quantity,
+            c.expected,
+            c.got,
+            tol,
+            if c.passed { "yes " } else { "NO  " },
+            c.source
+        );
+    }
+    for u in &unsupported {
+        println!("{:<7} {:<48} unsupported: {}", u.id, u.name, u.reason);
+    }
+    let failed = checks.iter().filter(|c| !c.passed).count();
+    let supported = cases.len() - unsupported.len();
+    println!(
+        "validate: {} checks in {} supported cases: {} passed, {} failed; {} cases unsupported",
+        checks.len(),
+        supported,
+        checks.len() - failed,
+        failed,
+        unsupported.len()
+    );
+    if let Some(path) = a.json {
+        let rows: Vec<CaseRow> = checks
+            .iter()
+            .map(|c| CaseRow {
+                id: &c.id,
+                quantity: &c.quantity,
+                passed: c.passed,
+                expected: c.expected,
+                got: c.got,
+                tolerance: c.tolerance,
+                source: &c.source,
+            })
+            .collect();
+        let doc = serde_json::json!({ "cases": rows, "unsupported": unsupported });
+        std::fs::write(&path, serde_json::to_string_pretty(&doc)?)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
