@@ -13,31 +13,31 @@ use tribodem_validation::Tolerance;
 #[derive(Args, Debug)]
 pub struct HertzArgs {
     /// Normal load P (N); with --line, the total load on a length --thickness.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub load: f64,
     /// Radius of the ball or cylinder R (m); the sample is flat.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub radius: f64,
     /// Young's modulus of the ball (Pa).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub e1: f64,
     /// Poisson ratio of the ball.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub nu1: f64,
     /// Young's modulus of the sample (Pa).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub e2: f64,
     /// Poisson ratio of the sample.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub nu2: f64,
     /// Line contact (2D discs / cylinder on flat): the load acts on a length --thickness.
     #[arg(long)]
     pub line: bool,
     /// Out-of-plane length of the line contact (m).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub thickness: f64,
     /// Fracture toughness K_IC of the sample (Pa·√m), for the cone-crack length.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub kic: Option<f64>,
     /// Dimensionless cone-crack constant χ (0.1…1).
     #[arg(long, default_value_t = 0.5)]

@@ -13,6 +13,7 @@ use tribodem_core::*;
 use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
 use tribodem_materials::{rayleigh_time_step, Material};
 use tribodem_solvers::explicit::{RunPlan, StageChange, StagePlan, WallRebuild};
+use tribodem_solvers::hertz_probe::{record_hertz_predictions, HertzProbe, HertzProbes};
 use tribodem_solvers::timestep::{pair_critical_time_step, Lightest};
 
 /// Options of a build.
@@ -666,8 +667,35 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     world.insert_resource(plan);
     world.insert_resource(RunPlan { total_steps });
     world.insert_resource(options.recorder.unwrap_or_default());
+    let mut probes = HertzProbes::default();
+    for (k, a) in s.analytics.iter().enumerate() {
+        let AnalyticsSpec::Hertz {
+            body,
+            sample,
+            geometry,
+            fracture_toughness,
+            chi,
+        } = a;
+        if !s.bodies.iter().any(|b| &b.name == body) {
+            return Err(ctx.inconsistent(format!("analytics[{k}]: no rigid body named `{body}`")));
+        }
+        let table = world.resource::<MaterialTable>();
+        let sample = material_index(table, sample, &format!("analytics[{k}]"), &ctx)?;
+        let crack = (*fracture_toughness > 0.0).then_some((*fracture_toughness, *chi));
+        probes.0.push(HertzProbe {
+            body: body.clone(),
+            sample,
+            geometry: *geometry,
+            crack,
+        });
+    }
+    let has_probes = !probes.0.is_empty();
+    world.insert_resource(probes);
     let mut schedule = new_step_schedule(LogLevel::Ignore);
     tribodem_solvers::add_explicit_solver(&mut schedule);
+    if has_probes {
+        schedule.add_systems(record_hertz_predictions.in_set(StepSystems::Measure));
+    }
     let simulation = Simulation::new(world, schedule, options.threads, total_steps)
         .map_err(|e| ctx.inconsistent(e))?;
     Ok(Experiment {

@@ -60,6 +60,35 @@ pub struct Scenario {
     /// The domain; a particle leaving it stops the run.
     #[serde(default)]
     pub domain: DomainSpec,
+    /// Analytic solutions run beside the solver, recorded next to the measurements.
+    #[serde(default)]
+    pub analytics: Vec<AnalyticsSpec>,
+}
+
+/// An analytic solution run beside the solver.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum AnalyticsSpec {
+    /// Hertz predictions for the load measured on a rigid body pressed on a sample
+    /// (`/hertz/BODY`): contact size, pressures, stresses, indentation, cone crack.
+    Hertz {
+        /// Name of the rigid body.
+        body: String,
+        /// Material of the sample.
+        sample: String,
+        /// `point` (sphere on flat, load in N) or `line` (disc on flat, load per thickness).
+        geometry: tribodem_contact_laws::hertz::HertzGeometry,
+        /// Sample fracture toughness K_IC (Pa·√m), 0 = no cone-crack prediction.
+        #[serde(default)]
+        fracture_toughness: f64,
+        /// Cone-crack constant χ (dimensionless).
+        #[serde(default = "half")]
+        chi: f64,
+    },
+}
+
+fn half() -> f64 {
+    0.5
 }
 
 fn one() -> f64 {

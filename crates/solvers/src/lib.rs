@@ -10,6 +10,7 @@
 )]
 
 pub mod explicit;
+pub mod hertz_probe;
 pub mod timestep;
 
 pub use explicit::add_explicit_solver;
