@@ -97,6 +97,10 @@ pub trait ContactLaw: Send + Sync + Debug {
     fn uses_material_moduli(&self) -> bool {
         false
     }
+    /// The built-in law behind this one, if it is one (lets solvers call it statically).
+    fn as_composed(&self) -> Option<&ComposedLaw> {
+        None
+    }
 }
 
 /// Build a law for one pair from its spec.
@@ -298,8 +302,29 @@ impl ContactLaw for ComposedLaw {
         &self.name
     }
 
-    #[inline]
     fn response(&self, s: &ContactState, h: &mut ContactHistory) -> ContactResponse {
+        self.respond(s, h)
+    }
+
+    fn stiffness(&self, effective_radius: f64, effective_mass: f64, overlap: f64) -> StiffnessEstimate {
+        self.stiffness_at(effective_radius, effective_mass, overlap)
+    }
+
+    fn uses_material_moduli(&self) -> bool {
+        matches!(self.normal, Normal::Hertz { .. })
+            || matches!(self.tangential, Tangential::Mindlin { .. })
+    }
+
+    fn as_composed(&self) -> Option<&ComposedLaw> {
+        Some(self)
+    }
+}
+
+impl ComposedLaw {
+    /// The force law; `ContactLaw::response` calls this, and solvers call it directly so
+    /// that it inlines into their loop.
+    #[inline]
+    pub fn respond(&self, s: &ContactState, h: &mut ContactHistory) -> ContactResponse {
         let n = s.normal;
         let overlap = s.overlap;
         if overlap <= 0.0 {
@@ -327,18 +352,9 @@ impl ContactLaw for ComposedLaw {
         let mut damping_energy = -applied_damping * vn * s.dt;
         let mut friction_energy = 0.0;
 
-        // Project the tangential history onto the current tangent, keeping its magnitude
-        // (LAMMPS gran/*/history "rotate" step).
-        let project = |v: Vector| -> Vector {
-            let mag = v.length();
-            let p = v - n * v.dot(n);
-            let pm = p.length();
-            if pm > 0.0 {
-                p * (mag / pm)
-            } else {
-                Vector::ZERO
-            }
-        };
+        // Keep the tangential history in the current tangent plane by removing its normal
+        // component, as LAMMPS `gran/hooke/history` does ("rotate shear displacements").
+        let project = |v: Vector| -> Vector { v - n * v.dot(n) };
         let limit = |mu: f64| mu * normal_force.abs();
         let mut kt_current = 0.0;
         let tangential_force = match self.tangential {
@@ -356,10 +372,10 @@ impl ContactLaw for ComposedLaw {
                 let damp = vt * (s.effective_mass * gamma_t);
                 let mut ft = -(xi * stiffness) - damp;
                 let cap = limit(friction);
-                let ft_mag = ft.length();
+                let ft2 = ft.length_squared();
                 let mut xi_new = xi;
-                if ft_mag > cap {
-                    ft *= cap / ft_mag;
+                if ft2 > cap * cap {
+                    ft *= cap / ft2.sqrt();
                     xi_new = -(ft + damp) / stiffness;
                     // slip energy = spring force · slip (PFC): k ξ_new · (ξ_trial − ξ_new)
                     friction_energy += stiffness * xi_new.dot(xi - xi_new);
@@ -378,9 +394,9 @@ impl ContactLaw for ComposedLaw {
                 kt_current = kt;
                 let trial = project(h.tangential) - vt * (kt * s.dt);
                 let cap = limit(friction);
-                let mag = trial.length();
-                let ft = if mag > cap {
-                    trial * (cap / mag)
+                let mag2 = trial.length_squared();
+                let ft = if mag2 > cap * cap {
+                    trial * (cap / mag2.sqrt())
                 } else {
                     trial
                 };
@@ -421,7 +437,8 @@ impl ContactLaw for ComposedLaw {
         }
     }
 
-    fn stiffness(
+    /// Stiffness at a reference state (see `ContactLaw::stiffness`).
+    pub fn stiffness_at(
         &self,
         effective_radius: f64,
         effective_mass: f64,
@@ -450,10 +467,6 @@ impl ContactLaw for ComposedLaw {
         }
     }
 
-    fn uses_material_moduli(&self) -> bool {
-        matches!(self.normal, Normal::Hertz { .. })
-            || matches!(self.tangential, Tangential::Mindlin { .. })
-    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
-use tribodem_contact_laws::{ContactHistory, ContactLaw};
+use tribodem_contact_laws::{ContactHistory, ContactLaw, ContactResponse, ContactState};
 use tribodem_geometry::{NeighbourList, Vector, WallCandidate};
 use tribodem_materials::Material;
 
@@ -101,6 +101,11 @@ pub struct PairTable {
     pub table: Vec<u16>,
     /// The laws.
     pub laws: Vec<Arc<dyn ContactLaw>>,
+    /// Copies of the built-in laws (None for user laws), indexed like `laws`.
+    pub composed: Vec<Option<tribodem_contact_laws::ComposedLaw>>,
+    /// M×M distances (m) at which each pair's law acts across a gap (its `range()`), so the
+    /// hot loop needs no virtual call to reject a far candidate.
+    pub ranges: Vec<f64>,
 }
 
 impl PairTable {
@@ -110,26 +115,70 @@ impl PairTable {
         &*self.laws[self.table[a as usize * self.count + b as usize] as usize]
     }
 
+    /// Response of the law between materials a and b: built-in laws are called statically
+    /// (inlined into the solver loop), user laws through their trait object.
+    #[inline]
+    pub fn respond(&self, a: u16, b: u16, state: &ContactState, history: &mut ContactHistory) -> ContactResponse {
+        let k = self.table[a as usize * self.count + b as usize] as usize;
+        match &self.composed[k] {
+            Some(law) => law.respond(state, history),
+            None => self.laws[k].response(state, history),
+        }
+    }
+
+    /// Range (m) of the law between materials a and b.
+    #[inline]
+    pub fn range(&self, a: u16, b: u16) -> f64 {
+        self.ranges[a as usize * self.count + b as usize]
+    }
+
+    /// Fill `ranges` and `composed` from the laws (call after changing `table` or `laws`).
+    pub fn update_ranges(&mut self) {
+        self.composed = self.laws.iter().map(|l| l.as_composed().cloned()).collect();
+        self.ranges = self
+            .table
+            .iter()
+            .map(|&k| self.laws.get(k as usize).map_or(0.0, |l| l.range()))
+            .collect();
+    }
+
     /// Largest distance at which any law acts across a gap (m).
     pub fn max_range(&self) -> f64 {
         self.laws.iter().map(|l| l.range()).fold(0.0, f64::max)
     }
 }
 
-/// Contiguous per-particle arrays indexed by [`crate::ParticleId`], gathered from the
-/// components each step for the hot loops (the solver's working copy, not the truth).
+/// Contiguous per-particle arrays indexed by [`crate::ParticleId`]: the solver's working copy.
+/// Components changed by anyone else are gathered in at the start of a step, and every
+/// component is written back at the end of it, so the components are the truth between steps.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ParticleStore {
     /// Positions (m).
     pub position: Vec<Vector>,
     /// Velocities (m/s).
     pub velocity: Vec<Vector>,
+    /// Orientations (rad).
+    pub angle: Vec<f64>,
     /// Angular velocities (rad/s).
     pub angular_velocity: Vec<f64>,
     /// Radii (m).
     pub radius: Vec<f64>,
+    /// Masses (kg).
+    pub mass: Vec<f64>,
+    /// Moments of inertia (kg·m²).
+    pub inertia: Vec<f64>,
+    /// How each particle moves.
+    pub motion: Vec<crate::Motion>,
+    /// Applied force of a `Drive::Force` body (N), zero otherwise.
+    pub applied: Vec<Vector>,
+    /// Total force at the end of the last step (N): what the first half-kick uses.
+    pub total_force: Vec<Vector>,
+    /// Total torque at the end of the last step (N·m).
+    pub total_torque: Vec<f64>,
     /// Mass seen by contacts (kg): infinite for fixed and kinematic particles.
     pub contact_mass: Vec<f64>,
+    /// 1 / `contact_mass` (1/kg): 0 for fixed and kinematic particles.
+    pub inverse_mass: Vec<f64>,
     /// Material indices.
     pub material: Vec<u16>,
     /// Contact + bond force this step (N).
@@ -139,6 +188,14 @@ pub struct ParticleStore {
 }
 
 impl ParticleStore {
+    /// Set how particle i moves, keeping the contact masses consistent.
+    pub fn set_motion(&mut self, i: usize, motion: crate::Motion) {
+        self.motion[i] = motion;
+        let free = motion.is_free();
+        self.contact_mass[i] = if free { self.mass[i] } else { f64::INFINITY };
+        self.inverse_mass[i] = if free { 1.0 / self.mass[i] } else { 0.0 };
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.position.len()
@@ -153,9 +210,17 @@ impl ParticleStore {
     pub fn resize(&mut self, n: usize) {
         self.position.resize(n, Vector::ZERO);
         self.velocity.resize(n, Vector::ZERO);
+        self.angle.resize(n, 0.0);
         self.angular_velocity.resize(n, 0.0);
         self.radius.resize(n, 0.0);
+        self.mass.resize(n, 0.0);
+        self.inertia.resize(n, 0.0);
+        self.motion.resize(n, crate::Motion::Free);
+        self.applied.resize(n, Vector::ZERO);
+        self.total_force.resize(n, Vector::ZERO);
+        self.total_torque.resize(n, 0.0);
         self.contact_mass.resize(n, 0.0);
+        self.inverse_mass.resize(n, 0.0);
         self.material.resize(n, 0);
         self.force.resize(n, Vector::ZERO);
         self.torque.resize(n, 0.0);

@@ -46,6 +46,11 @@ impl Simulation {
             .num_threads(threads)
             .build()
             .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+        // bevy's `par_iter_mut` runs on its own compute pool (one per process): size it alike.
+        let n = pool.current_num_threads();
+        bevy_tasks::ComputeTaskPool::get_or_init(|| {
+            bevy_tasks::TaskPoolBuilder::new().num_threads(n).build()
+        });
         Ok(Self {
             world,
             schedule,

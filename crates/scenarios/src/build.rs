@@ -241,6 +241,8 @@ fn pair_table(
         count: n,
         table: vec![u16::MAX; n * n],
         laws: Vec::new(),
+        composed: Vec::new(),
+        ranges: Vec::new(),
     };
     for &(a, b) in used {
         if out.table[a as usize * n + b as usize] != u16::MAX {
@@ -271,6 +273,7 @@ fn pair_table(
         out.table[a as usize * n + b as usize] = index;
         out.table[b as usize * n + a as usize] = index;
     }
+    out.update_ranges();
     Ok(out)
 }
 

@@ -11,51 +11,16 @@ use tribodem_geometry::{
 /// Particles per parallel work item; fixed so reductions do not depend on the thread count.
 const CHUNK: usize = 512;
 
-/// Copy positions, velocities and contact masses into the solver arrays.
-pub fn gather_particles(
-    mut store: ResMut<ParticleStore>,
-    mut walls_store: ResMut<WallStore>,
-    particles: Query<(
-        &ParticleId,
-        &Position,
-        &Velocity,
-        &AngularVelocity,
-        &Radius,
-        &Mass,
-        &MaterialIndex,
-        &Motion,
-    )>,
-    walls: Query<&Wall>,
-) {
-    let n = particles.iter().len();
-    if store.len() != n {
-        store.resize(n);
-    }
-    let s = &mut *store;
-    for (id, x, v, w, r, m, mat, motion) in &particles {
-        let i = id.0 as usize;
-        s.position[i] = x.0;
-        s.velocity[i] = v.0;
-        s.angular_velocity[i] = w.0;
-        s.radius[i] = r.0;
-        s.contact_mass[i] = if motion.is_free() { m.0 } else { f64::INFINITY };
-        s.material[i] = mat.0;
-    }
+/// Copy the walls into the solver arrays.
+pub fn gather_walls(mut walls_store: ResMut<WallStore>, walls: Query<&Wall>) {
     let nw = walls.iter().len();
     let ws = &mut *walls_store;
     if ws.shapes.len() != nw {
-        ws.shapes.resize(
-            nw,
-            WallShape::Segment {
-                start: Vector::ZERO,
-                end: Vector::ZERO,
-            },
-        );
+        ws.shapes.resize(nw, WallShape::Segment { start: Vector::ZERO, end: Vector::ZERO });
         ws.velocities.resize(nw, Vector::ZERO);
         ws.materials.resize(nw, 0);
         ws.displacement.resize(nw, Vector::ZERO);
-        ws.displacement_at_build
-            .resize(nw, Vector::splat(f64::INFINITY));
+        ws.displacement_at_build.resize(nw, Vector::splat(f64::INFINITY));
         ws.reaction.resize(nw, Vector::ZERO);
     }
     for wall in &walls {
@@ -206,10 +171,11 @@ pub fn particle_contact_forces(
         velocity,
         angular_velocity,
         radius,
-        contact_mass,
+        inverse_mass,
         material,
         force,
         torque,
+        ..
     } = &mut *store;
     let ContactStore {
         neighbours,
@@ -244,12 +210,12 @@ pub fn particle_contact_forces(
             let mut sums = Sums::default();
             for (local_i, (fi_out, ti_out)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
                 let i = p0 + local_i;
-                let (xi, vi, wi, ri, mi) = (
+                let (xi, vi, wi, ri, inv_i) = (
                     position[i],
                     velocity[i],
                     angular_velocity[i],
                     radius[i],
-                    contact_mass[i],
+                    inverse_mass[i],
                 );
                 let mat_i = material[i];
                 let mut fi = Vector::ZERO;
@@ -257,11 +223,10 @@ pub fn particle_contact_forces(
                 for k in offsets[i] as usize..offsets[i + 1] as usize {
                     let j = partners[k] as usize;
                     let lk = k - k0;
-                    let law = table.law(mat_i, material[j]);
                     let rj = radius[j];
                     let d = xi - position[j];
                     let dist2 = d.length_squared();
-                    let reach = ri + rj + law.range();
+                    let reach = ri + rj + table.range(mat_i, material[j]);
                     if dist2 >= reach * reach || dist2 == 0.0 {
                         hist[lk] = ContactHistory::default();
                         pf[lk] = Vector::ZERO;
@@ -279,17 +244,16 @@ pub fn particle_contact_forces(
                     let bj = normal * rj;
                     let vrel = (vi + cross_scalar(wi, bi))
                         - (velocity[j] + cross_scalar(angular_velocity[j], bj));
-                    let mj = contact_mass[j];
                     let state = ContactState {
                         normal,
                         overlap,
                         relative_velocity: vrel,
                         relative_angular_velocity: wi - angular_velocity[j],
                         effective_radius: ri * rj / (ri + rj),
-                        effective_mass: tribodem_materials::effective_mass(mi, mj),
+                        effective_mass: 1.0 / (inv_i + inverse_mass[j]),
                         dt,
                     };
-                    let r = law.response(&state, &mut hist[lk]);
+                    let r = table.respond(mat_i, material[j], &state, &mut hist[lk]);
                     fi += r.force;
                     ti += cross(bi, r.force) + r.rolling_torque;
                     pf[lk] = r.force;
@@ -381,7 +345,7 @@ pub fn wall_contact_forces(
                 effective_mass: s.contact_mass[i],
                 dt,
             };
-            let resp = law.response(&state, hist);
+            let resp = table.respond(s.material[i], materials[w], &state, hist);
             let torque = cross(arm, resp.force) + resp.rolling_torque;
             let sums = Sums {
                 stored: resp.energy.stored,
@@ -413,24 +377,21 @@ pub fn wall_contact_forces(
 /// The work that kinematic bodies and moving walls do on the particles over the step is
 /// booked here as external work, with the trapezoid of the old and new reactions:
 /// W += −½(R_old + R_new) · v h.
-#[allow(clippy::type_complexity)]
 pub fn measure_reactions(
     config: Res<IntegratorConfig>,
     store: Res<ParticleStore>,
     walls_store: Res<WallStore>,
     mut ledger: ResMut<EnergyLedger>,
-    mut bodies: Query<
-        (&ParticleId, &Velocity, &Motion, &mut Reaction),
-        (With<RigidBody>, Without<Wall>),
-    >,
+    mut bodies: Query<(&ParticleId, &mut Reaction), (With<RigidBody>, Without<Wall>)>,
     mut walls: Query<(&Wall, &mut Reaction), Without<RigidBody>>,
 ) {
     let h = config.dt;
     let mut work = 0.0;
-    for (id, v, motion, mut r) in &mut bodies {
-        let new = store.force[id.0 as usize];
-        if !motion.is_free() {
-            work -= 0.5 * (r.0 + new).dot(v.0) * h;
+    for (id, mut r) in &mut bodies {
+        let i = id.0 as usize;
+        let new = store.force[i];
+        if !store.motion[i].is_free() {
+            work -= 0.5 * (r.0 + new).dot(store.velocity[i]) * h;
         }
         r.0 = new;
     }

@@ -1,63 +1,142 @@
-//! Velocity Verlet for discs and spheres, with local and viscous damping.
+//! Velocity Verlet for discs and spheres on the solver arrays, with local and viscous
+//! damping; and the synchronisation of the arrays with the components.
 
 use super::drives::drive_velocity;
 use bevy_ecs::prelude::*;
+use rayon::prelude::*;
 use tribodem_core::*;
 use tribodem_geometry::Vector;
 
-type FreeParticle<'a> = (
-    &'a mut Position,
-    &'a mut Velocity,
-    &'a mut Angle,
-    &'a mut AngularVelocity,
+/// Particles per parallel work item; fixed so sums do not depend on the thread count.
+pub(crate) const CHUNK: usize = 1024;
+
+type Synced<'a> = (
+    &'a ParticleId,
+    &'a Position,
+    &'a Velocity,
+    &'a Angle,
+    &'a AngularVelocity,
+    &'a Radius,
     &'a Mass,
     &'a MomentOfInertia,
+    &'a MaterialIndex,
+    &'a Motion,
     &'a Force,
     &'a Torque,
-    &'a Motion,
     Option<&'a Drive>,
 );
 
-/// First half: v ← v + F/m·h/2 and x ← x + v·h for free particles and free bodies;
-/// prescribed particles move with their velocity. Gravity's work is booked here, since
-/// Δx is exactly v·h.
-pub fn integrate_first_half(
-    config: Res<IntegratorConfig>,
-    mut ledger: ResMut<EnergyLedger>,
-    mut particles: Query<FreeParticle, Without<Wall>>,
+/// The state a user system may edit between steps. Angle, inertia, material, force, torque
+/// and drives are set-up data or solver output; editing them mid-run needs a stage change
+/// (or a matching edit of one of these). Watching fewer components keeps the scan cheap.
+type AnyChange = Or<(
+    Changed<Position>,
+    Changed<Velocity>,
+    Changed<AngularVelocity>,
+    Changed<Motion>,
+    Changed<Radius>,
+    Changed<Mass>,
+)>;
+
+/// Gather into the arrays the particles whose components someone changed since the last step
+/// (all of them at the first step). The solver's own write-back bypasses change detection,
+/// so this sees only edits by user systems, stage changes and set-up. The scan for changes
+/// runs in parallel; the (rare) changed particles are then copied in id order.
+pub fn sync_into_store(
+    mut store: ResMut<ParticleStore>,
+    all: Query<&ParticleId>,
+    changed: Query<(Entity, &ParticleId), AnyChange>,
+    data: Query<Synced>,
 ) {
-    let h = config.dt;
-    let g = config.gravity;
-    let mut gravity_work = 0.0;
-    for (mut x, mut v, mut angle, mut omega, m, inertia, f, t, motion, drive) in &mut particles {
-        match motion {
-            Motion::Free => {
-                v.0 += f.0 * (0.5 * h / m.0);
-                omega.0 += t.0 * (0.5 * h / inertia.0);
-                let dx = v.0 * h;
-                x.0 += dx;
-                angle.0 += omega.0 * h;
-                gravity_work += m.0 * g.dot(dx);
-                if let Some(Drive::Force { force }) = drive {
-                    gravity_work += force.dot(dx);
+    let n = all.iter().len();
+    if store.len() != n {
+        store.resize(n);
+    }
+    // changes are rare (all particles only at the first step): one lock per changed particle
+    let found = std::sync::Mutex::new(Vec::new());
+    changed.par_iter().for_each(|(e, id)| {
+        found.lock().unwrap_or_else(|p| p.into_inner()).push((id.0, e));
+    });
+    let mut found = found.into_inner().unwrap_or_else(|p| p.into_inner());
+    found.sort_unstable_by_key(|(id, _)| *id);
+    found.dedup_by_key(|(id, _)| *id);
+    let s = &mut *store;
+    for (_, e) in found {
+        let Ok((id, x, v, a, w, r, m, inertia, mat, motion, f, t, drive)) = data.get(e) else { continue };
+        let i = id.0 as usize;
+        s.position[i] = x.0;
+        s.velocity[i] = v.0;
+        s.angle[i] = a.0;
+        s.angular_velocity[i] = w.0;
+        s.radius[i] = r.0;
+        s.mass[i] = m.0;
+        s.inertia[i] = inertia.0;
+        s.material[i] = mat.0;
+        s.set_motion(i, *motion);
+        s.total_force[i] = f.0;
+        s.total_torque[i] = t.0;
+        s.applied[i] = match drive {
+            Some(Drive::Force { force }) => *force,
+            _ => Vector::ZERO,
+        };
+    }
+}
+
+/// First half: v ← v + F/m·h/2 and x ← x + v·h for free particles; prescribed particles move
+/// with their velocity. The work of gravity and applied forces is booked here (Δx = v·h).
+pub fn integrate_first_half(config: Res<IntegratorConfig>, mut store: ResMut<ParticleStore>, mut ledger: ResMut<EnergyLedger>) {
+    let (h, g) = (config.dt, config.gravity);
+    let ParticleStore {
+        position,
+        velocity,
+        angle,
+        angular_velocity,
+        mass,
+        inertia,
+        motion,
+        applied,
+        total_force,
+        total_torque,
+        ..
+    } = &mut *store;
+    let work: Vec<f64> = position
+        .par_chunks_mut(CHUNK)
+        .zip(velocity.par_chunks_mut(CHUNK))
+        .zip(angle.par_chunks_mut(CHUNK))
+        .zip(angular_velocity.par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(c, (((xs, vs), angles), ws))| {
+            let mut work = 0.0;
+            for (k, (((x, v), a), w)) in xs.iter_mut().zip(vs).zip(angles).zip(ws).enumerate() {
+                let i = c * CHUNK + k;
+                match motion[i] {
+                    Motion::Free => {
+                        *v += total_force[i] * (0.5 * h / mass[i]);
+                        *w += total_torque[i] * (0.5 * h / inertia[i]);
+                        let dx = *v * h;
+                        *x += dx;
+                        *a += *w * h;
+                        work += (g * mass[i] + applied[i]).dot(dx);
+                    }
+                    Motion::Fixed => {
+                        *v = Vector::ZERO;
+                        *w = 0.0;
+                    }
+                    Motion::Prescribed {
+                        velocity,
+                        angular_velocity,
+                    } => {
+                        *v = velocity;
+                        *w = angular_velocity;
+                        *x += velocity * h;
+                        *a += angular_velocity * h;
+                    }
                 }
             }
-            Motion::Fixed => {
-                v.0 = Vector::ZERO;
-                omega.0 = 0.0;
-            }
-            Motion::Prescribed {
-                velocity,
-                angular_velocity,
-            } => {
-                v.0 = *velocity;
-                omega.0 = *angular_velocity;
-                x.0 += *velocity * h;
-                angle.0 += angular_velocity * h;
-            }
-        }
-    }
-    ledger.external_work += gravity_work;
+            work
+        })
+        .collect();
+    ledger.external_work += work.iter().sum::<f64>();
 }
 
 /// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
@@ -65,59 +144,47 @@ pub fn integrate_first_half(
 pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
-    mut bodies: Query<
-        (
-            &mut Position,
-            &mut Velocity,
-            &mut Angle,
-            &mut AngularVelocity,
-            &mut Motion,
-            &Drive,
-            &DriveStart,
-            &Reaction,
-        ),
-        With<RigidBody>,
-    >,
+    mut store: ResMut<ParticleStore>,
+    bodies: Query<(&ParticleId, &Drive, &DriveStart, &Reaction), With<RigidBody>>,
 ) {
     let h = config.dt;
-    for (mut x, mut v, mut angle, mut omega, mut motion, drive, start, reaction) in &mut bodies {
-        match drive_velocity(drive, start, x.0, reaction.0, clock.time, h) {
+    for (id, drive, start, reaction) in &bodies {
+        let i = id.0 as usize;
+        // the position before this step's drift (the first half already moved prescribed bodies)
+        let before = match store.motion[i] {
+            Motion::Prescribed { velocity, .. } => store.position[i] - velocity * h,
+            _ => store.position[i],
+        };
+        match drive_velocity(drive, start, before, reaction.0, clock.time, h) {
             Some(velocity) => {
                 let angular_velocity = match drive {
-                    Drive::Velocity {
-                        angular_velocity, ..
-                    } => *angular_velocity,
+                    Drive::Velocity { angular_velocity, .. } => *angular_velocity,
                     _ => 0.0,
                 };
-                *motion = Motion::Prescribed {
-                    velocity,
-                    angular_velocity,
-                };
-                v.0 = velocity;
-                omega.0 = angular_velocity;
-                x.0 += velocity * h;
-                angle.0 += angular_velocity * h;
+                store.set_motion(i, Motion::Prescribed { velocity, angular_velocity });
+                store.velocity[i] = velocity;
+                store.angular_velocity[i] = angular_velocity;
+                store.position[i] = before + velocity * h;
             }
             None => {
-                if !motion.is_free() {
-                    // switched from kinematic to free: it is integrated from the next step
-                    *motion = Motion::Free;
+                if !store.motion[i].is_free() {
+                    // switched from kinematic to free: integrated from the next step on
+                    store.set_motion(i, Motion::Free);
                 }
+                store.applied[i] = match drive {
+                    Drive::Force { force } => *force,
+                    _ => Vector::ZERO,
+                };
             }
         }
     }
 }
 
 /// Walls move with their drive's velocity (work booked in `measure_reactions`).
-pub fn move_walls(
-    config: Res<IntegratorConfig>,
-    clock: Res<SimulationClock>,
-    mut walls: Query<(&mut Wall, &Drive, &DriveStart, &Reaction)>,
-) {
+pub fn move_walls(config: Res<IntegratorConfig>, clock: Res<SimulationClock>, mut walls: Query<(&mut Wall, &Drive, &DriveStart, &Reaction)>) {
     let h = config.dt;
     for (mut wall, drive, start, reaction) in &mut walls {
-        let v = drive_velocity(drive, start, wall.displacement, reaction.0, clock.time, h)
-            .unwrap_or(Vector::ZERO);
+        let v = drive_velocity(drive, start, wall.displacement, reaction.0, clock.time, h).unwrap_or(Vector::ZERO);
         wall.velocity = v;
         wall.displacement += v * h;
     }
@@ -126,66 +193,106 @@ pub fn move_walls(
 /// Cundall local damping: each component of F is reduced by α|F_k| against v_k (PFC).
 #[inline]
 fn local_damping(force: Vector, velocity: Vector, alpha: f64) -> Vector {
-    Vector::new(
-        -alpha * force.x.abs() * velocity.x.signum() * (velocity.x != 0.0) as i32 as f64,
-        -alpha * force.y.abs() * velocity.y.signum() * (velocity.y != 0.0) as i32 as f64,
-    )
+    let c = |f: f64, v: f64| if v == 0.0 { 0.0 } else { -alpha * f.abs() * v.signum() };
+    Vector::new(c(force.x, velocity.x), c(force.y, velocity.y))
 }
 
-/// Second half: total force, damping, v ← v + F/m·h/2; kinetic energy of free particles.
-pub fn integrate_second_half(
-    config: Res<IntegratorConfig>,
-    store: Res<ParticleStore>,
-    mut ledger: ResMut<EnergyLedger>,
-    mut particles: Query<(
-        &ParticleId,
-        &mut Velocity,
-        &mut AngularVelocity,
-        &Mass,
-        &MomentOfInertia,
-        &mut Force,
-        &mut Torque,
-        &Motion,
-        Option<&Drive>,
-    )>,
-) {
-    let h = config.dt;
+#[derive(Clone, Copy, Default)]
+struct KineticSums {
+    kinetic: f64,
+    rotational: f64,
+    dissipated: f64,
+}
+
+/// Second half: total force (contacts + gravity + applied − damping), v ← v + F/m·h/2, and
+/// the kinetic energy of free particles.
+pub fn integrate_second_half(config: Res<IntegratorConfig>, mut store: ResMut<ParticleStore>, mut ledger: ResMut<EnergyLedger>) {
+    let (h, g) = (config.dt, config.gravity);
     let (alpha, c) = (config.local_damping, config.viscous_damping);
-    let mut kinetic = 0.0;
-    let mut rotational = 0.0;
-    let mut dissipated = 0.0;
-    for (id, mut v, mut omega, m, inertia, mut f, mut t, motion, drive) in &mut particles {
-        let i = id.0 as usize;
-        let contact = store.force[i];
-        let contact_torque = store.torque[i];
-        if !motion.is_free() {
-            f.0 = contact;
-            t.0 = contact_torque;
-            continue;
-        }
-        let applied = match drive {
-            Some(Drive::Force { force }) => *force,
-            _ => Vector::ZERO,
-        };
-        let mut total = contact + config.gravity * m.0 + applied;
-        let mut torque = contact_torque;
-        if alpha > 0.0 || c > 0.0 {
-            let fd = local_damping(total, v.0, alpha) - v.0 * (c * m.0);
-            let td = -alpha * torque.abs() * omega.0.signum() * (omega.0 != 0.0) as i32 as f64
-                - c * inertia.0 * omega.0;
-            dissipated -= (fd.dot(v.0) + td * omega.0) * h;
-            total += fd;
-            torque += td;
-        }
-        v.0 += total * (0.5 * h / m.0);
-        omega.0 += torque * (0.5 * h / inertia.0);
-        f.0 = total;
-        t.0 = torque;
-        let rot = 0.5 * inertia.0 * omega.0 * omega.0;
-        kinetic += 0.5 * m.0 * v.0.length_squared() + rot;
-        rotational += rot;
+    let ParticleStore {
+        velocity,
+        angular_velocity,
+        mass,
+        inertia,
+        motion,
+        applied,
+        force,
+        torque,
+        total_force,
+        total_torque,
+        ..
+    } = &mut *store;
+    let sums: Vec<KineticSums> = velocity
+        .par_chunks_mut(CHUNK)
+        .zip(angular_velocity.par_chunks_mut(CHUNK))
+        .zip(total_force.par_chunks_mut(CHUNK))
+        .zip(total_torque.par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(ci, (((vs, ws), fs), ts))| {
+            let mut sums = KineticSums::default();
+            for (k, (((v, w), f_out), t_out)) in vs.iter_mut().zip(ws).zip(fs).zip(ts).enumerate() {
+                let i = ci * CHUNK + k;
+                if !motion[i].is_free() {
+                    *f_out = force[i];
+                    *t_out = torque[i];
+                    continue;
+                }
+                let m = mass[i];
+                let mut total = force[i] + g * m + applied[i];
+                let mut t = torque[i];
+                if alpha > 0.0 || c > 0.0 {
+                    let fd = local_damping(total, *v, alpha) - *v * (c * m);
+                    let td = if *w == 0.0 { 0.0 } else { -alpha * t.abs() * w.signum() } - c * inertia[i] * *w;
+                    sums.dissipated -= (fd.dot(*v) + td * *w) * h;
+                    total += fd;
+                    t += td;
+                }
+                *v += total * (0.5 * h / m);
+                *w += t * (0.5 * h / inertia[i]);
+                *f_out = total;
+                *t_out = t;
+                let rot = 0.5 * inertia[i] * *w * *w;
+                sums.kinetic += 0.5 * m * v.length_squared() + rot;
+                sums.rotational += rot;
+            }
+            sums
+        })
+        .collect();
+    let (mut kinetic, mut rotational, mut dissipated) = (0.0, 0.0, 0.0);
+    for s in sums {
+        kinetic += s.kinetic;
+        rotational += s.rotational;
+        dissipated += s.dissipated;
     }
     ledger.kinetic = kinetic;
     ledger.rotational = rotational;
     ledger.local_damping += dissipated;
+}
+
+/// Write the arrays back to the components (in parallel; no change ticks, so that
+/// `sync_into_store` sees only other writers).
+pub fn write_back_components(
+    store: Res<ParticleStore>,
+    mut particles: Query<(
+        &ParticleId,
+        &mut Position,
+        &mut Velocity,
+        &mut Angle,
+        &mut AngularVelocity,
+        &mut Force,
+        &mut Torque,
+        &mut Motion,
+    )>,
+) {
+    let s = &*store;
+    particles.par_iter_mut().for_each(|(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion)| {
+        let i = id.0 as usize;
+        x.bypass_change_detection().0 = s.position[i];
+        v.bypass_change_detection().0 = s.velocity[i];
+        a.bypass_change_detection().0 = s.angle[i];
+        w.bypass_change_detection().0 = s.angular_velocity[i];
+        f.bypass_change_detection().0 = s.total_force[i];
+        t.bypass_change_detection().0 = s.total_torque[i];
+        *motion.bypass_change_detection() = s.motion[i];
+    });
 }

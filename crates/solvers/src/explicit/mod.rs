@@ -27,7 +27,11 @@ use tribodem_core::StepSystems;
 
 /// Add the explicit solver's systems to a step schedule.
 pub fn add_explicit_solver(schedule: &mut Schedule) {
-    schedule.add_systems(drives::apply_stage_changes.in_set(StepSystems::StageChanges));
+    schedule.add_systems(
+        (drives::apply_stage_changes, integrate::sync_into_store)
+            .chain()
+            .in_set(StepSystems::StageChanges),
+    );
     schedule.add_systems(
         (
             integrate::integrate_first_half,
@@ -38,7 +42,7 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
             .in_set(StepSystems::IntegrateFirstHalf),
     );
     schedule.add_systems(
-        (contacts::gather_particles, contacts::update_neighbours)
+        (contacts::gather_walls, contacts::update_neighbours)
             .chain()
             .in_set(StepSystems::NeighbourSearch),
     );
@@ -52,7 +56,11 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
             .in_set(StepSystems::ContactForces),
     );
     schedule.add_systems(contacts::measure_reactions.in_set(StepSystems::ExternalForces));
-    schedule.add_systems(integrate::integrate_second_half.in_set(StepSystems::IntegrateSecondHalf));
+    schedule.add_systems(
+        (integrate::integrate_second_half, integrate::write_back_components)
+            .chain()
+            .in_set(StepSystems::IntegrateSecondHalf),
+    );
     schedule.add_systems(
         (step_end::advance_clock, step_end::check_health)
             .chain()

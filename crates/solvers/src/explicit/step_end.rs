@@ -1,6 +1,8 @@
 //! End of step: clock and health checks.
 
+use super::integrate::CHUNK;
 use bevy_ecs::prelude::*;
+use rayon::prelude::*;
 use tribodem_core::health::EnergyWatch;
 use tribodem_core::*;
 
@@ -8,6 +10,15 @@ use tribodem_core::*;
 pub fn advance_clock(config: Res<IntegratorConfig>, mut clock: ResMut<SimulationClock>) {
     clock.step += 1;
     clock.time = clock.step as f64 * config.dt;
+}
+
+/// Index of the first particle for which `bad` holds (parallel scan, then exact position).
+fn first_bad(n: usize, bad: impl Fn(usize) -> bool + Sync) -> Option<usize> {
+    let chunks = n.div_ceil(CHUNK);
+    (0..chunks)
+        .into_par_iter()
+        .filter_map(|c| (c * CHUNK..((c + 1) * CHUNK).min(n)).find(|&i| bad(i)))
+        .min()
 }
 
 /// Stop the run with a diagnosis on NaN, escaped particles or energy created from nothing.
@@ -18,33 +29,33 @@ pub fn check_health(
     health: Res<HealthConfig>,
     mut watch: ResMut<EnergyWatch>,
     mut halt: ResMut<Halt>,
-    ids: Query<(&ParticleId, &Position, &Velocity)>,
 ) {
     if halt.diagnosis.is_some() {
         return;
     }
-    for (id, x, v) in &ids {
-        if !(x.0.is_finite() && v.0.is_finite() && store.force[id.0 as usize].is_finite()) {
-            halt.stop(format!(
-                "blow-up at step {}: particle {} has a non-finite state (x = {:?}, v = {:?}, F = {:?}); \
-                 the time step is probably too large for the stiffest contact or a law produced NaN",
-                clock.step, id.0, x.0, v.0, store.force[id.0 as usize]
-            ));
-            return;
-        }
-        let p = x.0;
-        if p.x < health.domain_min.x
-            || p.y < health.domain_min.y
-            || p.x > health.domain_max.x
-            || p.y > health.domain_max.y
-        {
-            halt.stop(format!(
-                "particle {} escaped the domain [{:?}, {:?}] at step {} (x = {:?}, v = {:?}); \
-                 check walls, the time step and the initial overlaps",
-                id.0, health.domain_min, health.domain_max, clock.step, p, v.0
-            ));
-            return;
-        }
+    let s = &*store;
+    let n = s.len();
+    if let Some(i) = first_bad(n, |i| {
+        !(s.position[i].is_finite() && s.velocity[i].is_finite() && s.total_force[i].is_finite())
+    }) {
+        halt.stop(format!(
+            "blow-up at step {}: particle {i} has a non-finite state (x = {:?}, v = {:?}, F = {:?}); \
+             the time step is probably too large for the stiffest contact or a law produced NaN",
+            clock.step, s.position[i], s.velocity[i], s.total_force[i]
+        ));
+        return;
+    }
+    let (lo, hi) = (health.domain_min, health.domain_max);
+    if let Some(i) = first_bad(n, |i| {
+        let p = s.position[i];
+        p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y
+    }) {
+        halt.stop(format!(
+            "particle {i} escaped the domain [{lo:?}, {hi:?}] at step {} (x = {:?}, v = {:?}); \
+             check walls, the time step and the initial overlaps",
+            clock.step, s.position[i], s.velocity[i]
+        ));
+        return;
     }
     let balance = ledger.balance();
     if !balance.is_finite() {
