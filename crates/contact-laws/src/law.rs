@@ -306,7 +306,12 @@ impl ContactLaw for ComposedLaw {
         self.respond(s, h)
     }
 
-    fn stiffness(&self, effective_radius: f64, effective_mass: f64, overlap: f64) -> StiffnessEstimate {
+    fn stiffness(
+        &self,
+        effective_radius: f64,
+        effective_mass: f64,
+        overlap: f64,
+    ) -> StiffnessEstimate {
         self.stiffness_at(effective_radius, effective_mass, overlap)
     }
 
@@ -466,7 +471,6 @@ impl ComposedLaw {
             damping_ratio,
         }
     }
-
 }
 
 #[cfg(test)]

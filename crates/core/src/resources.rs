@@ -118,7 +118,13 @@ impl PairTable {
     /// Response of the law between materials a and b: built-in laws are called statically
     /// (inlined into the solver loop), user laws through their trait object.
     #[inline]
-    pub fn respond(&self, a: u16, b: u16, state: &ContactState, history: &mut ContactHistory) -> ContactResponse {
+    pub fn respond(
+        &self,
+        a: u16,
+        b: u16,
+        state: &ContactState,
+        history: &mut ContactHistory,
+    ) -> ContactResponse {
         let k = self.table[a as usize * self.count + b as usize] as usize;
         match &self.composed[k] {
             Some(law) => law.respond(state, history),

@@ -16,11 +16,18 @@ pub fn gather_walls(mut walls_store: ResMut<WallStore>, walls: Query<&Wall>) {
     let nw = walls.iter().len();
     let ws = &mut *walls_store;
     if ws.shapes.len() != nw {
-        ws.shapes.resize(nw, WallShape::Segment { start: Vector::ZERO, end: Vector::ZERO });
+        ws.shapes.resize(
+            nw,
+            WallShape::Segment {
+                start: Vector::ZERO,
+                end: Vector::ZERO,
+            },
+        );
         ws.velocities.resize(nw, Vector::ZERO);
         ws.materials.resize(nw, 0);
         ws.displacement.resize(nw, Vector::ZERO);
-        ws.displacement_at_build.resize(nw, Vector::splat(f64::INFINITY));
+        ws.displacement_at_build
+            .resize(nw, Vector::splat(f64::INFINITY));
         ws.reaction.resize(nw, Vector::ZERO);
     }
     for wall in &walls {

@@ -42,28 +42,51 @@ type AnyChange = Or<(
 /// (all of them at the first step). The solver's own write-back bypasses change detection,
 /// so this sees only edits by user systems, stage changes and set-up. The scan for changes
 /// runs in parallel; the (rare) changed particles are then copied in id order.
+///
+/// An edit is work done by an outside agent: its change of kinetic energy and of gravity's
+/// potential energy is booked as external work, so the energy budget still balances.
 pub fn sync_into_store(
+    config: Res<IntegratorConfig>,
+    mut ledger: ResMut<EnergyLedger>,
     mut store: ResMut<ParticleStore>,
     all: Query<&ParticleId>,
     changed: Query<(Entity, &ParticleId), AnyChange>,
     data: Query<Synced>,
 ) {
     let n = all.iter().len();
-    if store.len() != n {
+    let first_gather = store.len() != n;
+    if first_gather {
         store.resize(n);
     }
     // changes are rare (all particles only at the first step): one lock per changed particle
     let found = std::sync::Mutex::new(Vec::new());
     changed.par_iter().for_each(|(e, id)| {
-        found.lock().unwrap_or_else(|p| p.into_inner()).push((id.0, e));
+        found
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push((id.0, e));
     });
     let mut found = found.into_inner().unwrap_or_else(|p| p.into_inner());
     found.sort_unstable_by_key(|(id, _)| *id);
     found.dedup_by_key(|(id, _)| *id);
     let s = &mut *store;
     for (_, e) in found {
-        let Ok((id, x, v, a, w, r, m, inertia, mat, motion, f, t, drive)) = data.get(e) else { continue };
+        let Ok((id, x, v, a, w, r, m, inertia, mat, motion, f, t, drive)) = data.get(e) else {
+            continue;
+        };
         let i = id.0 as usize;
+        if !first_gather && s.motion[i].is_free() && motion.is_free() {
+            let kinetic =
+                |m: f64, i: f64, v: Vector, w: f64| 0.5 * m * v.length_squared() + 0.5 * i * w * w;
+            ledger.external_work += kinetic(m.0, inertia.0, v.0, w.0)
+                - kinetic(
+                    s.mass[i],
+                    s.inertia[i],
+                    s.velocity[i],
+                    s.angular_velocity[i],
+                )
+                - m.0 * config.gravity.dot(x.0 - s.position[i]);
+        }
         s.position[i] = x.0;
         s.velocity[i] = v.0;
         s.angle[i] = a.0;
@@ -84,7 +107,11 @@ pub fn sync_into_store(
 
 /// First half: v ← v + F/m·h/2 and x ← x + v·h for free particles; prescribed particles move
 /// with their velocity. The work of gravity and applied forces is booked here (Δx = v·h).
-pub fn integrate_first_half(config: Res<IntegratorConfig>, mut store: ResMut<ParticleStore>, mut ledger: ResMut<EnergyLedger>) {
+pub fn integrate_first_half(
+    config: Res<IntegratorConfig>,
+    mut store: ResMut<ParticleStore>,
+    mut ledger: ResMut<EnergyLedger>,
+) {
     let (h, g) = (config.dt, config.gravity);
     let ParticleStore {
         position,
@@ -158,10 +185,18 @@ pub fn move_kinematic_bodies(
         match drive_velocity(drive, start, before, reaction.0, clock.time, h) {
             Some(velocity) => {
                 let angular_velocity = match drive {
-                    Drive::Velocity { angular_velocity, .. } => *angular_velocity,
+                    Drive::Velocity {
+                        angular_velocity, ..
+                    } => *angular_velocity,
                     _ => 0.0,
                 };
-                store.set_motion(i, Motion::Prescribed { velocity, angular_velocity });
+                store.set_motion(
+                    i,
+                    Motion::Prescribed {
+                        velocity,
+                        angular_velocity,
+                    },
+                );
                 store.velocity[i] = velocity;
                 store.angular_velocity[i] = angular_velocity;
                 store.position[i] = before + velocity * h;
@@ -181,10 +216,15 @@ pub fn move_kinematic_bodies(
 }
 
 /// Walls move with their drive's velocity (work booked in `measure_reactions`).
-pub fn move_walls(config: Res<IntegratorConfig>, clock: Res<SimulationClock>, mut walls: Query<(&mut Wall, &Drive, &DriveStart, &Reaction)>) {
+pub fn move_walls(
+    config: Res<IntegratorConfig>,
+    clock: Res<SimulationClock>,
+    mut walls: Query<(&mut Wall, &Drive, &DriveStart, &Reaction)>,
+) {
     let h = config.dt;
     for (mut wall, drive, start, reaction) in &mut walls {
-        let v = drive_velocity(drive, start, wall.displacement, reaction.0, clock.time, h).unwrap_or(Vector::ZERO);
+        let v = drive_velocity(drive, start, wall.displacement, reaction.0, clock.time, h)
+            .unwrap_or(Vector::ZERO);
         wall.velocity = v;
         wall.displacement += v * h;
     }
@@ -193,7 +233,13 @@ pub fn move_walls(config: Res<IntegratorConfig>, clock: Res<SimulationClock>, mu
 /// Cundall local damping: each component of F is reduced by α|F_k| against v_k (PFC).
 #[inline]
 fn local_damping(force: Vector, velocity: Vector, alpha: f64) -> Vector {
-    let c = |f: f64, v: f64| if v == 0.0 { 0.0 } else { -alpha * f.abs() * v.signum() };
+    let c = |f: f64, v: f64| {
+        if v == 0.0 {
+            0.0
+        } else {
+            -alpha * f.abs() * v.signum()
+        }
+    };
     Vector::new(c(force.x, velocity.x), c(force.y, velocity.y))
 }
 
@@ -206,7 +252,11 @@ struct KineticSums {
 
 /// Second half: total force (contacts + gravity + applied − damping), v ← v + F/m·h/2, and
 /// the kinetic energy of free particles.
-pub fn integrate_second_half(config: Res<IntegratorConfig>, mut store: ResMut<ParticleStore>, mut ledger: ResMut<EnergyLedger>) {
+pub fn integrate_second_half(
+    config: Res<IntegratorConfig>,
+    mut store: ResMut<ParticleStore>,
+    mut ledger: ResMut<EnergyLedger>,
+) {
     let (h, g) = (config.dt, config.gravity);
     let (alpha, c) = (config.local_damping, config.viscous_damping);
     let ParticleStore {
@@ -242,7 +292,11 @@ pub fn integrate_second_half(config: Res<IntegratorConfig>, mut store: ResMut<Pa
                 let mut t = torque[i];
                 if alpha > 0.0 || c > 0.0 {
                     let fd = local_damping(total, *v, alpha) - *v * (c * m);
-                    let td = if *w == 0.0 { 0.0 } else { -alpha * t.abs() * w.signum() } - c * inertia[i] * *w;
+                    let td = if *w == 0.0 {
+                        0.0
+                    } else {
+                        -alpha * t.abs() * w.signum()
+                    } - c * inertia[i] * *w;
                     sums.dissipated -= (fd.dot(*v) + td * *w) * h;
                     total += fd;
                     t += td;
@@ -285,14 +339,16 @@ pub fn write_back_components(
     )>,
 ) {
     let s = &*store;
-    particles.par_iter_mut().for_each(|(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion)| {
-        let i = id.0 as usize;
-        x.bypass_change_detection().0 = s.position[i];
-        v.bypass_change_detection().0 = s.velocity[i];
-        a.bypass_change_detection().0 = s.angle[i];
-        w.bypass_change_detection().0 = s.angular_velocity[i];
-        f.bypass_change_detection().0 = s.total_force[i];
-        t.bypass_change_detection().0 = s.total_torque[i];
-        *motion.bypass_change_detection() = s.motion[i];
-    });
+    particles.par_iter_mut().for_each(
+        |(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion)| {
+            let i = id.0 as usize;
+            x.bypass_change_detection().0 = s.position[i];
+            v.bypass_change_detection().0 = s.velocity[i];
+            a.bypass_change_detection().0 = s.angle[i];
+            w.bypass_change_detection().0 = s.angular_velocity[i];
+            f.bypass_change_detection().0 = s.total_force[i];
+            t.bypass_change_detection().0 = s.total_torque[i];
+            *motion.bypass_change_detection() = s.motion[i];
+        },
+    );
 }

@@ -57,7 +57,10 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
     );
     schedule.add_systems(contacts::measure_reactions.in_set(StepSystems::ExternalForces));
     schedule.add_systems(
-        (integrate::integrate_second_half, integrate::write_back_components)
+        (
+            integrate::integrate_second_half,
+            integrate::write_back_components,
+        )
             .chain()
             .in_set(StepSystems::IntegrateSecondHalf),
     );
