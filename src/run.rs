@@ -99,6 +99,8 @@ pub struct EnergySummary {
 #[derive(Serialize, Debug)]
 pub struct BodySummary {
     pub name: String,
+    /// Inertial number at the end, I = γ̇ d √(ρ/p) (see `InertialNumberInputs`).
+    pub inertial_number: f64,
     pub x: f64,
     pub y: f64,
     pub reaction_x: f64,
@@ -196,10 +198,18 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let clock = sim.clock();
     let ledger = *sim.world.resource::<EnergyLedger>();
     let mut bodies = Vec::new();
-    let mut q = sim.world.query::<(&RigidBody, &Position, &Reaction)>();
-    for (b, x, r) in q.iter(&sim.world) {
+    let inertial = *sim.world.resource::<tribodem_core::InertialNumberInputs>();
+    let mut q = sim.world.query::<(
+        &RigidBody,
+        &Position,
+        &Reaction,
+        &tribodem_core::Velocity,
+        &tribodem_core::Radius,
+    )>();
+    for (b, x, r, v, radius) in q.iter(&sim.world) {
         bodies.push(BodySummary {
             name: b.name.clone(),
+            inertial_number: inertial.inertial_number(radius.0, v.0.length(), r.0.length()),
             x: x.0.x,
             y: x.0.y,
             reaction_x: r.0.x,
@@ -255,8 +265,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         );
         for b in &summary.bodies {
             eprintln!(
-                "  body {}: position ({:.6e}, {:.6e}) m, reaction ({:.4e}, {:.4e}) N",
-                b.name, b.x, b.y, b.reaction_x, b.reaction_y
+                "  body {}: position ({:.6e}, {:.6e}) m, reaction ({:.4e}, {:.4e}) N, inertial number {:.2e}",
+                b.name, b.x, b.y, b.reaction_x, b.reaction_y, b.inertial_number
             );
         }
         if let Some(p) = &summary.recording {

@@ -533,6 +533,40 @@ mod tests {
         assert!(r.energy.friction > 0.0);
     }
 
+    /// Rolling resistance (PFC `rrlinear`): a steadily rolling contact carries the limiting
+    /// moment μ_r R* F_n against the rolling, and dissipates energy.
+    #[test]
+    fn analytic_rolling_resistance_limit() {
+        let m = Material::new("grain", 1e9, 0.3, 1000.0);
+        let ctx = PairContext::new("grain", &m, "grain", Some(&m));
+        let law = ComposedLaw::new(
+            &NormalSpec::Hooke { stiffness: 1e4 },
+            &DampingSpec::None,
+            &TangentialSpec::LinearHistory {
+                stiffness: 1e4,
+                gamma_t: 0.0,
+                friction: 0.5,
+            },
+            &RollingSpec::Elastic { coefficient: 0.1 },
+            &ctx,
+        )
+        .unwrap();
+        let mut h = ContactHistory::default();
+        let mut s = state(1e-3, Vector::ZERO);
+        s.relative_angular_velocity = 2.0;
+        let mut r = ContactResponse::default();
+        for _ in 0..100 {
+            r = law.response(&s, &mut h);
+        }
+        let limit = 0.1 * s.effective_radius * r.normal_force;
+        assert!(
+            (r.rolling_torque + limit).abs() < 1e-12,
+            "{} vs −{limit}",
+            r.rolling_torque
+        );
+        assert!(r.energy.friction > 0.0);
+    }
+
     #[test]
     fn separated_contact_forgets_history() {
         let law = hooke_law(1e4, 0.0, 0.3);

@@ -301,3 +301,30 @@ impl EnergyLedger {
             - self.external_work
     }
 }
+
+/// What the inertial number of a driven body needs (set at build).
+///
+/// I = γ̇ d √(ρ/p) (GDR MiDi 2004), with γ̇ = |v_body| / R_body, d the mean grain diameter, ρ
+/// the grain density (after mass scaling) and p = |F| / (2 R_body t) the mean stress under
+/// the body (t = disc thickness; 2 R_body for spheres). I ≪ 1e-3 is quasi-static.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct InertialNumberInputs {
+    /// Mean grain diameter d (m).
+    pub mean_diameter: f64,
+    /// Grain density ρ after mass scaling (kg/m³).
+    pub density: f64,
+    /// Out-of-plane length t over which a body's force spreads (m).
+    pub thickness: f64,
+}
+
+impl InertialNumberInputs {
+    /// Inertial number of a body of radius `radius` (m) moving at `speed` (m/s) against a
+    /// force of magnitude `force` (N); 0 without force.
+    pub fn inertial_number(&self, radius: f64, speed: f64, force: f64) -> f64 {
+        if force <= 0.0 || radius <= 0.0 {
+            return 0.0;
+        }
+        let pressure = force / (2.0 * radius * self.thickness);
+        speed / radius * self.mean_diameter * (self.density / pressure).sqrt()
+    }
+}

@@ -669,6 +669,20 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     world.insert_resource(Halt::default());
     world.insert_resource(plan);
     world.insert_resource(RunPlan { total_steps });
+    let grains = &seeds[..first_body];
+    let mean_diameter = if grains.is_empty() {
+        0.0
+    } else {
+        2.0 * grains.iter().map(|g| g.radius).sum::<f64>() / grains.len() as f64
+    };
+    let grain_density = grains.first().map_or(0.0, |g| {
+        s.materials[g.material as usize].density * s.mass_scaling
+    });
+    world.insert_resource(InertialNumberInputs {
+        mean_diameter,
+        density: grain_density,
+        thickness: shape.thickness().unwrap_or(2.0 * mean_diameter),
+    });
     world.insert_resource(options.recorder.unwrap_or_default());
     let mut probes = HertzProbes::default();
     for (k, a) in s.analytics.iter().enumerate() {

@@ -55,19 +55,28 @@ pub fn particle_frame(clock: &SimulationClock, particles: &FrameQuery) -> Partic
     }
 }
 
+type BodyQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static RigidBody,
+        &'static Position,
+        &'static Velocity,
+        &'static AngularVelocity,
+        &'static Reaction,
+        &'static Radius,
+    ),
+>;
+
 fn write_bodies_and_walls(
     recorder: &mut Recorder,
     time: f64,
-    bodies: &Query<(
-        &RigidBody,
-        &Position,
-        &Velocity,
-        &AngularVelocity,
-        &Reaction,
-    )>,
+    inertial: &InertialNumberInputs,
+    bodies: &BodyQuery,
     walls: &Query<(&Wall, &Reaction)>,
 ) {
-    for (body, x, v, w, r) in bodies {
+    for (body, x, v, w, r, radius) in bodies {
+        let inertial_number = inertial.inertial_number(radius.0, v.0.length(), r.0.length());
         recorder.scalars(
             &format!("/bodies/{}", body.name),
             "tribodem.Body",
@@ -81,6 +90,7 @@ fn write_bodies_and_walls(
                 ("omega", w.0),
                 ("fx", r.0.x),
                 ("fy", r.0.y),
+                ("inertial_number", inertial_number),
             ],
         );
     }
@@ -114,14 +124,9 @@ pub fn record_step(
     halt: Res<Halt>,
     mut recorder: ResMut<Recorder>,
     particles: FrameQuery,
-    bodies: Query<(
-        &RigidBody,
-        &Position,
-        &Velocity,
-        &AngularVelocity,
-        &Reaction,
-    )>,
+    bodies: BodyQuery,
     walls: Query<(&Wall, &Reaction)>,
+    inertial: Res<InertialNumberInputs>,
 ) {
     if recorder.writer.is_none() {
         return;
@@ -150,7 +155,7 @@ pub fn record_step(
             ("neighbour_builds", contacts.neighbours.builds as f64),
         ],
     );
-    write_bodies_and_walls(&mut recorder, t, &bodies, &walls);
+    write_bodies_and_walls(&mut recorder, t, &inertial, &bodies, &walls);
     if clock.step.is_multiple_of(recorder.state_interval) || clock.step == plan.total_steps {
         let frame = particle_frame(&clock, &particles);
         recorder.frame(&frame);
@@ -163,22 +168,17 @@ pub fn record_initial_state(world: &mut World) {
         Res<SimulationClock>,
         ResMut<Recorder>,
         FrameQuery,
-        Query<(
-            &RigidBody,
-            &Position,
-            &Velocity,
-            &AngularVelocity,
-            &Reaction,
-        )>,
+        BodyQuery,
         Query<(&Wall, &Reaction)>,
+        Res<InertialNumberInputs>,
     )> = bevy_ecs::system::SystemState::new(world);
-    let Ok((clock, mut recorder, particles, bodies, walls)) = state.get_mut(world) else {
+    let Ok((clock, mut recorder, particles, bodies, walls, inertial)) = state.get_mut(world) else {
         return;
     };
     if recorder.writer.is_none() {
         return;
     }
-    write_bodies_and_walls(&mut recorder, clock.time, &bodies, &walls);
+    write_bodies_and_walls(&mut recorder, clock.time, &inertial, &bodies, &walls);
     let frame = particle_frame(&clock, &particles);
     recorder.frame(&frame);
 }
