@@ -12,6 +12,9 @@ pub struct HealthConfig {
     pub domain_max: Vector,
     /// Relative energy-balance drift (of the largest energy seen) above which the run stops.
     pub energy_tolerance: f64,
+    /// Energies below this are round-off, not physics (J): N × ½ k_c (10⁻⁶ r_min)², with k_c
+    /// the stiffness that sets the critical time step.
+    pub energy_floor: f64,
 }
 
 /// Set when the run must stop; holds the diagnosis.
@@ -39,4 +42,11 @@ pub struct EnergyWatch {
     pub initial: Option<f64>,
     /// Largest energy magnitude seen (J).
     pub scale: f64,
+    /// Consecutive steps the budget has been above tolerance.
+    pub steps_above: u32,
 }
+
+/// Steps the energy budget must stay above tolerance before the run is stopped: a blow-up
+/// grows and persists, while the discretisation error of a contact that starts mid-step is a
+/// transient that fades as the contact's energy grows.
+pub const ENERGY_PERSISTENCE: u32 = 50;

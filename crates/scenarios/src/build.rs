@@ -660,10 +660,18 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     world.insert_resource(WallStore::default());
     world.insert_resource(WallRebuild { skin: skin_total });
     world.insert_resource(EnergyLedger::default());
+    let r_min = seeds.iter().map(|s| s.radius).fold(f64::INFINITY, f64::min);
+    let m_min = masses.iter().copied().fold(f64::INFINITY, f64::min);
+    let k_critical = if critical.is_finite() {
+        m_min * (2.0 / critical).powi(2)
+    } else {
+        0.0
+    };
     world.insert_resource(HealthConfig {
         domain_min,
         domain_max,
         energy_tolerance: 0.1,
+        energy_floor: seeds.len() as f64 * 0.5 * k_critical * (1e-6 * r_min).powi(2),
     });
     world.insert_resource(EnergyWatch::default());
     world.insert_resource(Halt::default());

@@ -74,16 +74,21 @@ pub fn check_health(
     watch.scale = watch.scale.max(size);
     let initial = *watch.initial.get_or_insert(balance);
     let drift = balance - initial;
-    if watch.scale > 0.0 && drift > health.energy_tolerance * watch.scale && clock.step > 10 {
+    let above = drift > health.energy_tolerance * watch.scale.max(health.energy_floor);
+    watch.steps_above = if above { watch.steps_above + 1 } else { 0 };
+    if watch.steps_above >= tribodem_core::health::ENERGY_PERSISTENCE {
         halt.stop(format!(
             "energy grows without a source at step {}: the budget (kinetic + stored + dissipated − external work) \
-             rose by {:.3e} J, {:.1} % of the largest energy seen ({:.3e} J); reduce the time step",
+             rose by {:.3e} J, {:.1} % of the largest energy seen ({:.3e} J), for {} steps; reduce the time step",
             clock.step,
             drift,
             100.0 * drift / watch.scale,
-            watch.scale
+            watch.scale,
+            watch.steps_above
         ));
         return;
     }
-    halt.last_good_step = clock.step;
+    if !above {
+        halt.last_good_step = clock.step;
+    }
 }
