@@ -48,3 +48,5 @@ case!(analytic_hz_3_subsurface_shear, "HZ-3");
 case!(analytic_hz_4_edge_tension, "HZ-4");
 case!(analytic_hz_5_line_contact, "HZ-5");
 case!(analytic_hz_6_dem_hertz_push, "HZ-6");
+case!(benchmark_co_6_spin_sliding_branch, "CO-6");
+case!(benchmark_co_7_co_moving_spin, "CO-7");

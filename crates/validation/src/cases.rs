@@ -68,8 +68,18 @@ pub fn all() -> Vec<Case> {
             "oblique impact, constant V_n",
             "not yet a test (the sliding branch needs a 10 µm sphere run)",
         ),
-        unsupported("CO-6", "impact with spin, sphere–plane", "not yet a test"),
-        unsupported("CO-7", "two spheres with co-moving spin", "not yet a test"),
+        Case {
+            id: "CO-6",
+            name: "impact with spin, sphere–plane (sliding branch)",
+            unsupported: None,
+            run: ex::co6,
+        },
+        Case {
+            id: "CO-7",
+            name: "two spheres with co-moving spin",
+            unsupported: None,
+            run: ex::co7,
+        },
         unsupported(
             "CO-8",
             "two differently sized spheres with spin",

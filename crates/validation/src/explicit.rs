@@ -585,3 +585,117 @@ pub fn ex8() -> Vec<Check> {
 pub fn impact_shape() -> ShapeSpec {
     ShapeSpec::Sphere
 }
+
+fn spin_law(s: &mut Scenario) {
+    set_law(
+        s,
+        LawSpec::Composed {
+            normal: NormalSpec::Hertz,
+            damping: DampingSpec::Restitution { coefficient: 0.5 },
+            tangential: TangentialSpec::Mindlin { friction: 0.4 },
+            rolling: RollingSpec::None,
+        },
+    );
+}
+
+/// CO-6: sphere onto a rigid plane, V_n = 0.2 m/s, no translation along the plane, spin ω0;
+/// gross-sliding branch (χ = 3.5μ(1+e)V_n/(Rω0) ≤ 1): β = −V'_c/V_c = χ − 1 (SPEC.md §2.2).
+pub fn co6() -> Vec<Check> {
+    let (mu, e, vn, r) = (0.4, 0.5, 0.2, 0.1);
+    let mut out = Vec::new();
+    for omega0 in [10.0, 21.0] {
+        let mut s = probe::bundled("chung-ooi-2");
+        set_material(&mut s, 0, 70e9, 0.33, 2700.0);
+        spin_law(&mut s);
+        if let ParticleSpec::Single {
+            angular_velocity, ..
+        } = &mut s.particles[0]
+        {
+            *angular_velocity = omega0;
+        }
+        s.stages[0].steps = 3000;
+        let hit = impact(
+            &s,
+            |sim| r - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
+        let a = hit.after;
+        let vc = r * omega0;
+        let vc_after = a.velocity.x + r * a.angular_velocity;
+        let chi = 3.5 * mu * (1.0 + e) * vn / vc;
+        out.push(Check::new(
+            "CO-6",
+            &format!("β = −V'c/Vc at ω0 = {omega0} rad/s (χ = {chi:.3})"),
+            chi - 1.0,
+            -vc_after / vc,
+            REL(1e-2),
+            "SPEC.md CO-6 §2.2 (gross sliding)",
+        ));
+    }
+    out
+}
+
+/// CO-7: two identical spheres meet head-on at ∓0.2 m/s with spins chosen so that the contact
+/// points co-move: no tangential force may arise, so ω' = ω0 and V'_t = 0 exactly, and the
+/// normal rebound is ±e·0.2 m/s.
+pub fn co7() -> Vec<Check> {
+    let (omega0, r) = (10.0, 0.1);
+    let mut s = probe::bundled("chung-ooi-1");
+    set_material(&mut s, 0, 70e9, 0.33, 2700.0);
+    spin_law(&mut s);
+    s.time_step = 1e-6;
+    s.stages[0].steps = 3000;
+    for (k, sign) in [(0usize, -1.0f64), (1, 1.0)] {
+        if let ParticleSpec::Single {
+            position,
+            radius,
+            velocity,
+            angular_velocity,
+            ..
+        } = &mut s.particles[k]
+        {
+            *radius = r;
+            *position = Vector::new(sign * (r + 5e-6), 0.0);
+            *velocity = Vector::new(-sign * 0.2, 0.0);
+            // A's contact point moves at ω_A R ŷ, B's at −ω_B R ŷ: co-moving for ω_B = −ω_A
+            *angular_velocity = -sign * omega0;
+        }
+    }
+    let hit = impact(
+        &s,
+        |sim| {
+            let a = probe::particle(sim, 0).position;
+            let b = probe::particle(sim, 1).position;
+            2.0 * r - (a - b).length()
+        },
+        |sim| probe::particle(sim, 0).force.length(),
+    );
+    let a = hit.after;
+    let src = "SPEC.md CO-7 (exact: no relative slip, no tangential force)";
+    vec![
+        Check::new(
+            "CO-7",
+            "ω' / ω0 of sphere A",
+            1.0,
+            a.angular_velocity / omega0,
+            REL(1e-6),
+            src,
+        ),
+        Check::new(
+            "CO-7",
+            "V'_t of sphere A (m/s)",
+            0.0,
+            a.velocity.y,
+            Tolerance::Absolute(1e-6),
+            src,
+        ),
+        Check::new(
+            "CO-7",
+            "normal rebound of sphere A (m/s)",
+            -0.1,
+            a.velocity.x,
+            REL(1e-3),
+            src,
+        ),
+    ]
+}
