@@ -160,30 +160,31 @@ pub struct ComposedLaw {
     rolling_coefficient: Option<f64>,
 }
 
-fn positive(field: &'static str, value: f64, ctx: &PairContext) -> Result<f64, LawError> {
-    if value.is_finite() && value > 0.0 {
+fn checked(
+    field: &'static str,
+    value: f64,
+    ctx: &PairContext,
+    valid: fn(f64) -> bool,
+    reason: &'static str,
+) -> Result<f64, LawError> {
+    if value.is_finite() && valid(value) {
         Ok(value)
     } else {
         Err(LawError::Parameter {
             pair: ctx.pair_name(),
             field,
             value,
-            reason: "must be finite and > 0",
+            reason,
         })
     }
 }
 
+fn positive(field: &'static str, value: f64, ctx: &PairContext) -> Result<f64, LawError> {
+    checked(field, value, ctx, |v| v > 0.0, "must be finite and > 0")
+}
+
 fn non_negative(field: &'static str, value: f64, ctx: &PairContext) -> Result<f64, LawError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(LawError::Parameter {
-            pair: ctx.pair_name(),
-            field,
-            value,
-            reason: "must be finite and >= 0",
-        })
-    }
+    checked(field, value, ctx, |v| v >= 0.0, "must be finite and >= 0")
 }
 
 impl ComposedLaw {

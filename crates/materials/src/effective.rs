@@ -67,22 +67,12 @@ mod tests {
         assert!(rel(effective_modulus(&wc23, Some(&lzo)), 143.097e9) < 5e-6);
     }
 
-    /// SPEC.md EX-5: Rayleigh time steps of the Chung & Ooi materials, rel 1e-6 of the
-    /// quoted 5 digits.
+    /// SPEC.md EX-5, glass R = 10 mm: dt_R = 1.2928e-5 s (all six materials are the EX-5
+    /// validation case, crates/validation).
     #[test]
-    fn analytic_rayleigh_time_steps() {
-        let cases = [
-            (catalogue::co_glass(), 0.010, 1.2928e-5),
-            (catalogue::co_limestone(), 0.010, 1.9144e-5),
-            (catalogue::co_aluminium_alloy_t2(), 0.1, 1.0747e-4),
-            (catalogue::co_magnesium_alloy(), 0.1, 1.1728e-4),
-            (catalogue::co_aluminium_oxide(), 0.0025, 1.3826e-6),
-            (catalogue::co_steel(), 10e-6, 1.0633e-8),
-        ];
-        for (m, r, expected) in cases {
-            let got = rayleigh_time_step(&m, r);
-            assert!(rel(got, expected) < 5e-5, "{}: {got} vs {expected}", m.name);
-        }
+    fn analytic_rayleigh_time_step_glass() {
+        let got = rayleigh_time_step(&catalogue::co_glass(), 0.010);
+        assert!(rel(got, 1.2928e-5) < 5e-5, "{got}");
     }
 
     #[test]

@@ -113,42 +113,18 @@ pub fn co1(
         20.0,
     );
     let src = "SPEC.md CO-1 (Chung & Ooi 2011 test 1; Hertz, Johnson 1985)";
-    vec![
-        Check::new(id, "analytic Fmax (N)", expected_fmax, fmax, REL(1e-3), src),
-        Check::new(
-            id,
-            "analytic contact time (s)",
-            expected_tc,
-            tc,
-            REL(1e-3),
-            src,
-        ),
-        Check::new(
-            id,
-            "max contact force (N)",
-            fmax,
-            hit.max_force,
-            REL(5e-3),
-            src,
-        ),
-        Check::new(id, "contact time (s)", tc, hit.contact_time, REL(5e-3), src),
-        Check::new(
-            id,
-            "max total overlap (m)",
-            dmax,
-            hit.max_overlap,
-            REL(5e-3),
-            src,
-        ),
-        Check::new(
-            id,
-            "rebound speed v_out/v_in",
-            1.0,
-            -hit.after.velocity.x / 10.0,
-            REL(1e-3),
-            src,
-        ),
-    ]
+    let expected = Expected {
+        fmax: expected_fmax,
+        tc: expected_tc,
+    };
+    elastic_impact_checks(
+        id,
+        src,
+        expected,
+        (dmax, fmax, tc),
+        &hit,
+        -hit.after.velocity.x / 10.0,
+    )
 }
 
 /// CO-2a/b: sphere onto a rigid plane at 0.2 m/s.
@@ -171,12 +147,42 @@ pub fn co2(
     let m = Material::new("m", e, nu, rho);
     let (dmax, fmax, tc) = hertz_impact(sphere_mass(r, rho), r, effective_modulus(&m, None), 0.2);
     let src = "SPEC.md CO-2 (Chung & Ooi 2011 test 2)";
+    let expected = Expected {
+        fmax: expected_fmax,
+        tc: expected_tc,
+    };
+    elastic_impact_checks(
+        id,
+        src,
+        expected,
+        (dmax, fmax, tc),
+        &hit,
+        hit.after.velocity.y / 0.2,
+    )
+}
+
+/// The values SPEC.md quotes for an elastic impact.
+struct Expected {
+    fmax: f64,
+    tc: f64,
+}
+
+/// The checks of an elastic Hertz impact (CO-1, CO-2): SPEC.md's quoted Fmax and tc against
+/// the analytic formula, the simulation against the formula, and the rebound speed ratio.
+fn elastic_impact_checks(
+    id: &str,
+    src: &str,
+    expected: Expected,
+    (dmax, fmax, tc): (f64, f64, f64),
+    hit: &Impact,
+    rebound_ratio: f64,
+) -> Vec<Check> {
     vec![
-        Check::new(id, "analytic Fmax (N)", expected_fmax, fmax, REL(1e-3), src),
+        Check::new(id, "analytic Fmax (N)", expected.fmax, fmax, REL(1e-3), src),
         Check::new(
             id,
             "analytic contact time (s)",
-            expected_tc,
+            expected.tc,
             tc,
             REL(1e-3),
             src,
@@ -195,7 +201,7 @@ pub fn co2(
             id,
             "rebound speed v_out/v_in",
             1.0,
-            hit.after.velocity.y / 0.2,
+            rebound_ratio,
             REL(1e-3),
             src,
         ),
