@@ -674,6 +674,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         energy_floor: seeds.len() as f64 * 0.5 * k_critical * (1e-6 * r_min).powi(2),
     });
     world.insert_resource(EnergyWatch::default());
+    world.insert_resource(tribodem_solvers::explicit::StepFlags::default());
     world.insert_resource(Halt::default());
     world.insert_resource(plan);
     world.insert_resource(RunPlan { total_steps });

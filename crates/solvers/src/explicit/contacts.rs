@@ -163,7 +163,8 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
     reason = "k indexes the partner list and the per-contact arrays together"
 )]
 /// Particle–particle contact forces: parallel over owners (each owner's contacts are
-/// contiguous), then every particle adds its incoming contacts in index order.
+/// contiguous); every particle adds its incoming contacts later, in index order
+/// ([`incoming_contact_force`]).
 pub fn particle_contact_forces(
     config: Res<IntegratorConfig>,
     table: Res<PairTable>,
@@ -278,28 +279,31 @@ pub fn particle_contact_forces(
         })
         .collect();
 
-    // incoming contacts, each particle in parallel, in index order
-    let incoming_offsets = &neighbours.incoming_offsets;
-    let incoming = &neighbours.incoming;
-    force
-        .par_chunks_mut(CHUNK)
-        .zip(torque.par_chunks_mut(CHUNK))
-        .enumerate()
-        .for_each(|(c, (fs, ts))| {
-            for (local, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
-                let p = c * CHUNK + local;
-                for &k in &incoming[incoming_offsets[p] as usize..incoming_offsets[p + 1] as usize]
-                {
-                    *f -= pair_force[k as usize];
-                    *t += partner_torque[k as usize];
-                }
-            }
-        });
+    // the incoming contacts (where a particle is the partner) are added per particle, in
+    // index order, by the second half-kick (`incoming_contact_force`), in the same pass
     let total = sums.into_iter().fold(Sums::default(), Sums::add);
     ledger.stored = total.stored;
     ledger.friction += total.friction;
     ledger.damping += total.damping;
     ledger.contacts = total.contacts;
+}
+
+/// Force and torque (N, N·m) on particle p from the contacts in which it is the partner,
+/// summed in contact-index order (so the sum does not depend on the thread count).
+#[inline]
+pub fn incoming_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64) {
+    let n = &contacts.neighbours;
+    let (lo, hi) = match (n.incoming_offsets.get(p), n.incoming_offsets.get(p + 1)) {
+        (Some(&lo), Some(&hi)) => (lo as usize, hi as usize),
+        _ => return (Vector::ZERO, 0.0),
+    };
+    let mut f = Vector::ZERO;
+    let mut t = 0.0;
+    for &k in &n.incoming[lo..hi] {
+        f -= contacts.force[k as usize];
+        t += contacts.partner_torque[k as usize];
+    }
+    (f, t)
 }
 
 /// Particle–wall contact forces; reactions summed per wall in candidate order.
@@ -387,6 +391,7 @@ pub fn wall_contact_forces(
 pub fn measure_reactions(
     config: Res<IntegratorConfig>,
     store: Res<ParticleStore>,
+    contacts: Res<ContactStore>,
     walls_store: Res<WallStore>,
     mut ledger: ResMut<EnergyLedger>,
     mut bodies: Query<(&ParticleId, &mut Reaction), (With<RigidBody>, Without<Wall>)>,
@@ -396,7 +401,7 @@ pub fn measure_reactions(
     let mut work = 0.0;
     for (id, mut r) in &mut bodies {
         let i = id.0 as usize;
-        let new = store.force[i];
+        let new = store.force[i] + incoming_contact_force(&contacts, i).0;
         if !store.motion[i].is_free() {
             work -= 0.5 * (r.0 + new).dot(store.velocity[i]) * h;
         }

@@ -243,23 +243,43 @@ fn local_damping(force: Vector, velocity: Vector, alpha: f64) -> Vector {
     Vector::new(c(force.x, velocity.x), c(force.y, velocity.y))
 }
 
+/// First particle (in id order) found non-finite or outside the domain by the second
+/// half-kick; read by the health check.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepFlags {
+    /// First particle with a non-finite position, velocity or force.
+    pub first_non_finite: Option<usize>,
+    /// First particle outside the domain.
+    pub first_escaped: Option<usize>,
+}
+
 #[derive(Clone, Copy, Default)]
-struct KineticSums {
+struct ChunkResult {
     kinetic: f64,
     rotational: f64,
     dissipated: f64,
+    non_finite: Option<usize>,
+    escaped: Option<usize>,
 }
 
-/// Second half: total force (contacts + gravity + applied − damping), v ← v + F/m·h/2, and
-/// the kinetic energy of free particles.
+/// Second half, in one pass per particle: add the incoming contacts, total force (contacts +
+/// gravity + applied − damping), v ← v + F/m·h/2, kinetic energy of free particles, and the
+/// NaN / escape flags for the health check.
+#[allow(clippy::too_many_arguments)]
 pub fn integrate_second_half(
     config: Res<IntegratorConfig>,
+    health: Res<HealthConfig>,
+    contacts: Res<ContactStore>,
     mut store: ResMut<ParticleStore>,
     mut ledger: ResMut<EnergyLedger>,
+    mut flags: ResMut<StepFlags>,
 ) {
     let (h, g) = (config.dt, config.gravity);
     let (alpha, c) = (config.local_damping, config.viscous_damping);
+    let (lo, hi) = (health.domain_min, health.domain_max);
+    let contacts = &*contacts;
     let ParticleStore {
+        position,
         velocity,
         angular_velocity,
         mass,
@@ -272,55 +292,82 @@ pub fn integrate_second_half(
         total_torque,
         ..
     } = &mut *store;
-    let sums: Vec<KineticSums> = velocity
+    let results: Vec<ChunkResult> = velocity
         .par_chunks_mut(CHUNK)
         .zip(angular_velocity.par_chunks_mut(CHUNK))
         .zip(total_force.par_chunks_mut(CHUNK))
         .zip(total_torque.par_chunks_mut(CHUNK))
+        .zip(
+            force
+                .par_chunks_mut(CHUNK)
+                .zip(torque.par_chunks_mut(CHUNK)),
+        )
         .enumerate()
-        .map(|(ci, (((vs, ws), fs), ts))| {
-            let mut sums = KineticSums::default();
-            for (k, (((v, w), f_out), t_out)) in vs.iter_mut().zip(ws).zip(fs).zip(ts).enumerate() {
+        .map(|(ci, ((((vs, ws), fs), ts), (cfs, cts)))| {
+            let mut out = ChunkResult::default();
+            let chunk = vs
+                .iter_mut()
+                .zip(ws)
+                .zip(fs)
+                .zip(ts)
+                .zip(cfs.iter_mut().zip(cts.iter_mut()));
+            for (k, ((((v, w), f_out), t_out), (contact_f, contact_t))) in chunk.enumerate() {
                 let i = ci * CHUNK + k;
-                if !motion[i].is_free() {
-                    *f_out = force[i];
-                    *t_out = torque[i];
-                    continue;
+                let (fin, tin) = super::contacts::incoming_contact_force(contacts, i);
+                *contact_f += fin;
+                *contact_t += tin;
+                if motion[i].is_free() {
+                    let m = mass[i];
+                    let mut total = *contact_f + g * m + applied[i];
+                    let mut t = *contact_t;
+                    if alpha > 0.0 || c > 0.0 {
+                        let fd = local_damping(total, *v, alpha) - *v * (c * m);
+                        let td = if *w == 0.0 {
+                            0.0
+                        } else {
+                            -alpha * t.abs() * w.signum()
+                        } - c * inertia[i] * *w;
+                        out.dissipated -= (fd.dot(*v) + td * *w) * h;
+                        total += fd;
+                        t += td;
+                    }
+                    *v += total * (0.5 * h / m);
+                    *w += t * (0.5 * h / inertia[i]);
+                    *f_out = total;
+                    *t_out = t;
+                    let rot = 0.5 * inertia[i] * *w * *w;
+                    out.kinetic += 0.5 * m * v.length_squared() + rot;
+                    out.rotational += rot;
+                } else {
+                    *f_out = *contact_f;
+                    *t_out = *contact_t;
                 }
-                let m = mass[i];
-                let mut total = force[i] + g * m + applied[i];
-                let mut t = torque[i];
-                if alpha > 0.0 || c > 0.0 {
-                    let fd = local_damping(total, *v, alpha) - *v * (c * m);
-                    let td = if *w == 0.0 {
-                        0.0
-                    } else {
-                        -alpha * t.abs() * w.signum()
-                    } - c * inertia[i] * *w;
-                    sums.dissipated -= (fd.dot(*v) + td * *w) * h;
-                    total += fd;
-                    t += td;
+                let x = position[i];
+                if out.non_finite.is_none()
+                    && !(x.is_finite() && v.is_finite() && f_out.is_finite())
+                {
+                    out.non_finite = Some(i);
                 }
-                *v += total * (0.5 * h / m);
-                *w += t * (0.5 * h / inertia[i]);
-                *f_out = total;
-                *t_out = t;
-                let rot = 0.5 * inertia[i] * *w * *w;
-                sums.kinetic += 0.5 * m * v.length_squared() + rot;
-                sums.rotational += rot;
+                if out.escaped.is_none() && (x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y) {
+                    out.escaped = Some(i);
+                }
             }
-            sums
+            out
         })
         .collect();
     let (mut kinetic, mut rotational, mut dissipated) = (0.0, 0.0, 0.0);
-    for s in sums {
-        kinetic += s.kinetic;
-        rotational += s.rotational;
-        dissipated += s.dissipated;
+    let mut step_flags = StepFlags::default();
+    for r in results {
+        kinetic += r.kinetic;
+        rotational += r.rotational;
+        dissipated += r.dissipated;
+        step_flags.first_non_finite = step_flags.first_non_finite.or(r.non_finite);
+        step_flags.first_escaped = step_flags.first_escaped.or(r.escaped);
     }
     ledger.kinetic = kinetic;
     ledger.rotational = rotational;
     ledger.local_damping += dissipated;
+    *flags = step_flags;
 }
 
 /// Write the arrays back to the components (in parallel; no change ticks, so that

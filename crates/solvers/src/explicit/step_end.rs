@@ -1,8 +1,7 @@
 //! End of step: clock and health checks.
 
-use super::integrate::CHUNK;
+use super::integrate::StepFlags;
 use bevy_ecs::prelude::*;
-use rayon::prelude::*;
 use tribodem_core::health::EnergyWatch;
 use tribodem_core::*;
 
@@ -10,15 +9,6 @@ use tribodem_core::*;
 pub fn advance_clock(config: Res<IntegratorConfig>, mut clock: ResMut<SimulationClock>) {
     clock.step += 1;
     clock.time = clock.step as f64 * config.dt;
-}
-
-/// Index of the first particle for which `bad` holds (parallel scan, then exact position).
-fn first_bad(n: usize, bad: impl Fn(usize) -> bool + Sync) -> Option<usize> {
-    let chunks = n.div_ceil(CHUNK);
-    (0..chunks)
-        .into_par_iter()
-        .filter_map(|c| (c * CHUNK..((c + 1) * CHUNK).min(n)).find(|&i| bad(i)))
-        .min()
 }
 
 /// Stop the run with a diagnosis on NaN, escaped particles or energy created from nothing.
@@ -29,15 +19,13 @@ pub fn check_health(
     health: Res<HealthConfig>,
     mut watch: ResMut<EnergyWatch>,
     mut halt: ResMut<Halt>,
+    flags: Res<StepFlags>,
 ) {
     if halt.diagnosis.is_some() {
         return;
     }
     let s = &*store;
-    let n = s.len();
-    if let Some(i) = first_bad(n, |i| {
-        !(s.position[i].is_finite() && s.velocity[i].is_finite() && s.total_force[i].is_finite())
-    }) {
+    if let Some(i) = flags.first_non_finite {
         halt.stop(format!(
             "blow-up at step {}: particle {i} has a non-finite state (x = {:?}, v = {:?}, F = {:?}); \
              the time step is probably too large for the stiffest contact or a law produced NaN",
@@ -46,10 +34,7 @@ pub fn check_health(
         return;
     }
     let (lo, hi) = (health.domain_min, health.domain_max);
-    if let Some(i) = first_bad(n, |i| {
-        let p = s.position[i];
-        p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y
-    }) {
+    if let Some(i) = flags.first_escaped {
         halt.stop(format!(
             "particle {i} escaped the domain [{lo:?}, {hi:?}] at step {} (x = {:?}, v = {:?}); \
              check walls, the time step and the initial overlaps",
