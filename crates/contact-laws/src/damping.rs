@@ -126,6 +126,20 @@ pub fn hertz_gamma_for_restitution(restitution: f64) -> f64 {
     if restitution >= 1.0 {
         return 0.0;
     }
+    // the solve takes ~0.1 s; scenarios reuse few values, so remember them
+    static SOLVED: std::sync::Mutex<Vec<(u64, f64)>> = std::sync::Mutex::new(Vec::new());
+    let key = restitution.to_bits();
+    let mut solved = SOLVED.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some((_, gamma)) = solved.iter().find(|(k, _)| *k == key) {
+        return *gamma;
+    }
+    let gamma = solve_hertz_gamma(restitution);
+    solved.push((key, gamma));
+    gamma
+}
+
+/// Bisection on [`hertz_restitution`], which decreases monotonically with γ.
+fn solve_hertz_gamma(restitution: f64) -> f64 {
     let (mut lo, mut hi) = (0.0f64, 4.0f64);
     for _ in 0..48 {
         let mid = 0.5 * (lo + hi);
