@@ -188,8 +188,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let update = (info.total_steps / 200).max(1);
     let outcome = sim.run(info.total_steps, |clock| {
         if clock.step % update == 0 {
-            bar.set_position(clock.step);
             bar.set_message(format!("{:.4e} s", clock.time));
+            bar.set_position(clock.step);
         }
     });
     bar.finish_and_clear();
