@@ -11,7 +11,7 @@
 //! * anything a user system adds.
 //!
 //! The writer finishes a chunk at a set size and writes it straight to the file, so a run
-//! killed with SIGKILL leaves a file whose complete chunks are all readable by [`read`].
+//! killed with SIGKILL leaves a file whose complete chunks are all readable by [`read()`](fn@read).
 
 pub mod csv;
 pub mod frame;
