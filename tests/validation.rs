@@ -50,3 +50,5 @@ case!(analytic_hz_5_line_contact, "HZ-5");
 case!(analytic_hz_6_dem_hertz_push, "HZ-6");
 case!(benchmark_co_6_spin_sliding_branch, "CO-6");
 case!(benchmark_co_7_co_moving_spin, "CO-7");
+case!(benchmark_co_5_oblique_constant_vn, "CO-5");
+case!(benchmark_co_8_spin_onto_large_sphere, "CO-8");

@@ -63,11 +63,12 @@ pub fn all() -> Vec<Case> {
             unsupported: None,
             run: || ex::co4("CO-4b", 70e9, 0.33, 2700.0),
         },
-        unsupported(
-            "CO-5",
-            "oblique impact, constant V_n",
-            "not yet a test (the sliding branch needs a 10 µm sphere run)",
-        ),
+        Case {
+            id: "CO-5",
+            name: "oblique impact, constant V_n (sliding branch)",
+            unsupported: None,
+            run: ex::co5,
+        },
         Case {
             id: "CO-6",
             name: "impact with spin, sphere–plane (sliding branch)",
@@ -80,11 +81,12 @@ pub fn all() -> Vec<Case> {
             unsupported: None,
             run: ex::co7,
         },
-        unsupported(
-            "CO-8",
-            "two differently sized spheres with spin",
-            "not yet a test",
-        ),
+        Case {
+            id: "CO-8",
+            name: "two differently sized spheres with spin (sliding branch)",
+            unsupported: None,
+            run: ex::co8,
+        },
         Case {
             id: "EX-1",
             name: "energy conservation, elastic impact",

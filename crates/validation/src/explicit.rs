@@ -705,3 +705,106 @@ pub fn co7() -> Vec<Check> {
         ),
     ]
 }
+
+/// CO-5: a 10 µm steel sphere hits a rigid plane with V_n = 5 m/s and V_t = x μ V_n; in gross
+/// sliding (x ≥ 7) Rω'/(μV_n) = −2.5(1+e) = −5 and V'_c/(μV'_n) = x − 7 (SPEC.md §2.2, e = 1).
+pub fn co5() -> Vec<Check> {
+    let (mu, vn, r) = (0.3, 5.0, 10e-6);
+    let mut out = Vec::new();
+    for x in [10.0, 14.0] {
+        let mut s = probe::bundled("chung-ooi-4");
+        set_material(&mut s, 0, 208e9, 0.30, 7850.0);
+        set_law(
+            &mut s,
+            LawSpec::Composed {
+                normal: NormalSpec::Hertz,
+                damping: DampingSpec::None,
+                tangential: TangentialSpec::Mindlin { friction: mu },
+                rolling: RollingSpec::None,
+            },
+        );
+        if let ParticleSpec::Single {
+            position,
+            radius,
+            velocity,
+            ..
+        } = &mut s.particles[0]
+        {
+            *radius = r;
+            *position = Vector::new(0.0, r + 1e-9);
+            *velocity = Vector::new(x * mu * vn, -vn);
+        }
+        s.skin = 1e-8;
+        s.time_step = 1e-10;
+        s.stages[0].steps = 2000;
+        let hit = impact(
+            &s,
+            |sim| r - probe::particle(sim, 0).position.y,
+            |sim| probe::wall_reaction(sim, 0).length(),
+        );
+        let a = hit.after;
+        let src = "SPEC.md CO-5 §2.2 (gross sliding, e = 1)";
+        out.push(Check::new(
+            "CO-5",
+            &format!("Rω'/(μV_n) at x = {x}"),
+            -5.0,
+            r * a.angular_velocity / (mu * vn),
+            REL(5e-3),
+            src,
+        ));
+        out.push(Check::new(
+            "CO-5",
+            &format!("V'_c/(μV'_n) at x = {x}"),
+            x - 7.0,
+            (a.velocity.x + r * a.angular_velocity) / (mu * a.velocity.y),
+            REL(5e-3),
+            src,
+        ));
+    }
+    out
+}
+
+/// CO-8: a spinning Al-alloy sphere (R1 = 0.1 m, V_n = 0.2 m/s) onto a quasi-fixed sphere
+/// (R2 = 5 R1, ρ2 = 1000 ρ1); gross-sliding branch β = χ − 1 as CO-6 (SPEC.md §2.2).
+pub fn co8() -> Vec<Check> {
+    let (mu, e, vn, r1) = (0.4, 0.5, 0.2, 0.1);
+    let mut out = Vec::new();
+    for omega0 in [10.0, 21.0] {
+        let text = format!(
+            r#"Scenario(
+    name: "co8", shape: sphere, time_step: 1e-6, skin: 1e-4,
+    materials: [(name: "light", youngs_modulus: 70e9, poisson_ratio: 0.33, density: 2700.0),
+                (name: "heavy", youngs_modulus: 70e9, poisson_ratio: 0.33, density: 2.7e6)],
+    laws: [(pair: ("light", "heavy"), law: composed(normal: hertz, damping: restitution(coefficient: {e}),
+              tangential: mindlin(friction: {mu}), rolling: none)),
+           (pair: ("light", "light"), law: composed(normal: hertz, damping: none, tangential: none, rolling: none)),
+           (pair: ("heavy", "heavy"), law: composed(normal: hertz, damping: none, tangential: none, rolling: none))],
+    particles: [single(position: (0.0, 0.60001), radius: {r1}, material: "light", velocity: (0.0, -{vn}), angular_velocity: {omega0}),
+                single(position: (0.0, 0.0), radius: 0.5, material: "heavy")],
+    stages: [(name: "impact", steps: 3000)],
+)"#
+        );
+        let s = tribodem_scenarios::parse(&text, "co8").expect("co8 scenario");
+        let hit = impact(
+            &s,
+            |sim| {
+                let a = probe::particle(sim, 0).position;
+                let b = probe::particle(sim, 1).position;
+                0.6 - (a - b).length()
+            },
+            |sim| probe::particle(sim, 0).force.length(),
+        );
+        let a = hit.after;
+        let vc = r1 * omega0;
+        let chi = 3.5 * mu * (1.0 + e) * vn / vc;
+        out.push(Check::new(
+            "CO-8",
+            &format!("β = −V'c/Vc at ω0 = {omega0} rad/s (χ = {chi:.3})"),
+            chi - 1.0,
+            -(a.velocity.x + r1 * a.angular_velocity) / vc,
+            REL(1e-2),
+            "SPEC.md CO-8 §2.2 (gross sliding, as CO-6)",
+        ));
+    }
+    out
+}
