@@ -67,6 +67,28 @@ fn impact(
     out
 }
 
+/// Impact of particle 0 (radius r) on wall 0, a floor at y = 0.
+fn floor_impact(s: &Scenario, r: f64) -> Impact {
+    impact(
+        s,
+        |sim| r - probe::particle(sim, 0).position.y,
+        |sim| probe::wall_reaction(sim, 0).length(),
+    )
+}
+
+/// Impact of particles 0 and 1, whose radii add up to `reach`.
+fn pair_impact(s: &Scenario, reach: f64) -> Impact {
+    impact(
+        s,
+        |sim| {
+            let a = probe::particle(sim, 0).position;
+            let b = probe::particle(sim, 1).position;
+            reach - (a - b).length()
+        },
+        |sim| probe::particle(sim, 0).force.length(),
+    )
+}
+
 fn set_material(s: &mut Scenario, index: usize, e: f64, nu: f64, rho: f64) {
     let m = &mut s.materials[index];
     m.youngs_modulus = e;
@@ -96,15 +118,7 @@ pub fn co1(
     let mut s = probe::bundled("chung-ooi-1");
     set_material(&mut s, 0, e, nu, rho);
     let r = 0.010;
-    let hit = impact(
-        &s,
-        |sim| {
-            let a = probe::particle(sim, 0).position;
-            let b = probe::particle(sim, 1).position;
-            2.0 * r - (a - b).length()
-        },
-        |sim| probe::particle(sim, 0).force.length(),
-    );
+    let hit = pair_impact(&s, 2.0 * r);
     let m = Material::new("m", e, nu, rho);
     let (dmax, fmax, tc) = hertz_impact(
         sphere_mass(r, rho) / 2.0,
@@ -139,11 +153,7 @@ pub fn co2(
     let mut s = probe::bundled("chung-ooi-2");
     set_material(&mut s, 0, e, nu, rho);
     let r = 0.10;
-    let hit = impact(
-        &s,
-        |sim| r - probe::particle(sim, 0).position.y,
-        |sim| probe::wall_reaction(sim, 0).length(),
-    );
+    let hit = floor_impact(&s, r);
     let m = Material::new("m", e, nu, rho);
     let (dmax, fmax, tc) = hertz_impact(sphere_mass(r, rho), r, effective_modulus(&m, None), 0.2);
     let src = "SPEC.md CO-2 (Chung & Ooi 2011 test 2)";
@@ -229,11 +239,7 @@ pub fn co3(id: &str, e: f64, nu: f64, rho: f64) -> Vec<Check> {
                 rolling: RollingSpec::None,
             },
         );
-        let hit = impact(
-            &s,
-            |sim| 0.0025 - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, 0.0025);
         checks.push(Check::new(
             id,
             &format!("e_out for e_in = {e_in}"),
@@ -259,11 +265,7 @@ pub fn co4(id: &str, e_mod: f64, nu: f64, rho: f64) -> Vec<Check> {
             0,
             Vector::new(speed * theta.sin(), -speed * theta.cos()),
         );
-        let hit = impact(
-            &s,
-            |sim| r - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, r);
         let (vt, vn) = (speed * theta.sin(), speed * theta.cos());
         let a = hit.after;
         let e_t = a.velocity.x / vt;
@@ -330,11 +332,7 @@ pub fn ex1() -> Vec<Check> {
     let mut checks = Vec::new();
     for f in [0.1, 0.01] {
         let s = glass_drop(f);
-        let hit = impact(
-            &s,
-            |sim| 0.010 - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, 0.010);
         let ratio = (hit.after.velocity.y / 10.0).powi(2);
         checks.push(Check::new(
             "EX-1",
@@ -417,11 +415,7 @@ pub fn ex3() -> Vec<Check> {
         );
         // m = 11.3 kg, k = 1e7: tc ≈ π√(m/k) ≈ 3.3 ms; 3300 steps in contact
         s.stages[0].steps = 5000;
-        let hit = impact(
-            &s,
-            |sim| 0.1 - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, 0.1);
         out.push(Check::new(
             "EX-3",
             &format!("e_out for e = {e}"),
@@ -441,11 +435,7 @@ pub fn ex6() -> Vec<Check> {
     for v in [0.2, 0.8] {
         let mut s = probe::bundled("chung-ooi-2");
         set_velocity(&mut s, 0, Vector::new(0.0, -v));
-        let hit = impact(
-            &s,
-            |sim| 0.1 - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, 0.1);
         let al = Material::new("al", 70e9, 0.30, 2699.0);
         let m = sphere_mass(0.1, 2699.0);
         let e_star = effective_modulus(&al, None);
@@ -620,11 +610,7 @@ pub fn co6() -> Vec<Check> {
             *angular_velocity = omega0;
         }
         s.stages[0].steps = 3000;
-        let hit = impact(
-            &s,
-            |sim| r - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, r);
         let a = hit.after;
         let vc = r * omega0;
         let vc_after = a.velocity.x + r * a.angular_velocity;
@@ -667,15 +653,7 @@ pub fn co7() -> Vec<Check> {
             *angular_velocity = -sign * omega0;
         }
     }
-    let hit = impact(
-        &s,
-        |sim| {
-            let a = probe::particle(sim, 0).position;
-            let b = probe::particle(sim, 1).position;
-            2.0 * r - (a - b).length()
-        },
-        |sim| probe::particle(sim, 0).force.length(),
-    );
+    let hit = pair_impact(&s, 2.0 * r);
     let a = hit.after;
     let src = "SPEC.md CO-7 (exact: no relative slip, no tangential force)";
     vec![
@@ -737,11 +715,7 @@ pub fn co5() -> Vec<Check> {
         s.skin = 1e-8;
         s.time_step = 1e-10;
         s.stages[0].steps = 2000;
-        let hit = impact(
-            &s,
-            |sim| r - probe::particle(sim, 0).position.y,
-            |sim| probe::wall_reaction(sim, 0).length(),
-        );
+        let hit = floor_impact(&s, r);
         let a = hit.after;
         let src = "SPEC.md CO-5 §2.2 (gross sliding, e = 1)";
         out.push(Check::new(
@@ -785,15 +759,7 @@ pub fn co8() -> Vec<Check> {
 )"#
         );
         let s = tribodem_scenarios::parse(&text, "co8").expect("co8 scenario");
-        let hit = impact(
-            &s,
-            |sim| {
-                let a = probe::particle(sim, 0).position;
-                let b = probe::particle(sim, 1).position;
-                0.6 - (a - b).length()
-            },
-            |sim| probe::particle(sim, 0).force.length(),
-        );
+        let hit = pair_impact(&s, 0.6);
         let a = hit.after;
         let vc = r1 * omega0;
         let chi = 3.5 * mu * (1.0 + e) * vn / vc;
