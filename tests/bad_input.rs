@@ -23,6 +23,12 @@ const GOOD: &str = r#"Scenario(
 
 /// Run a scenario text; return (exit code, all output).
 fn run_text(name: &str, scenario: &str) -> (i32, String) {
+    let (code, text, _) = run_recorded(name, scenario);
+    (code, text)
+}
+
+/// Run a scenario text; return (exit code, all output, path of the recording).
+fn run_recorded(name: &str, scenario: &str) -> (i32, String, std::path::PathBuf) {
     let dir = scratch(name);
     let file = dir.join(format!("{name}.ron"));
     std::fs::write(&file, scenario).unwrap();
@@ -36,7 +42,7 @@ fn run_text(name: &str, scenario: &str) -> (i32, String) {
     ]);
     let t = text(&o);
     assert!(!t.contains("panicked"), "{name} panicked:\n{t}");
-    (o.status.code().unwrap_or(-1), t)
+    (o.status.code().unwrap_or(-1), t, out)
 }
 
 fn refused(name: &str, scenario: &str, needles: &[&str]) {
@@ -165,19 +171,8 @@ fn issue_blow_up_stops_with_a_diagnosis_and_a_valid_recording() {
                      (name: \"right\", shape: half_plane(point: (0.009, 0.0), normal: (-1.0, 0.0)), material: \"w\")],",
         )
         .replace("steps: 200", "steps: 5000");
-    let dir = scratch("blowup");
-    let file = dir.join("blowup.ron");
-    std::fs::write(&file, &squeeze).unwrap();
-    let out = dir.join("blowup.mcap");
-    let o = tribodem(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
-    let t = text(&o);
-    assert_eq!(o.status.code(), Some(3), "{t}");
+    let (code, t, out) = run_recorded("blowup", &squeeze);
+    assert_eq!(code, 3, "{t}");
     assert!(
         t.contains("the run stopped")
             && (t.contains("energy grows") || t.contains("escaped") || t.contains("non-finite")),

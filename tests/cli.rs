@@ -7,15 +7,11 @@ fn json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// `tribodem hertz` reproduces SPEC.md HZ-2…HZ-4 at 25 N (WC on LZO, R = 0.15 mm).
-#[test]
-fn analytic_hertz_command_point_contact() {
-    let dir = scratch("hertz");
-    let out = dir.join("h.json");
-    let o = tribodem(&[
+/// `tribodem hertz` for a WC ball (R = 0.15 mm) on LZO, with extra arguments; its JSON.
+fn hertz_wc_on_lzo(name: &str, extra: &[&str]) -> serde_json::Value {
+    let out = scratch(name).join("h.json");
+    let mut args = vec![
         "hertz",
-        "--load",
-        "25",
         "--radius",
         "0.15e-3",
         "--e1",
@@ -26,13 +22,19 @@ fn analytic_hertz_command_point_contact() {
         "175e9",
         "--nu2",
         "0.28",
-        "--kic",
-        "1.6e6",
         "--json",
         out.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let o = tribodem(&args);
     assert!(o.status.success(), "{}", text(&o));
-    let v = json(&out);
+    json(&out)
+}
+
+/// `tribodem hertz` reproduces SPEC.md HZ-2…HZ-4 at 25 N (WC on LZO, R = 0.15 mm).
+#[test]
+fn analytic_hertz_command_point_contact() {
+    let v = hertz_wc_on_lzo("hertz", &["--load", "25", "--kic", "1.6e6"]);
     let rel = |k: &str, e: f64| ((v[k].as_f64().unwrap() - e) / e).abs();
     assert!(rel("effective_modulus", 144.491e9) < 5e-6);
     assert!(rel("contact_radius", 26.900e-6) < 5e-5);
@@ -47,30 +49,10 @@ fn analytic_hertz_command_point_contact() {
 /// `--line`: SPEC.md HZ-5, P' = 5 N/mm → b = 2.571 µm, p0 = 1.238 GPa.
 #[test]
 fn analytic_hertz_command_line_contact() {
-    let dir = scratch("hertz-line");
-    let out = dir.join("h.json");
-    let o = tribodem(&[
-        "hertz",
-        "--load",
-        "5",
-        "--radius",
-        "0.15e-3",
-        "--e1",
-        "550e9",
-        "--nu1",
-        "0.3",
-        "--e2",
-        "175e9",
-        "--nu2",
-        "0.28",
-        "--line",
-        "--thickness",
-        "1e-3",
-        "--json",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let v = json(&out);
+    let v = hertz_wc_on_lzo(
+        "hertz-line",
+        &["--load", "5", "--line", "--thickness", "1e-3"],
+    );
     assert!((v["contact_radius"].as_f64().unwrap() - 2.571e-6).abs() / 2.571e-6 < 1e-3);
     assert!((v["max_pressure"].as_f64().unwrap() - 1.238e9).abs() / 1.238e9 < 1e-3);
     assert!(v["indentation"].is_null());

@@ -244,8 +244,6 @@ pub struct ContactStore {
     pub force: Vec<Vector>,
     /// Torque on the partner of each pair this step (N·m).
     pub partner_torque: Vec<f64>,
-    /// Normal force of each pair this step (N), for force chains.
-    pub normal_force: Vec<f64>,
 }
 
 /// Walls as solver arrays, and the (particle, wall) candidates of the last rebuild.

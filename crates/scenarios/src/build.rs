@@ -356,8 +356,7 @@ fn check_initial_overlaps(seeds: &[Seed], ctx: &Ctx) -> Result<(), ScenarioError
     let radii: Vec<f64> = seeds.iter().map(|s| s.radius).collect();
     let mut list = NeighbourList::new(NeighbourSettings { skin: 0.0 });
     list.build(&positions, &radii);
-    for (k, (&i, &j)) in list.owners.iter().zip(&list.partners).enumerate() {
-        let _ = k;
+    for (&i, &j) in list.owners.iter().zip(&list.partners) {
         let (i, j) = (i as usize, j as usize);
         let overlap = radii[i] + radii[j] - (positions[i] - positions[j]).length();
         if overlap > 0.5 * radii[i].min(radii[j]) {

@@ -6,7 +6,7 @@ use crate::{Check, Tolerance};
 use tribodem_contact_laws::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};
 use tribodem_geometry::Vector;
 use tribodem_materials::{effective_modulus, rayleigh_time_step, Material};
-use tribodem_scenarios::{ParticleSpec, Scenario, ShapeSpec};
+use tribodem_scenarios::{ParticleSpec, Scenario};
 
 const REL: fn(f64) -> Tolerance = Tolerance::Relative;
 
@@ -575,11 +575,6 @@ pub fn ex8() -> Vec<Check> {
         ));
     }
     out
-}
-
-/// Shape used in the impact scenarios, for the docs.
-pub fn impact_shape() -> ShapeSpec {
-    ShapeSpec::Sphere
 }
 
 fn spin_law(s: &mut Scenario) {

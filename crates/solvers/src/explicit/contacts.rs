@@ -116,8 +116,6 @@ pub fn update_neighbours(
     c.force.resize(m, Vector::ZERO);
     c.partner_torque.clear();
     c.partner_torque.resize(m, 0.0);
-    c.normal_force.clear();
-    c.normal_force.resize(m, 0.0);
     rebuild_wall_candidates(&store, &mut walls, settings.skin);
 }
 
@@ -190,7 +188,6 @@ pub fn particle_contact_forces(
         history,
         force: pair_force,
         partner_torque,
-        normal_force,
     } = &mut *contacts;
     let chunks = n.div_ceil(CHUNK);
     let particle_bounds: Vec<usize> = (0..=chunks).map(|c| (c * CHUNK).min(n)).collect();
@@ -204,7 +201,6 @@ pub fn particle_contact_forces(
         .zip(split_at_bounds(history, &contact_bounds))
         .zip(split_at_bounds(pair_force, &contact_bounds))
         .zip(split_at_bounds(partner_torque, &contact_bounds))
-        .zip(split_at_bounds(normal_force, &contact_bounds))
         .enumerate()
         .collect();
     let offsets = &neighbours.offsets;
@@ -212,7 +208,7 @@ pub fn particle_contact_forces(
     let table = &*table;
     let sums: Vec<Sums> = work
         .into_par_iter()
-        .map(|(c, (((((f_out, t_out), hist), pf), pt), nf))| {
+        .map(|(c, ((((f_out, t_out), hist), pf), pt))| {
             let p0 = particle_bounds[c];
             let k0 = contact_bounds[c];
             let mut sums = Sums::default();
@@ -239,7 +235,6 @@ pub fn particle_contact_forces(
                         hist[lk] = ContactHistory::default();
                         pf[lk] = Vector::ZERO;
                         pt[lk] = 0.0;
-                        nf[lk] = 0.0;
                         continue;
                     }
                     let dist = dist2.sqrt();
@@ -266,7 +261,6 @@ pub fn particle_contact_forces(
                     ti += cross(bi, r.force) + r.rolling_torque;
                     pf[lk] = r.force;
                     pt[lk] = cross(bj, -r.force) - r.rolling_torque;
-                    nf[lk] = r.normal_force;
                     sums.stored += r.energy.stored;
                     sums.friction += r.energy.friction;
                     sums.damping += r.energy.damping;
