@@ -9,6 +9,7 @@
 //! a [`TangentialSpec`] (linear history spring, Mindlin) and a [`RollingSpec`]. A user law
 //! implements [`ContactLaw`] and is registered by name in a [`LawRegistry`].
 
+pub mod bond;
 pub mod damping;
 pub mod hertz;
 pub mod law;
@@ -16,6 +17,10 @@ pub mod mixing;
 pub mod registry;
 pub mod spec;
 
+pub use bond::{
+    advance_bond, bond_stiffness, bond_strain_energy, parallel_bond_stresses, BondIncrement,
+    BondModel, BondState, BreakMode, ContactBond, ParallelBond,
+};
 pub use damping::{
     hertz_gamma_for_restitution, hertz_restitution, lsd_damping_ratio, lsd_restitution,
     thornton_gamma,

@@ -207,11 +207,14 @@ impl Wall {
 }
 
 /// A bond between two particles (the bonded-particle model of the TBC study). Bonds are
-/// entities so that breaking one is despawning it, and each break can be an event.
+/// entities so that breaking one is despawning it; the solver's working state of bond k
+/// (forces, moment) lives in [`crate::BondStore`] at `index`.
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
 pub struct Bond {
     /// First particle.
     pub a: ParticleId,
     /// Second particle.
     pub b: ParticleId,
+    /// Index into the bond arrays, stable for the whole run.
+    pub index: u32,
 }

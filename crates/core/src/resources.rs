@@ -2,7 +2,9 @@
 
 use bevy_ecs::prelude::*;
 use std::sync::Arc;
-use tribodem_contact_laws::{ContactHistory, ContactLaw, ContactResponse, ContactState};
+use tribodem_contact_laws::{
+    BondModel, BondState, BreakMode, ContactHistory, ContactLaw, ContactResponse, ContactState,
+};
 use tribodem_geometry::{NeighbourList, Vector, WallCandidate};
 use tribodem_materials::Material;
 
@@ -270,7 +272,8 @@ pub struct WallStore {
 }
 
 /// The energy budget (J). At every step
-/// kinetic + stored + friction + damping + local_damping − external_work stays at its
+/// kinetic + stored + friction + damping + local_damping + bond_failure − external_work
+/// stays at its
 /// initial value up to the integration error.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct EnergyLedger {
@@ -286,6 +289,8 @@ pub struct EnergyLedger {
     pub damping: f64,
     /// Cumulative energy dissipated by local and viscous (global) damping.
     pub local_damping: f64,
+    /// Cumulative strain energy released by bonds when they broke.
+    pub bond_failure: f64,
     /// Cumulative work done on the particles by gravity, walls, drives and applied forces.
     pub external_work: f64,
     /// Number of contacts with positive overlap (or active cohesion) this step.
@@ -295,7 +300,12 @@ pub struct EnergyLedger {
 impl EnergyLedger {
     /// kinetic + stored + dissipated − external work (J).
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.stored + self.friction + self.damping + self.local_damping
+        self.kinetic
+            + self.stored
+            + self.friction
+            + self.damping
+            + self.local_damping
+            + self.bond_failure
             - self.external_work
     }
 }
@@ -326,3 +336,53 @@ impl InertialNumberInputs {
         speed / radius * self.mean_diameter * (self.density / pressure).sqrt()
     }
 }
+
+/// The bonds as solver arrays, indexed by [`crate::Bond::index`]. A broken bond keeps its
+/// slot (its entity is despawned) so indices stay stable.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct BondStore {
+    /// The two particles of each bond (a < b).
+    pub pairs: Vec<(u32, u32)>,
+    /// Each bond's model and parameters.
+    pub models: Vec<BondModel>,
+    /// Forces and moment each bond carries now.
+    pub states: Vec<BondState>,
+    /// Whether each bond is intact.
+    pub intact: Vec<bool>,
+    /// Whether each bond belongs to the weak family (PFC strong/weak split).
+    pub weak: Vec<bool>,
+    /// Entity of each bond (despawned when it breaks).
+    pub entities: Vec<Entity>,
+    /// Intact bonds now.
+    pub intact_count: u64,
+    /// Breaks so far, in tension and in shear.
+    pub breaks: [u64; 2],
+    /// Strain energy stored in the intact bonds now (J).
+    pub strain_energy: f64,
+}
+
+/// A bond break (a crack, in PFC's counting): one record per break.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondBreak {
+    /// Step of the break.
+    pub step: u64,
+    /// Time (s).
+    pub time: f64,
+    /// Bond index.
+    pub bond: u32,
+    /// The two particles.
+    pub particles: (u32, u32),
+    /// Where: the bond centre (m).
+    pub position: Vector,
+    /// Crack orientation (rad, in (−π/2, π/2]): the direction perpendicular to the line
+    /// joining the two particles (P&C 2004; the TBC study, section 4.2).
+    pub crack_angle: f64,
+    /// Tension or shear.
+    pub mode: BreakMode,
+    /// Strain energy the bond released (J).
+    pub energy: f64,
+}
+
+/// Breaks of the current step, for the recorder (cleared each step).
+#[derive(Resource, Clone, Debug, Default)]
+pub struct BondBreaks(pub Vec<BondBreak>);

@@ -1,7 +1,7 @@
 //! Assemble a world and a step schedule from a scenario, refusing what is not physical.
 
 use crate::error::ScenarioError;
-use crate::generators::jittered_lattice;
+use crate::generators::{hexagonal_lattice, jittered_lattice};
 use crate::spec::*;
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::LogLevel;
@@ -212,6 +212,53 @@ fn particle_seeds(
                     });
                 }
             }
+            ParticleSpec::HexagonalLattice {
+                origin,
+                columns,
+                rows,
+                spacing,
+                radius,
+                material,
+                seed,
+                cutouts,
+            } => {
+                finite_positive(ctx, &format!("{path}.radius.0"), radius.0, "a radius")?;
+                if !(radius.1 >= radius.0 && radius.1.is_finite()) {
+                    return Err(ctx.invalid(
+                        format!("{path}.radius"),
+                        format!("{radius:?}"),
+                        "needs r_min ≤ r_max",
+                    ));
+                }
+                if spacing.is_nan() || *spacing < 2.0 * radius.1 * (1.0 - 1e-12) {
+                    return Err(ctx.invalid(
+                        format!("{path}.spacing"),
+                        spacing,
+                        format!(
+                            "the centre spacing must be at least 2 r_max = {}",
+                            2.0 * radius.1
+                        ),
+                    ));
+                }
+                let m = material_index(table, material, &path, ctx)?;
+                let sites = hexagonal_lattice(
+                    *origin,
+                    *columns,
+                    *rows,
+                    *spacing,
+                    *radius,
+                    seed.unwrap_or(s.seed),
+                    cutouts,
+                );
+                seeds.extend(sites.into_iter().map(|(x, r)| Seed {
+                    position: x,
+                    radius: r,
+                    material: m,
+                    velocity: Vector::ZERO,
+                    angular_velocity: 0.0,
+                    fixed: false,
+                }));
+            }
         }
     }
     Ok(seeds)
@@ -413,6 +460,101 @@ fn domain(s: &Scenario, seeds: &[Seed]) -> (Vector, Vector) {
     (centre - half * 10.0, centre + half * 10.0)
 }
 
+/// The bonds to install and the time step they allow.
+struct Bonds {
+    list: Vec<crate::bonds::NewBond>,
+    critical: Option<(f64, usize)>,
+}
+
+#[allow(
+    clippy::too_many_arguments,
+    reason = "what the bond network needs from the build"
+)]
+fn install_bonds(
+    s: &Scenario,
+    table: &MaterialTable,
+    pairs: &PairTable,
+    seeds: &[Seed],
+    masses: &[f64],
+    inertias: &[f64],
+    shape: ParticleShape,
+    ctx: &Ctx,
+) -> Result<Bonds, ScenarioError> {
+    if s.bonds.is_empty() {
+        return Ok(Bonds {
+            list: Vec::new(),
+            critical: None,
+        });
+    }
+    let Some(thickness) = shape.thickness() else {
+        return Err(ctx.invalid(
+            "shape",
+            "sphere",
+            "bonds need discs of a thickness (`shape: disc(thickness: t)`): the bond area 2R̄t and Ī = (2/3)tR̄³ are 2D",
+        ));
+    };
+    let mut spec_materials = Vec::new();
+    for (k, b) in s.bonds.iter().enumerate() {
+        crate::bonds::validate(b)
+            .map_err(|e| ctx.invalid(format!("bonds[{k}].{}", e.field), e.value, e.reason))?;
+        let path = format!("bonds[{k}].pair");
+        spec_materials.push((
+            material_index(table, &b.pair.0, &path, ctx)?,
+            material_index(table, &b.pair.1, &path, ctx)?,
+        ));
+    }
+    let positions: Vec<Vector> = seeds.iter().map(|sd| sd.position).collect();
+    let radii: Vec<f64> = seeds.iter().map(|sd| sd.radius).collect();
+    let materials: Vec<u16> = seeds.iter().map(|sd| sd.material).collect();
+    let list = crate::bonds::find_bonds(
+        &s.bonds,
+        &spec_materials,
+        &positions,
+        &radii,
+        &materials,
+        thickness,
+        s.seed,
+    );
+    let free: Vec<bool> = seeds.iter().map(|sd| !sd.fixed).collect();
+    let contact = |a: u32, b: u32| {
+        let (a, b) = (a as usize, b as usize);
+        let r = radii[a] * radii[b] / (radii[a] + radii[b]);
+        let m = masses[a] * masses[b] / (masses[a] + masses[b]);
+        let k = pairs
+            .law(materials[a], materials[b])
+            .stiffness(r, m, 0.01 * r);
+        (k.normal, k.tangential)
+    };
+    let critical =
+        crate::bonds::bond_critical_time_step(&list, &radii, masses, inertias, &free, contact);
+    Ok(Bonds {
+        critical: critical.0.is_finite().then_some(critical),
+        list,
+    })
+}
+
+/// Spawn one entity per bond and the solver's bond arrays.
+fn spawn_bonds(world: &mut World, list: Vec<crate::bonds::NewBond>) -> BondStore {
+    let mut store = BondStore::default();
+    for (k, b) in list.into_iter().enumerate() {
+        let entity = world
+            .spawn(Bond {
+                a: ParticleId(b.pair.0),
+                b: ParticleId(b.pair.1),
+                index: k as u32,
+            })
+            .id();
+        store.pairs.push(b.pair);
+        store.models.push(b.model);
+        store.states.push(Default::default());
+        store.intact.push(true);
+        store.weak.push(b.weak);
+        store.entities.push(entity);
+    }
+    store.intact_count = store.pairs.len() as u64;
+    store
+}
+
 /// Build the experiment a scenario describes.
 pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, ScenarioError> {
     let default_registry = LawRegistry::default();
@@ -548,6 +690,16 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             rayleigh = Some(rayleigh.map_or(r, |x: f64| x.min(r)));
         }
     }
+    let bonds = install_bonds(s, &table, &pairs, &seeds, &masses, &inertias, shape, &ctx)?;
+    if let Some((h, i)) = bonds.critical {
+        if h < critical {
+            critical = h;
+            critical_mode = format!(
+                "bond network (Gershgorin bound over the {} bonds of particle {i})",
+                bonds.list.len()
+            );
+        }
+    }
     if s.time_step > critical {
         return Err(ctx.invalid(
             "time_step",
@@ -596,6 +748,9 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             ));
         }
     }
+    let bond_store = spawn_bonds(&mut world, bonds.list);
+    world.insert_resource(bond_store);
+    world.insert_resource(BondBreaks::default());
     for (k, (w, &m)) in s.walls.iter().zip(&wall_materials).enumerate() {
         world.spawn((
             Wall {

@@ -50,6 +50,43 @@ pub fn jittered_lattice(
     out
 }
 
+/// Centres (m) and radii (m) of a hexagonal (triangular) lattice (see
+/// `ParticleSpec::HexagonalLattice`): row j at y = origin.y + r_max + j·A√3/2, odd rows
+/// shifted by A/2; one uniform draw per site for the radius, in order i fastest; sites whose
+/// centre lies in a cut-out box are left out (after the draw, so a cut-out does not change
+/// the other radii).
+pub fn hexagonal_lattice(
+    origin: Vector,
+    columns: u32,
+    rows: u32,
+    spacing: f64,
+    radius: (f64, f64),
+    seed: u64,
+    cutouts: &[(Vector, Vector)],
+) -> Vec<(Vector, f64)> {
+    let mut rng = SplitMix64::new(seed);
+    let mut out = Vec::with_capacity((columns * rows) as usize);
+    let row_height = spacing * 3f64.sqrt() / 2.0;
+    for j in 0..rows {
+        let shift = if j % 2 == 1 { 0.5 * spacing } else { 0.0 };
+        for i in 0..columns {
+            let r = radius.0 + (radius.1 - radius.0) * rng.uniform();
+            let x = origin
+                + Vector::new(
+                    radius.1 + shift + i as f64 * spacing,
+                    radius.1 + j as f64 * row_height,
+                );
+            let cut = cutouts
+                .iter()
+                .any(|(lo, hi)| x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y);
+            if !cut {
+                out.push((x, r));
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,5 +109,18 @@ mod tests {
         // total mass with areal density 1: 15862.12285 (data file header)
         let mass: f64 = p.iter().map(|(_, r)| std::f64::consts::PI * r * r).sum();
         assert!((mass - 15862.12285).abs() < 1e-4, "{mass}");
+    }
+
+    #[test]
+    fn hexagonal_lattice_has_six_touching_neighbours_inside() {
+        let p = hexagonal_lattice(Vector::ZERO, 5, 5, 2.0, (1.0, 1.0), 1, &[]);
+        let centre = p[12].0; // row 2, column 2
+        let touching = p
+            .iter()
+            .filter(|(x, _)| ((*x - centre).length() - 2.0).abs() < 1e-12)
+            .count();
+        assert_eq!(touching, 6);
+        let cut = hexagonal_lattice(Vector::ZERO, 5, 5, 2.0, (1.0, 1.0), 1, &[(centre, centre)]);
+        assert_eq!(cut.len(), 24);
     }
 }

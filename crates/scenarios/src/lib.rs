@@ -7,6 +7,7 @@
 //! assert!(scenario.particles.len() > 0);
 //! ```
 
+pub mod bonds;
 pub mod build;
 pub mod error;
 pub mod generators;

@@ -46,6 +46,9 @@ pub struct Scenario {
     pub mixing: MixingRule,
     /// Particles: explicit lists and generators.
     pub particles: Vec<ParticleSpec>,
+    /// Bonds installed between particles at the start (bonded-particle model).
+    #[serde(default)]
+    pub bonds: Vec<BondSpec>,
     /// Walls.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
@@ -199,6 +202,100 @@ pub enum ParticleSpec {
         #[serde(default)]
         seed: Option<u64>,
     },
+    /// A hexagonal (triangular) lattice, the densest packing of discs, for bonded
+    /// specimens: `columns` × `rows` sites at centre spacing A; row j at
+    /// y = origin.y + r_max + j·A√3/2, odd rows shifted by A/2; radii uniform in `radius`
+    /// (one splitmix64 draw per site, i fastest). Sites inside a `cutouts` box (a notch, a slot) are left out.
+    HexagonalLattice {
+        /// Lower-left corner (m).
+        origin: Vector,
+        /// Sites per row.
+        columns: u32,
+        /// Rows.
+        rows: u32,
+        /// Centre spacing A (m), at least 2 r_max.
+        spacing: f64,
+        /// Radius range (r_min, r_max) (m).
+        radius: (f64, f64),
+        /// Material name.
+        material: String,
+        /// Seed of the stream; the scenario seed when absent.
+        #[serde(default)]
+        seed: Option<u64>,
+        /// Boxes ((x_min, y_min), (x_max, y_max)) (m) whose sites are left out.
+        #[serde(default)]
+        cutouts: Vec<(Vector, Vector)>,
+    },
+}
+
+/// Bonds installed at the start between particles closer than `gap` (PFC `contact method
+/// bond gap`), with the parameters of Potyondy & Cundall (2004); PFC names in brackets.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondSpec {
+    /// The two materials whose particles are bonded (order does not matter).
+    pub pair: (String, String),
+    /// Largest surface gap (m) at which a bond is installed; 0 bonds touching particles.
+    #[serde(default)]
+    pub gap: f64,
+    /// The bond model.
+    pub model: BondModelSpec,
+    /// A weak family (the TBC study's strong/weak split); none when absent.
+    #[serde(default)]
+    pub weak: Option<WeakBondSpec>,
+}
+
+/// A bond model. Stiffnesses follow PFC's deformability method for discs of thickness t
+/// between particles of radii R_a, R_b: k = E A / (R_a + R_b), A = 2 r t.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum BondModelSpec {
+    /// Parallel bond (PFC `linearpbond`): force and moment, breaks in tension (peak stress
+    /// σ̄ = F̄n/Ā + β̄|M̄|R̄/Ī ≥ σ̄c) or shear (τ̄ = |F̄s|/Ā ≥ c̄ − σ̄n tan φ̄).
+    Parallel {
+        /// Bond effective modulus Ē* (Pa) [`pb_emod`]: k̄n = Ē*/(R_a + R_b) (Pa/m).
+        bond_modulus: f64,
+        /// Bond normal-to-shear stiffness ratio k̄* = k̄n/k̄s [`pb_kratio`].
+        stiffness_ratio: f64,
+        /// Tensile strength σ̄c (Pa) [`pb_ten`].
+        tensile_strength: f64,
+        /// Cohesion c̄ (Pa) [`pb_coh`].
+        cohesion: f64,
+        /// Friction angle φ̄ (degrees) [`pb_fa`].
+        #[serde(default)]
+        friction_angle: f64,
+        /// Moment contribution factor β̄ (0…1) [`pb_mcf`].
+        #[serde(default = "one")]
+        moment_contribution: f64,
+        /// Radius multiplier λ̄: R̄ = λ̄ min(R_a, R_b) [`pb_rmul`].
+        #[serde(default = "one")]
+        radius_multiplier: f64,
+    },
+    /// Contact bond (PFC `linearcbond`): a point bond carrying tension and shear, no
+    /// moment, in parallel with the pair's contact law (compression is the law's alone).
+    Contact {
+        /// Effective modulus E* (Pa): k_n = E* A/(R_a + R_b), A = 2 min(R_a, R_b) t.
+        modulus: f64,
+        /// Normal-to-shear stiffness ratio k* = k_n/k_s.
+        stiffness_ratio: f64,
+        /// Tensile strength Tσ (Pa); the bond breaks at a tensile force Tσ A.
+        tensile_strength: f64,
+        /// Shear strength Sσ (Pa); the bond breaks at a shear force Sσ A.
+        shear_strength: f64,
+    },
+}
+
+/// The weak family of bonds: a random fraction of the bonds (drawn from the scenario seed)
+/// with scaled strengths and stiffnesses.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WeakBondSpec {
+    /// Fraction R_f of the bonds that are weak (0…1).
+    pub fraction: f64,
+    /// Strength ratio R_σ of weak to strong bonds.
+    pub strength_ratio: f64,
+    /// Modulus ratio R_E of weak to strong bonds.
+    pub modulus_ratio: f64,
 }
 
 /// A wall.

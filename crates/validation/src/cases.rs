@@ -3,6 +3,9 @@
 use crate::explicit as ex;
 use crate::Case;
 
+/// The function that runs a case.
+type CaseFn = fn() -> Vec<crate::Check>;
+
 fn unsupported(id: &'static str, name: &'static str, why: &'static str) -> Case {
     Case {
         id,
@@ -174,13 +177,23 @@ pub fn all() -> Vec<Case> {
             run: crate::hertz::hz6,
         },
     ]);
+    let bpm: [(&str, &str, CaseFn); 6] = [
+        ("BPM-1", "parallel bond, tension", crate::bpm::bpm1),
+        ("BPM-2", "parallel bond, bending", crate::bpm::bpm2),
+        ("BPM-3", "parallel bond, shear", crate::bpm::bpm3),
+        ("BPM-4", "tension + bending", crate::bpm::bpm4),
+        ("BPM-5", "hexagonal lattice E, ν", crate::bpm::bpm5),
+        ("BPM-6", "cantilever chain", crate::bpm::bpm6),
+    ];
+    for (id, name, run) in bpm {
+        v.push(Case {
+            id,
+            name,
+            unsupported: None,
+            run,
+        });
+    }
     for (id, name) in [
-        ("BPM-1", "parallel bond, tension"),
-        ("BPM-2", "parallel bond, bending"),
-        ("BPM-3", "parallel bond, shear"),
-        ("BPM-4", "tension + bending"),
-        ("BPM-5", "hexagonal lattice E, ν"),
-        ("BPM-6", "cantilever chain"),
         ("BPM-7", "UCS calibration"),
         ("BPM-8", "Brazilian disc"),
         ("BPM-9", "bending and SENB"),

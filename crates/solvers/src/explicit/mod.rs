@@ -7,11 +7,13 @@
 //!    moved more than skin/2 (history carried over);
 //! 3. `ContactForces`: per candidate pair, geometry + law (fused: one pass over memory),
 //!    computed in parallel by owner, then gathered per particle in a fixed order;
+//!    `Bonds`: parallel and contact bonds add their forces and break (events recorded);
 //! 4. `ExternalForces`: reactions on bodies and walls (servo input);
 //! 5. `IntegrateSecondHalf`: F ← F_contact + m g + F_applied − local/viscous damping,
 //!    v ← v + F/m·h/2;
 //! 6. `EndOfStep`, `Record`: clock, energy budget, health checks, recording.
 
+mod bonds;
 mod contacts;
 mod drives;
 mod integrate;
@@ -56,6 +58,7 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
             .chain()
             .in_set(StepSystems::ContactForces),
     );
+    schedule.add_systems(bonds::bond_forces.in_set(StepSystems::Bonds));
     schedule.add_systems(contacts::measure_reactions.in_set(StepSystems::ExternalForces));
     schedule.add_systems(
         (

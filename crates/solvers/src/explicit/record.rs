@@ -112,6 +112,51 @@ fn write_bodies_and_walls(
     }
 }
 
+/// Bond counts and energies every step (`/bonds`), and one `/bonds/breaks` message per
+/// break (a crack): where, which way, in which mode, and the energy released.
+fn write_bonds(
+    recorder: &mut Recorder,
+    time: f64,
+    ledger: &EnergyLedger,
+    bonds: &BondStore,
+    breaks: &BondBreaks,
+) {
+    if bonds.pairs.is_empty() {
+        return;
+    }
+    let [tension, shear] = bonds.breaks;
+    recorder.scalars(
+        "/bonds",
+        "tribodem.Bonds",
+        time,
+        &[
+            ("time", time),
+            ("intact", bonds.intact_count as f64),
+            ("cracks", (tension + shear) as f64),
+            ("cracks_tension", tension as f64),
+            ("cracks_shear", shear as f64),
+            ("new_cracks", breaks.0.len() as f64),
+            ("bond_strain_energy", bonds.strain_energy),
+            ("bond_failure_energy", ledger.bond_failure),
+        ],
+    );
+    for b in &breaks.0 {
+        let value = serde_json::json!({
+            "step": b.step,
+            "time": b.time,
+            "bond": b.bond,
+            "a": b.particles.0,
+            "b": b.particles.1,
+            "x": b.position.x,
+            "y": b.position.y,
+            "crack_angle": b.crack_angle,
+            "mode": b.mode.name(),
+            "energy": b.energy,
+        });
+        recorder.json("/bonds/breaks", "tribodem.BondBreak", time, &value);
+    }
+}
+
 /// Write this step: scalars, bodies and walls every step, particles at the interval.
 /// Nothing is written for a step that failed the health check, so the recording ends at
 /// the last good step.
@@ -127,6 +172,7 @@ pub fn record_step(
     bodies: BodyQuery,
     walls: Query<(&Wall, &Reaction)>,
     inertial: Res<InertialNumberInputs>,
+    bonds: (Res<BondStore>, Res<BondBreaks>),
 ) {
     if recorder.writer.is_none() {
         return;
@@ -149,6 +195,7 @@ pub fn record_step(
             ("friction_dissipation", ledger.friction),
             ("damping_dissipation", ledger.damping),
             ("local_damping_dissipation", ledger.local_damping),
+            ("bond_failure_energy", ledger.bond_failure),
             ("external_work", ledger.external_work),
             ("energy_balance", ledger.balance()),
             ("contacts", ledger.contacts as f64),
@@ -156,6 +203,7 @@ pub fn record_step(
         ],
     );
     write_bodies_and_walls(&mut recorder, t, &inertial, &bodies, &walls);
+    write_bonds(&mut recorder, t, &ledger, &bonds.0, &bonds.1);
     if clock.step.is_multiple_of(recorder.state_interval) || clock.step == plan.total_steps {
         let frame = particle_frame(&clock, &particles);
         recorder.frame(&frame);

@@ -55,6 +55,7 @@ pub fn check_health(
         + ledger.friction
         + ledger.damping
         + ledger.local_damping
+        + ledger.bond_failure
         + ledger.external_work.abs();
     watch.scale = watch.scale.max(size);
     let initial = *watch.initial.get_or_insert(balance);
