@@ -1,6 +1,7 @@
 //! `tribodem`: run, replay and inspect DEM experiments for tribology.
 
 mod analytics;
+mod calibrate;
 mod inspect;
 mod run;
 
@@ -31,6 +32,12 @@ enum Command {
     Hertz(analytics::HertzArgs),
     /// Run the validation suite (SPEC.md cases) and print expected vs obtained.
     Validate(analytics::ValidateArgs),
+    /// Calibrate a bonded material's micro-parameters by virtual tests (L27 design,
+    /// Pearson table, regression, inverse solve, fine-tuning); resumable.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Run one virtual test (compression, tension, bending, notched_bending, brazilian)
+    /// of a bonded material and print its readings.
+    MaterialTest(calibrate::MaterialTestArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +48,8 @@ fn main() -> ExitCode {
         Command::Inspect { file } => inspect::inspect(&file),
         Command::Hertz(args) => analytics::hertz(args),
         Command::Validate(args) => analytics::validate(args),
+        Command::Calibrate(args) => calibrate::calibrate(args),
+        Command::MaterialTest(args) => calibrate::material_test(args),
     };
     match result {
         Ok(code) => code,

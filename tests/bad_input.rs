@@ -207,3 +207,53 @@ fn issue_bad_files_are_reported_not_panicked() {
     let o = tribodem(&["run", "bundled:nope"]);
     assert!(text(&o).contains("bundled: default"), "{}", text(&o));
 }
+
+const BONDED: &str = r#"Scenario(
+    name: "bonded",
+    shape: disc(thickness: 1.0),
+    time_step: 1e-8,
+    skin: 1e-4,
+    materials: [(name: "a", youngs_modulus: 30e9, poisson_ratio: 0.2, density: 2500.0)],
+    laws: [(pair: ("a", "a"), law: composed(normal: hooke(stiffness: 1e6), damping: none, tangential: none, rolling: none))],
+    particles: [
+        single(position: (0.0, 0.0), radius: 0.5e-3, material: "a"),
+        single(position: (1.0e-3, 0.0), radius: 0.5e-3, material: "a"),
+    ],
+    bonds: [(pair: ("a", "a"), model: parallel(bond_modulus: 30e9, stiffness_ratio: 2.5,
+             tensile_strength: 50e6, cohesion: 80e6, friction_angle: 30.0))],
+    stages: [(name: "run", steps: 10)],
+)"#;
+
+#[test]
+fn issue_bonded_scenario_runs_and_bad_bonds_are_refused() {
+    let (code, t) = run_text("bonded-good", BONDED);
+    assert_eq!(code, 0, "{t}");
+    refused(
+        "bond-strength",
+        &BONDED.replace("tensile_strength: 50e6", "tensile_strength: -50e6"),
+        &["bonds[0].model.tensile_strength", "-50000000", "> 0"],
+    );
+    refused(
+        "bond-angle",
+        &BONDED.replace("friction_angle: 30.0", "friction_angle: 95.0"),
+        &["bonds[0].model.friction_angle", "0 ≤ φ̄ < 90"],
+    );
+    refused(
+        "bond-material",
+        &BONDED.replace(
+            "bonds: [(pair: (\"a\", \"a\")",
+            "bonds: [(pair: (\"a\", \"b\")",
+        ),
+        &["bonds[0].pair", "`b`"],
+    );
+    refused(
+        "bond-sphere",
+        &BONDED.replace("shape: disc(thickness: 1.0)", "shape: sphere"),
+        &["bonds need discs"],
+    );
+    refused(
+        "bond-dt",
+        &BONDED.replace("time_step: 1e-8", "time_step: 1e-5"),
+        &["time_step", "bond network", "use at most"],
+    );
+}

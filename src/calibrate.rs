@@ -1,0 +1,226 @@
+//! `tribodem calibrate` and `tribodem material-test`: virtual tests of a bonded material and
+//! the calibration of its micro-parameters.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use tribodem_calibration::calibrate::{format_macros, MACRO_NAMES};
+use tribodem_calibration::spec::MICRO_NAMES;
+use tribodem_calibration::{Calibration, MicroParameters, TestKind};
+
+/// Arguments of `tribodem calibrate`.
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// The calibration file (RON), e.g. scenarios/calibration/lzo.ron.
+    pub file: PathBuf,
+    /// Write the report (targets, simulated, errors, micro-parameters, Pearson table,
+    /// regressions, every group and re-run) as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Folder for the resumable group results (default: `calibration-NAME` beside the
+    /// report, or in the current folder).
+    #[arg(long)]
+    pub work: Option<PathBuf>,
+    /// Threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+}
+
+/// Arguments of `tribodem material-test`.
+#[derive(Args, Debug)]
+pub struct MaterialTestArgs {
+    /// The calibration file (RON) that describes the specimen.
+    pub file: PathBuf,
+    /// compression, tension, bending, notched_bending or brazilian.
+    #[arg(long)]
+    pub test: String,
+    /// Micro-parameters from a calibration report (its `micro`); the mid levels otherwise.
+    #[arg(long)]
+    pub micro: Option<PathBuf>,
+    /// Write the load curve (displacement, load, lateral and axial strain, cracks) as CSV.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write the readings as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Write the test's scenario (RON) here: `tribodem run` records it with its cracks.
+    #[arg(long)]
+    pub scenario_out: Option<PathBuf>,
+}
+
+fn load(file: &Path) -> Result<Calibration> {
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let c = tribodem_calibration::parse(&text, &file.display().to_string())
+        .map_err(anyhow::Error::msg)?;
+    tribodem_calibration::spec::validate(&c, &file.display().to_string())
+        .map_err(anyhow::Error::msg)?;
+    Ok(c)
+}
+
+fn pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the thread pool")
+}
+
+pub fn calibrate(a: CalibrateArgs) -> Result<ExitCode> {
+    let c = load(&a.file)?;
+    let work = a.work.clone().unwrap_or_else(|| {
+        let dir = a
+            .json
+            .as_ref()
+            .and_then(|j| j.parent().map(Path::to_path_buf))
+            .unwrap_or_default();
+        dir.join(format!("calibration-{}", c.name.to_lowercase()))
+    });
+    eprintln!(
+        "calibrating {}: 27 design groups (work folder {}, resumable)",
+        c.name,
+        work.display()
+    );
+    let start = std::time::Instant::now();
+    let progress = |m: &str| eprintln!("  [{:6.1} s] {m}", start.elapsed().as_secs_f64());
+    let report = pool(a.threads)?
+        .install(|| tribodem_calibration::calibrate(&c, Some(&work), &progress))
+        .map_err(anyhow::Error::msg)?;
+    print_report(&report);
+    println!("run time {:.1} s", start.elapsed().as_secs_f64());
+    if let Some(path) = &a.json {
+        let text = serde_json::to_string_pretty(&report)?;
+        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        println!("report: {}", path.display());
+    }
+    Ok(if report.converged {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn print_report(r: &tribodem_calibration::CalibrationReport) {
+    println!("\nPearson correlation coefficients (micro × macro), |r| ≥ 0.3 marked *");
+    print!("{:<22}", "");
+    for m in MACRO_NAMES {
+        print!("{:>22}", m);
+    }
+    println!();
+    for (name, row) in &r.pearson {
+        print!("{name:<22}");
+        for v in row {
+            let mark = if v.abs() >= 0.3 { "*" } else { " " };
+            print!("{:>21.3}{mark}", v);
+        }
+        println!();
+    }
+    println!("\nregressions of the inverse step");
+    for reg in &r.regressions {
+        let terms: Vec<String> = reg
+            .coefficients
+            .iter()
+            .map(|(n, b)| format!("{b:+.4e}·{n}"))
+            .collect();
+        println!(
+            "  {} = {:.4e} {}   (R² = {:.3})",
+            reg.r#macro,
+            reg.intercept,
+            terms.join(" "),
+            reg.r_squared
+        );
+    }
+    println!("\nre-runs:");
+    for (k, e) in r.iterations.iter().enumerate() {
+        println!("  {k}: {}", format_macros(&e.macros));
+    }
+    println!("\nfinal micro-parameters:");
+    for (name, v) in MICRO_NAMES.iter().zip(r.micro.to_array()) {
+        println!("  {name:<22} {v:.6e}");
+    }
+    println!(
+        "\n{:<22} {:>14} {:>14} {:>9}   ({:?} reading, thickness {} m)",
+        "macro", "target", "simulated", "error %", r.reading, r.thickness
+    );
+    for (name, m) in &r.r#macro {
+        println!(
+            "{name:<22} {:>14.4e} {:>14.4e} {:>9.2}   {}",
+            m.target,
+            m.simulated,
+            100.0 * m.error,
+            m.unit
+        );
+    }
+    println!(
+        "{}",
+        if r.converged {
+            format!("every macro within {:.0} %", 100.0 * r.tolerance)
+        } else {
+            format!(
+                "NOT converged: some macro is outside {:.0} %",
+                100.0 * r.tolerance
+            )
+        }
+    );
+}
+
+pub fn material_test(a: MaterialTestArgs) -> Result<ExitCode> {
+    let c = load(&a.file)?;
+    let kind = TestKind::from_name(&a.test).with_context(|| {
+        let names: Vec<&str> = TestKind::ALL.iter().map(|k| k.name()).collect();
+        format!("--test {}: not a test; one of {}", a.test, names.join(", "))
+    })?;
+    let micro = match &a.micro {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            let v: serde_json::Value = serde_json::from_str(&text)
+                .with_context(|| format!("{}: not JSON", path.display()))?;
+            serde_json::from_value::<MicroParameters>(v["micro"].clone())
+                .with_context(|| format!("{}: no `micro` object", path.display()))?
+        }
+        None => {
+            let rows = c.levels.as_rows();
+            MicroParameters::from_array(std::array::from_fn(|k| rows[k][1]))
+        }
+    };
+    if let Some(path) = &a.scenario_out {
+        let prepared =
+            tribodem_calibration::virtual_tests::prepare_test(kind, &c.specimen, &micro, c.seed)
+                .map_err(anyhow::Error::msg)?;
+        let text =
+            ron::ser::to_string_pretty(&prepared.scenario, ron::ser::PrettyConfig::default())?;
+        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        println!("scenario: {}", path.display());
+    }
+    let start = std::time::Instant::now();
+    let r = tribodem_calibration::run_test(kind, &c.specimen, &micro, c.seed)
+        .map_err(anyhow::Error::msg)?;
+    println!(
+        "{} test of {}: {} particles, {} bonds, {} steps of {:.3e} s, cracks {} (tension) + {} (shear), {:.1} s",
+        kind.name(),
+        c.name,
+        r.particles,
+        r.bonds,
+        r.steps,
+        r.time_step,
+        r.cracks[0],
+        r.cracks[1],
+        start.elapsed().as_secs_f64()
+    );
+    if let Some(d) = &r.halted {
+        println!("stopped early: {d}");
+    }
+    for x in &r.readings {
+        println!("  {:<22} {:>14.6e} {}", x.name, x.value, x.unit);
+    }
+    if let Some(path) = &a.csv {
+        std::fs::write(path, r.csv()).with_context(|| format!("writing {}", path.display()))?;
+        println!("curve: {}", path.display());
+    }
+    if let Some(path) = &a.json {
+        std::fs::write(path, serde_json::to_string_pretty(&r)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,219 @@
+//! Virtual material tests and the calibration command, end to end through the binary, on
+//! small specimens this file writes itself.
+
+mod common;
+use common::*;
+
+/// A small bonded material: 0.1 mm discs, a 1.6 × 3.2 mm prism, a 4.8 × 1.2 mm beam.
+fn small_material(targets: &str) -> String {
+    format!(
+        r#"Calibration(
+    name: "small",
+    seed: 3,
+    specimen: (
+        density: 6050.0,
+        thickness: 1.0e-3,
+        particle_radius: 0.1e-3,
+        smallest_radius: 0.8,
+        compression: (1.6e-3, 3.2e-3),
+        bending: (4.8e-3, 1.2e-3),
+        steps_to_peak: 2500,
+    ),
+    levels: (
+        bond_modulus: (150.0e9, 220.0e9, 290.0e9),
+        modulus_ratio: (0.2, 0.3, 0.4),
+        stiffness_ratio: (2.0, 3.5, 5.0),
+        tensile_strength: (40.0e6, 60.0e6, 80.0e6),
+        cohesion_ratio: (1.0, 2.0, 3.0),
+        friction: (0.5, 1.0, 1.5),
+        friction_angle: (15.0, 30.0, 45.0),
+        moment_contribution: (0.5, 0.7, 0.9),
+        weak_fraction: (0.1, 0.3, 0.5),
+        weak_strength_ratio: (0.2, 0.3, 0.4),
+        weak_modulus_ratio: (0.2, 0.3, 0.4),
+    ),
+    targets: ({targets}),
+    refinements: 6,
+)"#
+    )
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn issue_material_test_reports_strength_cracks_curve_and_a_runnable_scenario() {
+    let dir = scratch("material-test");
+    let file = write(&dir, "small.ron", &small_material(""));
+    let csv = dir.join("curve.csv");
+    let json = dir.join("bending.json");
+    let scenario = dir.join("bending.ron");
+    let o = tribodem(&[
+        "material-test",
+        &file,
+        "--test",
+        "bending",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--scenario-out",
+        scenario.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(t.contains("flexural_strength"), "{t}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let strength = report["readings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == "flexural_strength")
+        .and_then(|r| r["value"].as_f64())
+        .unwrap();
+    // a bonded beam of σ̄c = 60 MPa bonds fails in bending at tens of MPa
+    assert!(strength > 5e6 && strength < 500e6, "σbb = {strength}");
+    let cracks = report["cracks"].as_array().unwrap();
+    assert!(cracks[0].as_u64().unwrap() > 0, "no tensile cracks: {t}");
+    let curve = std::fs::read_to_string(&csv).unwrap();
+    assert!(curve.starts_with("displacement_m,load_n,lateral_strain,axial_strain,cracks"));
+    assert!(curve.lines().count() > 50);
+
+    // the written scenario runs as it is, and its recording holds the cracks
+    let out = dir.join("bending.mcap");
+    let o = tribodem(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let export = dir.join("csv");
+    let o = tribodem(&[
+        "replay",
+        out.to_str().unwrap(),
+        "--csv",
+        export.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let breaks = std::fs::read_to_string(export.join("bonds_breaks.csv")).expect("break events");
+    let header = breaks.lines().next().unwrap();
+    for column in ["step", "time", "x", "y", "crack_angle", "mode", "energy"] {
+        assert!(header.contains(column), "{header}");
+    }
+    assert!(breaks.contains("tension"));
+    let bonds = std::fs::read_to_string(export.join("bonds.csv")).unwrap();
+    assert!(bonds
+        .lines()
+        .next()
+        .unwrap()
+        .contains("bond_failure_energy"));
+}
+
+#[test]
+fn issue_calibration_recovers_a_known_material_and_resumes() {
+    // targets: what this specimen gives at a point off the design grid
+    // (Ē* = 200 GPa, k̄* = 3, the other micros at their mid levels), measured by
+    // `tribodem material-test` below; the calibration must find them within 10 %
+    let dir = scratch("calibrate");
+    let probe = write(&dir, "probe.ron", &small_material(""));
+    let micro = dir.join("micro.json");
+    std::fs::write(
+        &micro,
+        r#"{"micro": {"bond_modulus": 200e9, "modulus_ratio": 0.3, "stiffness_ratio": 3.0,
+            "tensile_strength": 60e6, "cohesion_ratio": 2.0, "friction": 1.0,
+            "friction_angle": 30.0, "moment_contribution": 0.7, "weak_fraction": 0.3,
+            "weak_strength_ratio": 0.3, "weak_modulus_ratio": 0.3}}"#,
+    )
+    .unwrap();
+    let readings = dir.join("readings.json");
+    let o = tribodem(&[
+        "material-test",
+        &probe,
+        "--test",
+        "compression",
+        "--micro",
+        micro.to_str().unwrap(),
+        "--json",
+        readings.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&readings).unwrap()).unwrap();
+    let get = |name: &str| {
+        r["readings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["name"] == name)
+            .and_then(|x| x["value"].as_f64())
+            .unwrap()
+    };
+    let (e, nu) = (get("youngs_modulus"), get("poisson_ratio"));
+    let file = write(
+        &dir,
+        "small.ron",
+        &small_material(&format!(
+            "youngs_modulus: Some({e:e}), poisson_ratio: Some({nu:e})"
+        )),
+    );
+    let json = dir.join("report.json");
+    let work = dir.join("work");
+    let args = [
+        "calibrate",
+        &file,
+        "--json",
+        json.to_str().unwrap(),
+        "--work",
+        work.to_str().unwrap(),
+    ];
+    let o = tribodem(&args);
+    let t = text(&o);
+    assert!(o.status.success(), "not converged:\n{t}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for name in ["youngs_modulus", "poisson_ratio"] {
+        let m = &report["macro"][name];
+        let err = m["error"].as_f64().unwrap();
+        assert!(err.abs() <= 0.1, "{name}: {m}");
+        assert!(m["target"].as_f64().is_some() && m["simulated"].as_f64().is_some());
+    }
+    assert_eq!(report["groups"].as_array().unwrap().len(), 27);
+    assert_eq!(report["pearson"].as_array().unwrap().len(), 11);
+
+    // a second run finds every group in the work folder and reports the same
+    let o = tribodem(&args);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    assert_eq!(t.matches("from the work folder").count(), 27, "{t}");
+    let again: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(again["macro"], report["macro"]);
+}
+
+#[test]
+fn issue_bad_calibration_files_name_the_file_and_field() {
+    let dir = scratch("calibrate-bad");
+    let bad = small_material("").replace("density: 6050.0", "density: -1.0");
+    let file = write(&dir, "bad.ron", &bad);
+    let o = tribodem(&["calibrate", &file]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(
+        t.contains("bad.ron") && t.contains("specimen.density"),
+        "{t}"
+    );
+    let typo = small_material("").replace("notch", "notchh");
+    let typo = typo.replace("steps_to_peak: 2500,", "steps_to_peak: 2500, notchh: 0.5,");
+    let file = write(&dir, "typo.ron", &typo);
+    let o = tribodem(&["calibrate", &file]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("typo.ron:") && t.contains("notchh"), "{t}");
+    assert!(!t.contains("panicked"));
+}
