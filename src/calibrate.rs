@@ -214,6 +214,20 @@ pub fn material_test(a: MaterialTestArgs) -> Result<ExitCode> {
     for x in &r.readings {
         println!("  {:<22} {:>14.6e} {}", x.name, x.value, x.unit);
     }
+    if !r.broken_by_pair.is_empty() {
+        println!("  broken bonds by pair of materials (where it failed):");
+        for ((x, y), n) in &r.broken_by_pair {
+            println!("    {x:<10} – {y:<10} {n:>6}");
+        }
+    }
+    if kind == TestKind::BondStrength {
+        let (sim, exp) = tribodem_materials::tbc::C633_BOND_STRENGTH;
+        println!(
+            "  the TBC study: {:.2} MPa simulated (PFC), {:.2} MPa measured (ASTM C633)",
+            sim / 1e6,
+            exp / 1e6
+        );
+    }
     if let Some(path) = &a.csv {
         std::fs::write(path, r.csv()).with_context(|| format!("writing {}", path.display()))?;
         println!("curve: {}", path.display());

@@ -6,7 +6,12 @@ use common::*;
 
 /// A small bonded material: 0.1 mm discs, a 1.6 × 3.2 mm prism, a 4.8 × 1.2 mm beam.
 fn small_material(targets: &str) -> String {
-    format!(
+    small_material_with_interface(targets, 200e6)
+}
+
+/// The same with interfaces of strength `interface` (Pa).
+fn small_material_with_interface(targets: &str, interface: f64) -> String {
+    let text = format!(
         r#"Calibration(
     name: "small",
     seed: 3,
@@ -18,6 +23,14 @@ fn small_material(targets: &str) -> String {
         compression: (1.6e-3, 3.2e-3),
         bending: (4.8e-3, 1.2e-3),
         steps_to_peak: 2500,
+        stack: Some((
+            width: 1.6e-3, top_coat: 0.8e-3, bond_coat: 0.6e-3, substrate: 0.8e-3,
+            bond_coat_layer: (density: 7320.0, modulus: 165.0e9, stiffness_ratio: 13.0,
+                              friction: 0.5, tensile_strength: 500.0e6, shear_strength: 500.0e6),
+            substrate_layer: (density: 8240.0, modulus: 184.0e9, stiffness_ratio: 18.7,
+                              friction: 0.5, tensile_strength: 1400.0e6, shear_strength: 1400.0e6),
+            interface_strength: (INTERFACE, INTERFACE),
+        )),
     ),
     levels: (
         bond_modulus: (150.0e9, 220.0e9, 290.0e9),
@@ -35,7 +48,8 @@ fn small_material(targets: &str) -> String {
     targets: ({targets}),
     refinements: 6,
 )"#
-    )
+    );
+    text.replace("INTERFACE", &format!("{interface:e}"))
 }
 
 fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
@@ -216,4 +230,68 @@ fn issue_bad_calibration_files_name_the_file_and_field() {
     assert_eq!(o.status.code(), Some(2), "{t}");
     assert!(t.contains("typo.ron:") && t.contains("notchh"), "{t}");
     assert!(!t.contains("panicked"));
+}
+
+/// Broken bonds by pair, as `material-test` prints them: (pair, count) lines.
+fn breaks_by_pair(output: &str) -> Vec<(String, u64)> {
+    output
+        .lines()
+        .skip_while(|l| !l.contains("broken bonds by pair"))
+        .skip(1)
+        .take_while(|l| l.contains('–'))
+        .map(|l| {
+            let words: Vec<&str> = l.split_whitespace().collect();
+            (
+                format!("{}-{}", words[0], words[2]),
+                words[3].parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn issue_bond_strength_test_reports_where_the_stack_breaks() {
+    let dir = scratch("c633");
+    // strong interfaces: the ceramic (σ̄c = 60 MPa bonds) breaks first, inside the top coat
+    let file = write(
+        &dir,
+        "strong.ron",
+        &small_material_with_interface("", 200e6),
+    );
+    let o = tribodem(&["material-test", &file, "--test", "bond_strength"]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(
+        t.contains("bond_strength") && t.contains("28.73 MPa"),
+        "{t}"
+    );
+    let strong = breaks_by_pair(&t);
+    assert!(
+        strong.iter().any(|(p, n)| p == "sample-sample" && *n > 0),
+        "{t}"
+    );
+    // weak interfaces (5 MPa): the stack comes apart at an interface instead
+    let file = write(&dir, "weak.ron", &small_material_with_interface("", 5e6));
+    let o = tribodem(&["material-test", &file, "--test", "bond_strength"]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    let weak = breaks_by_pair(&t);
+    assert!(
+        weak.iter()
+            .any(|(p, n)| (p == "bond_coat-sample" || p == "bond_coat-substrate") && *n > 0),
+        "{t}"
+    );
+    // a specimen without a stack is refused with the reason
+    let plain = small_material("");
+    let start = plain.find("        stack: Some((").unwrap();
+    let end = plain[start..].find("        )),\n").unwrap() + start + "        )),\n".len();
+    let file = write(
+        &dir,
+        "plain.ron",
+        &format!("{}{}", &plain[..start], &plain[end..]),
+    );
+    let o = tribodem(&["material-test", &file, "--test", "bond_strength"]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("specimen.stack"), "{t}");
 }

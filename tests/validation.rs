@@ -58,3 +58,6 @@ case!(bonded_bpm_3_parallel_bond_shear, "BPM-3");
 case!(bonded_bpm_4_tension_and_bending, "BPM-4");
 case!(bonded_bpm_5_hexagonal_lattice_elasticity, "BPM-5");
 case!(bonded_bpm_6_cantilever_chain, "BPM-6");
+case!(bonded_bpm_7_ucs_reading_on_ideal_lattice, "BPM-7");
+case!(bonded_bpm_8_brazilian_formula, "BPM-8");
+case!(bonded_bpm_9_bending_and_senb_formulas, "BPM-9");

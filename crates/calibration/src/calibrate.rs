@@ -7,8 +7,9 @@
 //! 3. a multiple linear regression of each macro on its correlated micros (|r| ≥ 0.3);
 //! 4. the inverse solve: from the best group, the smallest change of the correlated micros
 //!    that makes the regressions hit the targets;
-//! 5. re-running and fine-tuning (Broyden updates of the regression's slopes from the
-//!    re-runs) until every macro is within tolerance or the re-runs are spent.
+//! 5. re-running and fine-tuning (Newton steps on the regression's slopes from the best
+//!    re-run, halved after a re-run that did not improve) until every macro is within
+//!    tolerance or the re-runs are spent.
 //!
 //! Every finished group is appended to `groups.jsonl` in the work folder, so an interrupted
 //! calibration resumes from the groups already run.
@@ -297,7 +298,7 @@ pub fn calibrate(
         .cloned()
         .ok_or("no design groups")?;
     let rows: Vec<usize> = (0..5).filter(|&m| wanted[m].is_some()).collect();
-    let mut jacobian: Vec<Vec<f64>> = rows
+    let jacobian: Vec<Vec<f64>> = rows
         .iter()
         .map(|&m| {
             let mut row = vec![0.0; 11];
@@ -334,49 +335,47 @@ pub fn calibrate(
             ((e.macros[m] - t) / t).abs() <= c.tolerance
         })
     };
-    let mut previous = best.clone();
+    // fine-tuning: Newton steps on the regression's slopes from the best point so far,
+    // halving the step after a re-run that did not improve the misfit (the macros of a
+    // bonded lattice are noisy functions of the micros, so full steps can overshoot)
+    let mut best_so_far = if misfit(&current, &wanted) <= misfit(&best, &wanted) {
+        current.clone()
+    } else {
+        best.clone()
+    };
+    let mut lambda = 1.0;
     for k in 1..=c.refinements {
-        if within(&current) {
+        if within(&best_so_far) {
             break;
-        }
-        // Broyden update of the slopes from the last move, then a Newton step on the targets
-        let dp: Vec<f64> = (0..11)
-            .map(|i| current.micro[i] - previous.micro[i])
-            .collect();
-        let norm: f64 = dp.iter().zip(&scale).map(|(d, s)| (d / s).powi(2)).sum();
-        if norm > 0.0 {
-            for (row, &m) in jacobian.iter_mut().zip(&rows) {
-                let dy = current.macros[m] - previous.macros[m];
-                let predicted: f64 = row.iter().zip(&dp).map(|(j, d)| j * d).sum();
-                for i in 0..11 {
-                    row[i] += (dy - predicted) * dp[i] / (scale[i] * scale[i]) / norm;
-                }
-            }
         }
         let residual: Vec<f64> = rows
             .iter()
-            .map(|&m| wanted[m].unwrap_or(0.0) - current.macros[m])
+            .map(|&m| wanted[m].unwrap_or(0.0) - best_so_far.macros[m])
             .collect();
         let Some(step) = minimum_change(&jacobian, &residual, &scale) else {
             break;
         };
-        let mut next = current.micro;
+        let mut next = best_so_far.micro;
         for i in 0..11 {
             // at most one level range per re-run
-            next[i] += step[i].clamp(-scale[i], scale[i]);
+            next[i] += (lambda * step[i]).clamp(-scale[i], scale[i]);
         }
         clamp(&mut next, &lo, &hi);
-        previous = current.clone();
         current = evaluate(c, &next)?;
-        progress(&format!("re-run {k}: {}", format_macros(&current.macros)));
+        progress(&format!(
+            "re-run {k} (step × {lambda}): {}",
+            format_macros(&current.macros)
+        ));
         iterations.push(current.clone());
+        if misfit(&current, &wanted) < misfit(&best_so_far, &wanted) {
+            best_so_far = current.clone();
+            lambda = (1.5 * lambda).min(1.0);
+        } else {
+            lambda *= 0.5;
+        }
     }
-    // report the best re-run
-    let final_eval = iterations
-        .iter()
-        .min_by(|a, b| misfit(a, &wanted).total_cmp(&misfit(b, &wanted)))
-        .cloned()
-        .unwrap_or(current);
+    // report the best evaluation: a re-run, or a design group if one was already closer
+    let final_eval = best_so_far;
     let mut macros = std::collections::BTreeMap::new();
     for &m in &rows {
         let t = wanted[m].unwrap_or(0.0);

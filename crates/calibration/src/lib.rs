@@ -8,6 +8,7 @@ pub mod calibrate;
 pub mod design;
 pub mod spec;
 pub mod specimen;
+pub mod stack;
 pub mod virtual_tests;
 
 pub use calibrate::{calibrate, evaluate, CalibrationReport, MACRO_NAMES};

@@ -144,6 +144,49 @@ pub struct SpecimenSpec {
     /// How 2D results are read.
     #[serde(default)]
     pub reading: PlaneReading,
+    /// The coating system for the ASTM C633 bond-strength test: this material as the top
+    /// coat on a bond coat on a substrate.
+    #[serde(default)]
+    pub stack: Option<StackSpec>,
+}
+
+/// A contact-bonded layer (PFC `linearcbond` on a linear contact).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactBondedLayer {
+    /// Density ρ (kg/m³).
+    pub density: f64,
+    /// Effective modulus E* of contacts and bonds (Pa): k_n = E* t for equal discs.
+    pub modulus: f64,
+    /// Normal-to-shear stiffness ratio k*.
+    pub stiffness_ratio: f64,
+    /// Contact friction μ.
+    pub friction: f64,
+    /// Bond tensile strength Tσ (Pa).
+    pub tensile_strength: f64,
+    /// Bond shear strength Sσ (Pa).
+    pub shear_strength: f64,
+}
+
+/// The three-layer coating system of the TBC study (top coat / bond coat / substrate).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StackSpec {
+    /// Width of the 2D strip (m).
+    pub width: f64,
+    /// Thickness of the top coat (this material) (m).
+    pub top_coat: f64,
+    /// Thickness of the bond coat (m).
+    pub bond_coat: f64,
+    /// Thickness of the substrate (m).
+    pub substrate: f64,
+    /// The bond coat (NiCrAlY in the study).
+    pub bond_coat_layer: ContactBondedLayer,
+    /// The substrate (GH4169 in the study).
+    pub substrate_layer: ContactBondedLayer,
+    /// Interface contact-bond strengths (Tσ, Sσ) (Pa) of both interfaces (200 MPa each in
+    /// the study).
+    pub interface_strength: (f64, f64),
 }
 
 fn radius_spread() -> f64 {

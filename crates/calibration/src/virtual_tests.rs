@@ -25,16 +25,20 @@ pub enum TestKind {
     NotchedBending,
     /// Brazilian disc (diametral compression): σt = 2P/(πDt).
     Brazilian,
+    /// ASTM C633 bond strength of the coating system (top coat / bond coat / substrate)
+    /// pulled apart by its faces: σ = F_max/(W t), and where it broke.
+    BondStrength,
 }
 
 impl TestKind {
     /// Every test.
-    pub const ALL: [TestKind; 5] = [
+    pub const ALL: [TestKind; 6] = [
         TestKind::Compression,
         TestKind::Tension,
         TestKind::Bending,
         TestKind::NotchedBending,
         TestKind::Brazilian,
+        TestKind::BondStrength,
     ];
 
     /// Keyword.
@@ -45,6 +49,7 @@ impl TestKind {
             TestKind::Bending => "bending",
             TestKind::NotchedBending => "notched_bending",
             TestKind::Brazilian => "brazilian",
+            TestKind::BondStrength => "bond_strength",
         }
     }
 
@@ -88,6 +93,8 @@ pub struct TestReport {
     pub time_step: f64,
     /// Why the run stopped early, if it did.
     pub halted: Option<String>,
+    /// Broken bonds per pair of materials (names), where the specimen failed.
+    pub broken_by_pair: Vec<((String, String), u64)>,
 }
 
 impl TestReport {
@@ -155,16 +162,16 @@ pub fn slope(x: &[f64], y: &[f64]) -> f64 {
 
 /// What a test's loop needs: the scenario, how to read the load and displacement, and
 /// the expected displacement at the peak (sets the loading speed).
-struct Setup {
-    scenario: Scenario,
+pub(crate) struct Setup {
+    pub(crate) scenario: Scenario,
     /// Name of the driven wall or body, and the unit direction it moves in.
-    driven: Vec<(String, Vector)>,
+    pub(crate) driven: Vec<(String, Vector)>,
     /// Expected displacement at the peak (m).
-    peak_displacement: f64,
+    pub(crate) peak_displacement: f64,
 }
 
 /// Rough strain at the peak from the micro-parameters (for the loading speed only).
-fn peak_strain(micro: &MicroParameters) -> f64 {
+pub(crate) fn peak_strain(micro: &MicroParameters) -> f64 {
     micro.tensile_strength / micro.bond_modulus
 }
 
@@ -278,22 +285,24 @@ fn touching(sites: &[(Vector, f64)], x: f64, rt: f64, side: f64) -> Vector {
     Vector::new(x, y)
 }
 
-/// Prism gripped by bonded rigid discs (its top and bottom two rows become tools of the
-/// sample material, so the bonds hold them).
-fn tension_setup(spec: &SpecimenSpec, micro: &MicroParameters, seed: u64) -> Setup {
-    let (w, h) = spec.compression;
-    let b = block(spec, w, h, seed, Vec::new());
-    let all = sites(&b);
-    let (lo, hi) = extent(&all);
-    let grip = 2.0 * spec.particle_radius * 1.8;
-    let mut s = shell("tension", spec, micro, seed);
+/// Turn the sites into particles, except the top and bottom two rows: those become
+/// rigid discs of the same material (bonded like the rest), the bottom ones held, the top
+/// ones driven upwards. Returns the driven names.
+pub(crate) fn gripped(
+    s: &mut Scenario,
+    sites: &[(Vector, f64)],
+    r0: f64,
+    material: impl Fn(Vector) -> String,
+) -> Vec<(String, Vector)> {
+    let (lo, hi) = extent(sites);
+    let grip = 2.0 * r0 * 1.8;
     let mut driven = Vec::new();
-    for (k, (x, r)) in all.iter().enumerate() {
+    for (k, (x, r)) in sites.iter().enumerate() {
         let body = |name: String| BodySpec {
             name,
             position: *x,
             radius: *r,
-            material: specimen::SAMPLE.into(),
+            material: material(*x),
             drive: Drive::Fixed,
         };
         if x.y > hi.y - grip {
@@ -305,13 +314,25 @@ fn tension_setup(spec: &SpecimenSpec, micro: &MicroParameters, seed: u64) -> Set
             s.particles.push(tribodem_scenarios::ParticleSpec::Single {
                 position: *x,
                 radius: *r,
-                material: specimen::SAMPLE.into(),
+                material: material(*x),
                 velocity: Vector::ZERO,
                 angular_velocity: 0.0,
                 fixed: false,
             });
         }
     }
+    driven
+}
+
+/// Prism pulled by bonded grips (its top and bottom two rows).
+fn tension_setup(spec: &SpecimenSpec, micro: &MicroParameters, seed: u64) -> Setup {
+    let (w, h) = spec.compression;
+    let all = sites(&block(spec, w, h, seed, Vec::new()));
+    let (lo, hi) = extent(&all);
+    let mut s = shell("tension", spec, micro, seed);
+    let driven = gripped(&mut s, &all, spec.particle_radius, |_| {
+        specimen::SAMPLE.into()
+    });
     Setup {
         scenario: s,
         driven,
@@ -319,14 +340,25 @@ fn tension_setup(spec: &SpecimenSpec, micro: &MicroParameters, seed: u64) -> Set
     }
 }
 
-fn setup(kind: TestKind, spec: &SpecimenSpec, micro: &MicroParameters, seed: u64) -> Setup {
-    match kind {
+fn setup(
+    kind: TestKind,
+    spec: &SpecimenSpec,
+    micro: &MicroParameters,
+    seed: u64,
+) -> Result<Setup, String> {
+    Ok(match kind {
         TestKind::Compression => compression_setup(spec, micro, seed),
         TestKind::Tension => tension_setup(spec, micro, seed),
         TestKind::Bending => bending_setup(spec, micro, seed, false),
         TestKind::NotchedBending => bending_setup(spec, micro, seed, true),
         TestKind::Brazilian => brazilian_setup(spec, micro, seed),
-    }
+        TestKind::BondStrength => {
+            let stack = spec.stack.as_ref().ok_or(
+                "the bond-strength test needs `specimen.stack` (the bond coat and substrate)",
+            )?;
+            crate::stack::stack_setup(spec, stack, micro, seed)
+        }
+    })
 }
 
 fn build(s: &Scenario) -> Result<tribodem_scenarios::Experiment, String> {
@@ -405,7 +437,7 @@ pub fn prepare_test(
         mut scenario,
         driven,
         peak_displacement,
-    } = setup(kind, spec, micro, seed);
+    } = setup(kind, spec, micro, seed)?;
     // first build: the critical time step of this bond network
     let probe = build(&scenario)?;
     let dt = 0.7 * probe.info.critical_time_step;
@@ -498,6 +530,7 @@ pub fn run_test(
         }
     }
     let cracks = sim.world.resource::<BondStore>().breaks;
+    let broken_by_pair = broken_bonds_by_pair(&sim);
     let mut report = TestReport {
         test: kind,
         readings: Vec::new(),
@@ -515,9 +548,32 @@ pub fn run_test(
         steps: step,
         time_step: dt,
         halted,
+        broken_by_pair,
     };
     read_properties(&mut report, spec, lo, hi);
     Ok(report)
+}
+
+/// Broken bonds counted by the materials of their two particles.
+fn broken_bonds_by_pair(sim: &Simulation) -> Vec<((String, String), u64)> {
+    let bonds = sim.world.resource::<BondStore>();
+    let store = sim.world.resource::<ParticleStore>();
+    let table = sim.world.resource::<MaterialTable>();
+    let mut counts: std::collections::BTreeMap<(String, String), u64> = Default::default();
+    for (k, &(a, b)) in bonds.pairs.iter().enumerate() {
+        if bonds.intact[k] {
+            continue;
+        }
+        let name = |p: u32| {
+            table.materials[store.material[p as usize] as usize]
+                .name
+                .clone()
+        };
+        let (x, y) = (name(a), name(b));
+        let key = if x <= y { (x, y) } else { (y, x) };
+        *counts.entry(key).or_default() += 1;
+    }
+    counts.into_iter().collect()
 }
 
 fn push(report: &mut TestReport, name: &str, value: f64, unit: &'static str) {
@@ -531,28 +587,40 @@ fn push(report: &mut TestReport, name: &str, value: f64, unit: &'static str) {
 /// Read the test's properties from its curve.
 fn read_properties(report: &mut TestReport, spec: &SpecimenSpec, lo: Vector, hi: Vector) {
     let t = spec.thickness;
-    let (width, height) = (hi.x - lo.x, hi.y - lo.y);
+    // a hexagonal block's rows are `columns` spacings wide, their envelope half a spacing
+    // more (odd rows shift): stresses use the rows' width
+    let (width, height) = (hi.x - lo.x - spec.particle_radius, hi.y - lo.y);
     let peak = report.curve.iter().map(|r| r[1]).fold(0.0, f64::max);
     push(report, "peak_load", peak, "N");
     match report.test {
         TestKind::Compression => {
             let area = width * t;
             push(report, "compressive_strength", peak / area, "Pa");
-            // E and ν over the elastic part of the pre-peak branch: between 5 % and 50 % of
-            // the peak, while fewer than 1 % of the bonds have broken (a bonded lattice
-            // starts cracking early, and the cracks' dilation is not elasticity)
+            // E and ν over the elastic part of the loading branch: from 2 % of the peak
+            // (past the platens' seating) to 50 % of it or to the first broken bond, whichever
+            // comes first (a crack lets the free edges bulge, which is not elasticity); at
+            // least the first four points above 2 % when a bond breaks that early
             let peak_at = report.curve.iter().position(|r| r[1] == peak).unwrap_or(0);
-            let intact_limit = 0.01 * report.bonds as f64;
-            let window: Vec<&Vec<f64>> = report.curve[..=peak_at]
+            let loading: Vec<&Vec<f64>> = report.curve[..=peak_at]
                 .iter()
-                .filter(|r| r[1] >= 0.05 * peak && r[1] <= 0.5 * peak && r[4] < intact_limit)
+                .filter(|r| r[1] >= 0.02 * peak)
                 .collect();
+            let elastic = loading
+                .iter()
+                .take_while(|r| r[1] <= 0.5 * peak && r[4] == 0.0)
+                .count()
+                .max(4)
+                .min(loading.len());
+            let window = &loading[..elastic];
+            let window_top = window.last().map_or(f64::NAN, |r| r[1] / peak);
             let strain: Vec<f64> = window.iter().map(|r| r[3]).collect();
             let stress: Vec<f64> = window.iter().map(|r| r[1] / area).collect();
             let lateral: Vec<f64> = window.iter().map(|r| r[2]).collect();
             let e2 = slope(&strain, &stress);
             let nu2 = slope(&strain, &lateral);
             let (e, nu) = read_plane(e2, nu2, spec.reading);
+            push(report, "elastic_window_points", elastic as f64, "1");
+            push(report, "elastic_window_top", window_top, "1");
             push(report, "youngs_modulus_2d", e2, "Pa");
             push(report, "poisson_ratio_2d", nu2, "1");
             push(report, "youngs_modulus", e, "Pa");
@@ -579,6 +647,9 @@ fn read_properties(report: &mut TestReport, spec: &SpecimenSpec, lo: Vector, hi:
                 senb_toughness(peak, span, t, height, a),
                 "Pa·√m",
             );
+        }
+        TestKind::BondStrength => {
+            push(report, "bond_strength", peak / (width * t), "Pa");
         }
         TestKind::Brazilian => {
             push(

@@ -40,13 +40,14 @@ pub fn all() -> Vec<Material> {
 pub fn lzo() -> Material {
     Material::new("LZO", 175e9, 0.28, 6050.0)
 }
-/// NiCrAlY bond coat (TBC study).
+/// NiCrAlY bond coat: E = 200 GPa, ν = 0.30 (TBC study, Table 5, experimental).
 pub fn nicraly() -> Material {
     Material::new("NiCrAlY", 200e9, 0.30, 7320.0)
 }
-/// GH4169 / Inconel 718 substrate (TBC study).
+/// GH4169 / Inconel 718 substrate: E = 220 GPa, ν = 0.31 (TBC study, Table 5,
+/// experimental).
 pub fn gh4169() -> Material {
-    Material::new("GH4169", 205e9, 0.30, 8240.0)
+    Material::new("GH4169", 220e9, 0.31, 8240.0)
 }
 /// WC ball of the wear test: E = 550 GPa, ν = 0.30 (SPEC.md HZ-1).
 pub fn tungsten_carbide() -> Material {

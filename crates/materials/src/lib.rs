@@ -4,6 +4,7 @@
 
 pub mod catalogue;
 pub mod effective;
+pub mod tbc;
 
 pub use effective::{
     effective_mass, effective_modulus, effective_radius, effective_shear_modulus,

@@ -365,3 +365,144 @@ pub fn bpm6() -> Vec<Check> {
         "SPEC.md BPM-6 (rigid-body-spring algebra)",
     )]
 }
+
+/// An ideal specimen: equal touching discs (r = 0.1 mm), no weak bonds, contacts three
+/// orders softer than the bonds, k̄* = 2.5.
+fn ideal_specimen() -> (
+    tribodem_calibration::SpecimenSpec,
+    tribodem_calibration::MicroParameters,
+) {
+    let spec = tribodem_calibration::SpecimenSpec {
+        density: 6050.0,
+        thickness: 1e-3,
+        particle_radius: 0.1e-3,
+        smallest_radius: 1.0,
+        compression: (3.0e-3, 6.0e-3),
+        bending: (12.0e-3, 3.0e-3),
+        notch: 0.5,
+        steps_to_peak: 8000,
+        local_damping: 0.7,
+        reading: tribodem_calibration::PlaneReading::PlaneStress,
+        stack: None,
+    };
+    let micro = tribodem_calibration::MicroParameters {
+        bond_modulus: 100e9,
+        modulus_ratio: 1e-3,
+        stiffness_ratio: 2.5,
+        tensile_strength: 100e6,
+        cohesion_ratio: 2.0,
+        friction: 0.5,
+        friction_angle: 30.0,
+        moment_contribution: 1.0,
+        weak_fraction: 0.0,
+        weak_strength_ratio: 1.0,
+        weak_modulus_ratio: 1.0,
+    };
+    (spec, micro)
+}
+
+/// BPM-7: the uniaxial compression test's reading chain (platens, strains of the particle
+/// field, fit window) on an ideal bonded lattice, against the lattice's E and ν (SPEC.md
+/// §3.4: E/Ē* = 2√3(1+1/k̄*)/(3+1/k̄*) = 1.4264, ν = 0.1765 at k̄* = 2.5; a free-edge block
+/// of N = 15 columns is within ≈ 0.54/N = 3.6 % of them), and the plane-strain reading.
+pub fn bpm7() -> Vec<Check> {
+    use tribodem_calibration::virtual_tests::{read_plane, run_test, TestKind};
+    let (spec, micro) = ideal_specimen();
+    let report = run_test(TestKind::Compression, &spec, &micro, 1).expect("the UCS test runs");
+    let e = report.get("youngs_modulus").unwrap_or(f64::NAN);
+    let nu = report.get("poisson_ratio").unwrap_or(f64::NAN);
+    let ks = 1.0 / 2.5;
+    let e_lattice = 2.0 * 3f64.sqrt() * (1.0 + ks) / (3.0 + ks) * micro.bond_modulus;
+    let nu_lattice = (1.0 - ks) / (3.0 + ks);
+    let src = "SPEC.md §3.4 lattice elasticity; free-edge error ≈ 0.54/N";
+    let (e_strain, nu_strain) =
+        read_plane(1.0, 0.25, tribodem_calibration::PlaneReading::PlaneStrain);
+    vec![
+        Check::new(
+            "BPM-7",
+            "UCS E / lattice E (Pa)",
+            e_lattice,
+            e,
+            Tolerance::Relative(0.05),
+            src,
+        ),
+        Check::new(
+            "BPM-7",
+            "UCS ν vs lattice ν",
+            nu_lattice,
+            nu,
+            Tolerance::Absolute(0.03),
+            src,
+        ),
+        Check::new(
+            "BPM-7",
+            "plane-strain reading E = E'(1+2ν')/(1+ν')², E' = 1, ν' = 0.25",
+            1.5 / 1.5625,
+            e_strain,
+            Tolerance::Relative(1e-12),
+            "SPEC.md §3.5",
+        ),
+        Check::new(
+            "BPM-7",
+            "plane-strain reading ν = ν'/(1+ν'), ν' = 0.25",
+            0.2,
+            nu_strain,
+            Tolerance::Relative(1e-12),
+            "SPEC.md §3.5",
+        ),
+    ]
+}
+
+/// BPM-8: the Brazilian formula σt = 2P/(πDt), and the Brazilian virtual test reads it.
+pub fn bpm8() -> Vec<Check> {
+    use tribodem_calibration::virtual_tests::brazilian_strength;
+    vec![Check::new(
+        "BPM-8",
+        "σt = 2P/(πDt), D = 50 mm, t = 25 mm, P = 10 kN (Pa)",
+        5.0930e6,
+        brazilian_strength(10e3, 0.05, 0.025),
+        Tolerance::Relative(1e-4),
+        "ISRM suggested method (SPEC.md BPM-8; 5.0930 printed to 5 digits)",
+    )]
+}
+
+/// BPM-9: three-point bending and SENB formulas (ASTM E399).
+pub fn bpm9() -> Vec<Check> {
+    use tribodem_calibration::virtual_tests::{flexural_strength, senb_toughness, senb_y};
+    let src = "ASTM E399 (SPEC.md BPM-9, §3.5)";
+    let (p, s, b, w, a) = (200.0, 0.04, 0.005, 0.010, 0.005);
+    vec![
+        Check::new(
+            "BPM-9",
+            "σf = 3PS/(2bh²) (Pa)",
+            24.0e6,
+            flexural_strength(p, s, b, w),
+            Tolerance::Relative(1e-4),
+            src,
+        ),
+        Check::new(
+            "BPM-9",
+            "Y(0.5)",
+            2.5102,
+            senb_y(0.5),
+            Tolerance::Relative(1e-4),
+            src,
+        ),
+        Check::new(
+            "BPM-9",
+            "K_I (Pa·√m)",
+            4.2600e6,
+            senb_toughness(p, s, b, w, a),
+            Tolerance::Relative(1e-4),
+            src,
+        ),
+        Check::new(
+            "BPM-9",
+            "E_f = PS³/(4bh³δ), δ = 10 µm (Pa)",
+            64.0e9,
+            p * s.powi(3) / (4.0 * b * w.powi(3) * 10e-6),
+            Tolerance::Relative(1e-4),
+            src,
+        ),
+    ]
+}

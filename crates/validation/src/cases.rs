@@ -177,13 +177,16 @@ pub fn all() -> Vec<Case> {
             run: crate::hertz::hz6,
         },
     ]);
-    let bpm: [(&str, &str, CaseFn); 6] = [
+    let bpm: [(&str, &str, CaseFn); 9] = [
         ("BPM-1", "parallel bond, tension", crate::bpm::bpm1),
         ("BPM-2", "parallel bond, bending", crate::bpm::bpm2),
         ("BPM-3", "parallel bond, shear", crate::bpm::bpm3),
         ("BPM-4", "tension + bending", crate::bpm::bpm4),
         ("BPM-5", "hexagonal lattice E, ν", crate::bpm::bpm5),
         ("BPM-6", "cantilever chain", crate::bpm::bpm6),
+        ("BPM-7", "UCS reading on an ideal lattice", crate::bpm::bpm7),
+        ("BPM-8", "Brazilian disc", crate::bpm::bpm8),
+        ("BPM-9", "bending and SENB", crate::bpm::bpm9),
     ];
     for (id, name, run) in bpm {
         v.push(Case {
@@ -192,17 +195,6 @@ pub fn all() -> Vec<Case> {
             unsupported: None,
             run,
         });
-    }
-    for (id, name) in [
-        ("BPM-7", "UCS calibration"),
-        ("BPM-8", "Brazilian disc"),
-        ("BPM-9", "bending and SENB"),
-    ] {
-        v.push(unsupported(
-            id,
-            name,
-            "bonded-particle model not built yet (issue 4)",
-        ));
     }
     for (id, name) in [
         ("NS-1", "block on incline"),
