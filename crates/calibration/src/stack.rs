@@ -126,34 +126,35 @@ pub(crate) fn stack_setup(
         });
     }
     let gap = s.bonds[0].gap;
-    s.bonds.push(contact_bond(
-        (BOND_COAT, BOND_COAT),
-        bc.modulus,
-        bc.stiffness_ratio,
-        (bc.tensile_strength, bc.shear_strength),
-        gap,
-    ));
-    s.bonds.push(contact_bond(
-        (SUBSTRATE, SUBSTRATE),
-        sub.modulus,
-        sub.stiffness_ratio,
-        (sub.tensile_strength, sub.shear_strength),
-        gap,
-    ));
-    s.bonds.push(contact_bond(
-        (SAMPLE, BOND_COAT),
-        micro.bond_modulus.min(bc.modulus),
-        micro.stiffness_ratio,
-        stack.interface_strength,
-        gap,
-    ));
-    s.bonds.push(contact_bond(
-        (BOND_COAT, SUBSTRATE),
-        bc.modulus.min(sub.modulus),
-        bc.stiffness_ratio,
-        stack.interface_strength,
-        gap,
-    ));
+    let bonds = [
+        (
+            (BOND_COAT, BOND_COAT),
+            bc.modulus,
+            bc.stiffness_ratio,
+            (bc.tensile_strength, bc.shear_strength),
+        ),
+        (
+            (SUBSTRATE, SUBSTRATE),
+            sub.modulus,
+            sub.stiffness_ratio,
+            (sub.tensile_strength, sub.shear_strength),
+        ),
+        (
+            (SAMPLE, BOND_COAT),
+            micro.bond_modulus.min(bc.modulus),
+            micro.stiffness_ratio,
+            stack.interface_strength,
+        ),
+        (
+            (BOND_COAT, SUBSTRATE),
+            bc.modulus.min(sub.modulus),
+            bc.stiffness_ratio,
+            stack.interface_strength,
+        ),
+    ];
+    for (pair, modulus, k, strength) in bonds {
+        s.bonds.push(contact_bond(pair, modulus, k, strength, gap));
+    }
     let driven = gripped(&mut s, &all, spec.particle_radius, layer);
     Setup {
         scenario: s,

@@ -92,6 +92,20 @@ fn finite_positive(ctx: &Ctx, path: &str, v: f64, what: &str) -> Result<(), Scen
     }
 }
 
+/// A (min, max) size range: finite, min > 0, min ≤ max; `symbol` names it (d or r).
+fn size_range(ctx: &Ctx, path: &str, range: (f64, f64), symbol: &str) -> Result<(), ScenarioError> {
+    finite_positive(ctx, &format!("{path}.0"), range.0, "a size")?;
+    if range.1 >= range.0 && range.1.is_finite() {
+        Ok(())
+    } else {
+        Err(ctx.invalid(
+            path,
+            format!("{range:?}"),
+            format!("needs {symbol}_min ≤ {symbol}_max"),
+        ))
+    }
+}
+
 /// One particle to spawn.
 struct Seed {
     position: Vector,
@@ -175,14 +189,7 @@ fn particle_seeds(
                 material,
                 seed,
             } => {
-                finite_positive(ctx, &format!("{path}.diameter.0"), diameter.0, "a diameter")?;
-                if !(diameter.1 >= diameter.0 && diameter.1.is_finite()) {
-                    return Err(ctx.invalid(
-                        format!("{path}.diameter"),
-                        format!("{diameter:?}"),
-                        "needs d_min ≤ d_max",
-                    ));
-                }
+                size_range(ctx, &format!("{path}.diameter"), *diameter, "d")?;
                 if spacing.is_nan() || *spacing < diameter.1 {
                     return Err(ctx.invalid(
                         format!("{path}.spacing"),
@@ -222,14 +229,7 @@ fn particle_seeds(
                 seed,
                 cutouts,
             } => {
-                finite_positive(ctx, &format!("{path}.radius.0"), radius.0, "a radius")?;
-                if !(radius.1 >= radius.0 && radius.1.is_finite()) {
-                    return Err(ctx.invalid(
-                        format!("{path}.radius"),
-                        format!("{radius:?}"),
-                        "needs r_min ≤ r_max",
-                    ));
-                }
+                size_range(ctx, &format!("{path}.radius"), *radius, "r")?;
                 if spacing.is_nan() || *spacing < 2.0 * radius.1 * (1.0 - 1e-12) {
                     return Err(ctx.invalid(
                         format!("{path}.spacing"),
