@@ -47,6 +47,9 @@ pub struct MaterialTestArgs {
     /// Write the test's scenario (RON) here: `tribodem run` records it with its cracks.
     #[arg(long)]
     pub scenario_out: Option<PathBuf>,
+    /// Write the stress–strain (or load–displacement) plot as SVG here.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 fn load(file: &Path) -> Result<Calibration> {
@@ -227,6 +230,11 @@ pub fn material_test(a: MaterialTestArgs) -> Result<ExitCode> {
             sim / 1e6,
             exp / 1e6
         );
+    }
+    if let Some(path) = &a.plot {
+        std::fs::write(path, r.plot_svg(&c.name))
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("plot: {}", path.display());
     }
     if let Some(path) = &a.csv {
         std::fs::write(path, r.csv()).with_context(|| format!("writing {}", path.display()))?;

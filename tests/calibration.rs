@@ -76,10 +76,14 @@ fn issue_material_test_reports_strength_cracks_curve_and_a_runnable_scenario() {
         json.to_str().unwrap(),
         "--scenario-out",
         scenario.to_str().unwrap(),
+        "--plot",
+        dir.join("bending.svg").to_str().unwrap(),
     ]);
     let t = text(&o);
     assert!(o.status.success(), "{t}");
     assert!(t.contains("flexural_strength"), "{t}");
+    let svg = std::fs::read_to_string(dir.join("bending.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("load (N)"));
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let strength = report["readings"]

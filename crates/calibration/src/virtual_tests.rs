@@ -95,6 +95,10 @@ pub struct TestReport {
     pub halted: Option<String>,
     /// Broken bonds per pair of materials (names), where the specimen failed.
     pub broken_by_pair: Vec<((String, String), u64)>,
+    /// Cross-section the load acts on, width × thickness (m²).
+    pub section_area: f64,
+    /// Length the nominal strain is taken over: the specimen's height (m).
+    pub gauge_length: f64,
 }
 
 impl TestReport {
@@ -104,6 +108,46 @@ impl TestReport {
             .iter()
             .find(|r| r.name == name)
             .map(|r| r.value)
+    }
+
+    /// The load curve as an SVG plot: stress against the specimen's axial strain for
+    /// compression, stress against the nominal strain (grip displacement / height) for
+    /// tension and bond strength, load against the loader's displacement for the others.
+    pub fn plot_svg(&self, material: &str) -> String {
+        use tribodem_io::svg::{line_plot, Series};
+        let title = format!("{} test of {material}", self.test.name());
+        let (x_label, y_label, points): (&str, &str, Vec<(f64, f64)>) = match self.test {
+            TestKind::Compression => (
+                "axial strain (particle field)",
+                "axial stress (Pa)",
+                self.curve
+                    .iter()
+                    .map(|r| (r[3], r[1] / self.section_area))
+                    .collect(),
+            ),
+            TestKind::Tension | TestKind::BondStrength => (
+                "nominal strain (grip displacement / height)",
+                "tensile stress (Pa)",
+                self.curve
+                    .iter()
+                    .map(|r| (r[0] / self.gauge_length, r[1] / self.section_area))
+                    .collect(),
+            ),
+            _ => (
+                "loader displacement (m)",
+                "load (N)",
+                self.curve.iter().map(|r| (r[0], r[1])).collect(),
+            ),
+        };
+        line_plot(
+            &title,
+            x_label,
+            y_label,
+            &[Series {
+                name: material,
+                points: &points,
+            }],
+        )
     }
 
     /// The curve as CSV text.
@@ -549,6 +593,8 @@ pub fn run_test(
         time_step: dt,
         halted,
         broken_by_pair,
+        section_area: f64::NAN,
+        gauge_length: f64::NAN,
     };
     read_properties(&mut report, spec, lo, hi);
     Ok(report)
@@ -592,6 +638,8 @@ fn read_properties(report: &mut TestReport, spec: &SpecimenSpec, lo: Vector, hi:
     let (width, height) = (hi.x - lo.x - spec.particle_radius, hi.y - lo.y);
     let peak = report.curve.iter().map(|r| r[1]).fold(0.0, f64::max);
     push(report, "peak_load", peak, "N");
+    report.section_area = width * t;
+    report.gauge_length = height;
     match report.test {
         TestKind::Compression => {
             let area = width * t;

@@ -16,6 +16,7 @@
 pub mod csv;
 pub mod frame;
 pub mod read;
+pub mod svg;
 pub mod write;
 
 pub use frame::{ParticleFrame, PARTICLE_FIELDS};
