@@ -3,6 +3,7 @@
 mod analytics;
 mod calibrate;
 mod inspect;
+mod render;
 mod run;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +36,10 @@ enum Command {
     /// Calibrate a bonded material's micro-parameters by virtual tests (L27 design,
     /// Pearson table, regression, inverse solve, fine-tuning); resumable.
     Calibrate(calibrate::CalibrateArgs),
+    /// Render particle frames of a recording as PNG (and a GIF animation).
+    Render(render::RenderArgs),
+    /// Plot recorded channels (TOPIC:FIELD) as an SVG line plot.
+    Plot(render::PlotArgs),
     /// Run one virtual test (compression, tension, bending, notched_bending, brazilian)
     /// of a bonded material and print its readings.
     MaterialTest(calibrate::MaterialTestArgs),
@@ -49,6 +54,8 @@ fn main() -> ExitCode {
         Command::Hertz(args) => analytics::hertz(args),
         Command::Validate(args) => analytics::validate(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
+        Command::Render(args) => render::render(args),
+        Command::Plot(args) => render::plot(args),
         Command::MaterialTest(args) => calibrate::material_test(args),
     };
     match result {

@@ -17,6 +17,7 @@ const LEFT: f64 = 90.0;
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
+const MAX_POINTS: usize = 4000;
 const COLOURS: [&str; 6] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
 ];
@@ -115,9 +116,12 @@ pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Series]) -
     );
     for (k, s) in series.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
+        // a few thousand points are as many as a plot can show: thin long series evenly
+        let stride = (s.points.len() / MAX_POINTS).max(1);
         let points: Vec<String> = s
             .points
             .iter()
+            .step_by(stride)
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .map(|p| format!("{:.1},{:.1}", sx(p.0), sy(p.1)))
             .collect();

@@ -1,0 +1,443 @@
+//! `tribodem render` (particle frames as PNG, an animation as GIF) and `tribodem plot`
+//! (recorded channels as SVG line plots).
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use tribodem_io::{ParticleFrame, Recording};
+use tribodem_render::{Colouring, Disc, Scene, Segment};
+
+/// What the discs are coloured by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ColourBy {
+    /// Material index (categories).
+    Material,
+    /// Speed |v| (m/s).
+    Velocity,
+    /// Distance from the position in the first frame (m).
+    Displacement,
+    /// Magnitude of the total force |F| (N).
+    Force,
+    /// Angular velocity ω (rad/s).
+    Spin,
+}
+
+/// Arguments of `tribodem render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// The recording (.mcap).
+    pub file: PathBuf,
+    /// Output folder (default: FILE without extension, plus `-frames`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Render the frame at this step (the last frame at or before it).
+    #[arg(long, conflicts_with = "every")]
+    pub step: Option<u64>,
+    /// Render every K-th recorded frame (default: only the last frame).
+    #[arg(long)]
+    pub every: Option<usize>,
+    /// Colour the discs by this.
+    #[arg(long, value_enum, default_value_t = ColourBy::Material)]
+    pub color: ColourBy,
+    /// Draw the broken bonds so far as short segments (tension red, shear blue).
+    #[arg(long)]
+    pub cracks: bool,
+    /// Also assemble the rendered frames into `animation.gif`.
+    #[arg(long)]
+    pub gif: bool,
+    /// Picture width (px).
+    #[arg(long, default_value_t = 900)]
+    pub width: u32,
+}
+
+/// Arguments of `tribodem plot`.
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// The recording (.mcap).
+    pub file: PathBuf,
+    /// Channels to plot, as `TOPIC:FIELD` (e.g. `/bodies/indenter:fy`, `/scalars:kinetic_energy`).
+    #[arg(required = true)]
+    pub channels: Vec<String>,
+    /// Abscissa: `TOPIC:FIELD` of the same topic as the channels, or `time` (default).
+    #[arg(long, default_value = "time")]
+    pub x: String,
+    /// More recordings whose same channels are drawn on the same plot.
+    #[arg(long)]
+    pub overlay: Vec<PathBuf>,
+    /// Output SVG file (default: FILE without extension, plus `-plot.svg`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn open(file: &Path) -> Result<Recording> {
+    tribodem_io::read(file).with_context(|| format!("reading {}", file.display()))
+}
+
+fn frames(rec: &Recording) -> Vec<ParticleFrame> {
+    rec.topic("/particles")
+        .filter_map(|m| ParticleFrame::from_json(&m.data).ok())
+        .collect()
+}
+
+/// Numbers of a JSON channel's field, with the message times (s).
+fn field(rec: &Recording, topic: &str, name: &str) -> Vec<(f64, f64)> {
+    rec.topic(topic)
+        .filter_map(|m| {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).ok()?;
+            let t = v
+                .get("time")
+                .and_then(|x| x.as_f64())
+                .unwrap_or(m.log_time as f64 * 1e-9);
+            Some((t, v.get(name)?.as_f64()?))
+        })
+        .collect()
+}
+
+/// Last value of a series at or before time t.
+fn at(series: &[(f64, f64)], t: f64) -> Option<f64> {
+    series
+        .iter()
+        .take_while(|(ti, _)| *ti <= t * (1.0 + 1e-12))
+        .last()
+        .map(|p| p.1)
+}
+
+/// Wall segments in the view at time t, from the embedded scenario and the wall channels.
+fn walls(rec: &Recording, t: f64, view: ((f64, f64), (f64, f64))) -> Vec<Segment> {
+    let Some(s) = rec
+        .metadata
+        .get("scenario")
+        .and_then(|text| tribodem_scenarios::parse(text, "recording").ok())
+    else {
+        return Vec::new();
+    };
+    let ((x0, y0), (x1, y1)) = view;
+    let reach = (x1 - x0).hypot(y1 - y0);
+    let mut out = Vec::new();
+    for w in &s.walls {
+        let topic = format!("/walls/{}", w.name);
+        let d = glam::DVec2::new(
+            at(&field(rec, &topic, "dx"), t).unwrap_or(0.0),
+            at(&field(rec, &topic, "dy"), t).unwrap_or(0.0),
+        );
+        let (a, b) = match w.shape.translated(d) {
+            tribodem_core::WallShape::HalfPlane { point, normal } => {
+                let along = glam::DVec2::new(-normal.y, normal.x) * reach;
+                (point - along, point + along)
+            }
+            tribodem_core::WallShape::Segment { start, end } => (start, end),
+        };
+        out.push(Segment {
+            a: (a.x, a.y),
+            b: (b.x, b.y),
+            colour: [40, 40, 40],
+            width: 3.0,
+        });
+    }
+    out
+}
+
+/// Crack segments of every break up to time t, one mean diameter long.
+fn cracks(rec: &Recording, t: f64, diameter: f64) -> Vec<Segment> {
+    rec.topic("/bonds/breaks")
+        .filter_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
+        .filter(|v| v["time"].as_f64().is_some_and(|bt| bt <= t * (1.0 + 1e-12)))
+        .filter_map(|v| {
+            let (x, y, angle) = (
+                v["x"].as_f64()?,
+                v["y"].as_f64()?,
+                v["crack_angle"].as_f64()?,
+            );
+            let half = 0.5 * diameter;
+            let (dx, dy) = (half * angle.cos(), half * angle.sin());
+            let colour = if v["mode"] == "shear" {
+                [30, 90, 220]
+            } else {
+                [220, 30, 30]
+            };
+            Some(Segment {
+                a: (x - dx, y - dy),
+                b: (x + dx, y + dy),
+                colour,
+                width: 2.0,
+            })
+        })
+        .collect()
+}
+
+/// Ids of the rigid bodies in a frame: rows at a body channel's position at that time.
+fn body_rows(rec: &Recording, frame: &ParticleFrame) -> Vec<usize> {
+    let topics: Vec<&String> = rec
+        .channels
+        .keys()
+        .filter(|t| t.starts_with("/bodies/"))
+        .collect();
+    let mut out = Vec::new();
+    for topic in topics {
+        let (Some(x), Some(y)) = (
+            at(&field(rec, topic, "x"), frame.time),
+            at(&field(rec, topic, "y"), frame.time),
+        ) else {
+            continue;
+        };
+        if let Some(k) = frame.rows.iter().position(|r| r[1] == x && r[2] == y) {
+            out.push(k);
+        }
+    }
+    out
+}
+
+fn value(row: &[f64; 13], first: Option<&[f64; 13]>, by: ColourBy) -> f64 {
+    match by {
+        ColourBy::Material => row[12],
+        ColourBy::Velocity => row[5].hypot(row[6]),
+        ColourBy::Force => row[9].hypot(row[10]),
+        ColourBy::Spin => row[8],
+        ColourBy::Displacement => first.map_or(0.0, |f| (row[1] - f[1]).hypot(row[2] - f[2])),
+    }
+}
+
+fn scene(
+    rec: &Recording,
+    frame: &ParticleFrame,
+    first: &ParticleFrame,
+    view: ((f64, f64), (f64, f64)),
+    args: &RenderArgs,
+    range: (f64, f64),
+) -> Scene {
+    let bodies = body_rows(rec, frame);
+    let discs = frame
+        .rows
+        .iter()
+        .enumerate()
+        .map(|(k, r)| Disc {
+            x: r[1],
+            y: r[2],
+            radius: r[4],
+            value: value(r, first.rows.get(k), args.color),
+            highlight: bodies.contains(&k),
+        })
+        .collect();
+    let mean_d =
+        2.0 * frame.rows.iter().map(|r| r[4]).sum::<f64>() / frame.rows.len().max(1) as f64;
+    let mut segments = walls(rec, frame.time, view);
+    if args.cracks {
+        segments.extend(cracks(rec, frame.time, mean_d));
+    }
+    let colouring = match args.color {
+        ColourBy::Material => Colouring::Categories,
+        by => Colouring::Field {
+            low: range.0,
+            high: range.1,
+            label: match by {
+                ColourBy::Velocity => "|v| (m/s)",
+                ColourBy::Displacement => "|u| (m)",
+                ColourBy::Force => "|F| (N)",
+                ColourBy::Spin => "omega (rad/s)",
+                ColourBy::Material => "",
+            }
+            .into(),
+        },
+    };
+    Scene {
+        discs,
+        segments,
+        view,
+        colouring,
+        time: frame.time,
+    }
+}
+
+/// The view: the extent of the grains (rigid bodies can be much larger) in the first
+/// frame, with a 4 % margin.
+fn view_of(frame: &ParticleFrame) -> ((f64, f64), (f64, f64)) {
+    let median_r = {
+        let mut r: Vec<f64> = frame.rows.iter().map(|r| r[4]).collect();
+        r.sort_by(f64::total_cmp);
+        r.get(r.len() / 2).copied().unwrap_or(0.0)
+    };
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for r in frame.rows.iter().filter(|r| r[4] <= 10.0 * median_r) {
+        lo = (lo.0.min(r[1] - r[4]), lo.1.min(r[2] - r[4]));
+        hi = (hi.0.max(r[1] + r[4]), hi.1.max(r[2] + r[4]));
+    }
+    let m = 0.04 * (hi.0 - lo.0).max(hi.1 - lo.1);
+    ((lo.0 - m, lo.1 - m), (hi.0 + m, hi.1 + m))
+}
+
+pub fn render(args: RenderArgs) -> Result<ExitCode> {
+    let rec = open(&args.file)?;
+    let all = frames(&rec);
+    let (Some(first), Some(last)) = (all.first(), all.last()) else {
+        bail!(
+            "{}: no particle frames (/particles) to render",
+            args.file.display()
+        );
+    };
+    let chosen: Vec<&ParticleFrame> = match (args.step, args.every) {
+        (Some(step), _) => {
+            let f = all
+                .iter()
+                .take_while(|f| f.step <= step)
+                .last()
+                .with_context(|| {
+                    format!(
+                        "no frame at or before step {step}; the first is at step {}",
+                        first.step
+                    )
+                })?;
+            vec![f]
+        }
+        (None, Some(k)) => all.iter().step_by(k.max(1)).collect(),
+        (None, None) => vec![last],
+    };
+    let view = view_of(first);
+    // one colour scale for every picture, so an animation does not flicker
+    let values = chosen.iter().flat_map(|f| {
+        f.rows
+            .iter()
+            .enumerate()
+            .map(|(k, r)| value(r, first.rows.get(k), args.color))
+    });
+    let range = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let range = if range.1 > range.0 {
+        range
+    } else {
+        (range.0, range.0 + 1.0)
+    };
+    let out = args.out.clone().unwrap_or_else(|| {
+        let stem = args
+            .file
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("recording");
+        args.file.with_file_name(format!("{stem}-frames"))
+    });
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let start = std::time::Instant::now();
+    let mut pictures = Vec::new();
+    for f in &chosen {
+        let s = scene(&rec, f, first, view, &args, range);
+        let pixmap = tribodem_render::render(&s, args.width).context("the picture is too large")?;
+        let path = out.join(format!("frame-{:09}.png", f.step));
+        std::fs::write(
+            &path,
+            tribodem_render::png(&pixmap).map_err(anyhow::Error::msg)?,
+        )
+        .with_context(|| format!("writing {}", path.display()))?;
+        println!(
+            "{} (step {}, t = {:.6e} s, {} particles)",
+            path.display(),
+            f.step,
+            f.time,
+            f.rows.len()
+        );
+        if args.gif {
+            pictures.push(pixmap);
+        }
+    }
+    if args.gif {
+        let path = out.join("animation.gif");
+        std::fs::write(
+            &path,
+            tribodem_render::gif(&pictures, 8).map_err(anyhow::Error::msg)?,
+        )
+        .with_context(|| format!("writing {}", path.display()))?;
+        println!("{}", path.display());
+    }
+    eprintln!(
+        "rendered {} frame(s) in {:.2} s",
+        chosen.len(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn parse_channel(spec: &str) -> Result<(&str, &str)> {
+    spec.rsplit_once(':')
+        .filter(|(t, f)| t.starts_with('/') && !f.is_empty())
+        .with_context(|| {
+            format!("`{spec}`: give a channel as TOPIC:FIELD, e.g. /scalars:kinetic_energy")
+        })
+}
+
+pub fn plot(args: PlotArgs) -> Result<ExitCode> {
+    let mut recordings = vec![(args.file.clone(), open(&args.file)?)];
+    for p in &args.overlay {
+        recordings.push((p.clone(), open(p)?));
+    }
+    let mut series: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    for spec in &args.channels {
+        let (topic, name) = parse_channel(spec)?;
+        for (path, rec) in &recordings {
+            if !rec.channels.contains_key(topic) {
+                let known: Vec<&String> = rec.channels.keys().collect();
+                bail!("{}: no channel {topic}; it has {known:?}", path.display());
+            }
+            let y = field(rec, topic, name);
+            if y.is_empty() {
+                bail!(
+                    "{}: channel {topic} has no numeric field `{name}`",
+                    path.display()
+                );
+            }
+            let points = if args.x == "time" {
+                y
+            } else {
+                let (xt, xf) = parse_channel(&args.x)?;
+                if xt != topic {
+                    bail!("--x {}: must be `time` or a field of {topic}", args.x);
+                }
+                let x = field(rec, xt, xf);
+                x.iter().zip(&y).map(|(a, b)| (a.1, b.1)).collect()
+            };
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+            let label = if recordings.len() > 1 {
+                format!("{spec} ({stem})")
+            } else {
+                spec.clone()
+            };
+            series.insert(label, points);
+        }
+    }
+    let list: Vec<tribodem_io::svg::Series> = series
+        .iter()
+        .map(|(name, points)| tribodem_io::svg::Series { name, points })
+        .collect();
+    let x_label = if args.x == "time" {
+        "time (s)".to_owned()
+    } else {
+        args.x.clone()
+    };
+    let title = args
+        .file
+        .file_name()
+        .and_then(|s| s.to_str())
+        .unwrap_or("")
+        .to_owned();
+    let svg = tribodem_io::svg::line_plot(&title, &x_label, &args.channels.join(", "), &list);
+    let out = args.out.clone().unwrap_or_else(|| {
+        let stem = args
+            .file
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("recording");
+        args.file.with_file_name(format!("{stem}-plot.svg"))
+    });
+    if out.extension().and_then(|e| e.to_str()) != Some("svg") {
+        bail!(
+            "--out {}: plots are written as SVG (.svg); PNG plots are not supported yet",
+            out.display()
+        );
+    }
+    std::fs::write(&out, svg).with_context(|| format!("writing {}", out.display()))?;
+    println!("plot: {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,128 @@
+//! `tribodem render` and `tribodem plot` on a recording of a breaking bonded beam.
+
+mod common;
+use common::*;
+
+/// Record a small SENB test (a notched bonded beam broken in bending) and return the folder
+/// and the recording's path.
+fn recorded_beam(name: &str) -> (std::path::PathBuf, String) {
+    let dir = scratch(name);
+    let calibration = r#"Calibration(
+    name: "beam",
+    specimen: (density: 6050.0, thickness: 1.0e-3, particle_radius: 0.1e-3,
+               compression: (1.6e-3, 3.2e-3), bending: (4.8e-3, 1.2e-3), steps_to_peak: 2000),
+    levels: (
+        bond_modulus: (150.0e9, 220.0e9, 290.0e9), modulus_ratio: (0.2, 0.3, 0.4),
+        stiffness_ratio: (2.0, 3.5, 5.0), tensile_strength: (40.0e6, 60.0e6, 80.0e6),
+        cohesion_ratio: (1.0, 2.0, 3.0), friction: (0.5, 1.0, 1.5),
+        friction_angle: (15.0, 30.0, 45.0), moment_contribution: (0.5, 0.7, 0.9),
+        weak_fraction: (0.1, 0.3, 0.5), weak_strength_ratio: (0.2, 0.3, 0.4),
+        weak_modulus_ratio: (0.2, 0.3, 0.4),
+    ),
+    targets: (),
+)"#;
+    let file = dir.join("beam.ron");
+    std::fs::write(&file, calibration).unwrap();
+    let scenario = dir.join("senb.ron");
+    let o = tribodem(&[
+        "material-test",
+        file.to_str().unwrap(),
+        "--test",
+        "notched_bending",
+        "--scenario-out",
+        scenario.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = dir.join("senb.mcap");
+    let o = tribodem(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    // the beam broke: its recording holds crack events for `--cracks` to draw
+    let o = tribodem(&["inspect", out.to_str().unwrap()]);
+    assert!(text(&o).contains("/bonds/breaks"), "{}", text(&o));
+    (dir, out.to_str().unwrap().to_owned())
+}
+
+#[test]
+fn issue_render_writes_pngs_and_a_gif_with_cracks() {
+    let (dir, rec) = recorded_beam("render");
+    let frames = dir.join("frames");
+    let o = tribodem(&[
+        "render",
+        &rec,
+        "--out",
+        frames.to_str().unwrap(),
+        "--every",
+        "4",
+        "--color",
+        "displacement",
+        "--cracks",
+        "--gif",
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    let pngs: Vec<_> = std::fs::read_dir(&frames)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "png"))
+        .collect();
+    assert!(pngs.len() >= 2, "{t}");
+    for p in &pngs {
+        let bytes = std::fs::read(p.path()).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+    }
+    let gif = std::fs::read(frames.join("animation.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    // one chosen step, coloured by material
+    let o = tribodem(&[
+        "render",
+        &rec,
+        "--out",
+        frames.to_str().unwrap(),
+        "--step",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(frames.join("frame-000000000.png").exists());
+}
+
+#[test]
+fn issue_plot_draws_recorded_channels_and_names_unknown_ones() {
+    let (dir, rec) = recorded_beam("plot");
+    let svg = dir.join("cracks.svg");
+    let o = tribodem(&[
+        "plot",
+        &rec,
+        "/bonds:cracks",
+        "/bonds:cracks_tension",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let text_svg = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(text_svg.matches("<polyline").count(), 2);
+    // load against the loader's position
+    let o = tribodem(&[
+        "plot",
+        &rec,
+        "/bodies/loader:fy",
+        "--x",
+        "/bodies/loader:y",
+        "--out",
+        dir.join("load.svg").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let o = tribodem(&["plot", &rec, "/nothing:here"]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(
+        t.contains("no channel /nothing") && t.contains("/scalars"),
+        "{t}"
+    );
+    assert!(!t.contains("panicked"));
+}
