@@ -126,3 +126,46 @@ fn issue_plot_draws_recorded_channels_and_names_unknown_ones() {
     );
     assert!(!t.contains("panicked"));
 }
+
+#[test]
+fn issue_replay_verify_passes_on_a_breaking_bonded_beam() {
+    let (_, rec) = recorded_beam("verify-bonded");
+    let o = tribodem(&["replay", &rec, "--verify"]);
+    let t = text(&o);
+    assert!(o.status.success() && t.contains("bit-identical"), "{t}");
+}
+
+#[test]
+fn issue_replay_verify_passes_on_every_bundled_scenario() {
+    let dir = scratch("verify-bundled");
+    // the long ones shortened with --steps (the recording stores it, verify re-runs as many)
+    for (name, steps) in [
+        ("default", Some("3000")),
+        ("chung-ooi-1", None),
+        ("chung-ooi-2", None),
+        ("chung-ooi-3", None),
+        ("chung-ooi-4", None),
+        ("settle2d", Some("300")),
+    ] {
+        let out = dir.join(format!("{name}.mcap"));
+        let bundled = format!("bundled:{name}");
+        let mut args = vec![
+            "run",
+            bundled.as_str(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ];
+        if let Some(s) = steps {
+            args.extend(["--steps", s]);
+        }
+        let o = tribodem(&args);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        let o = tribodem(&["replay", out.to_str().unwrap(), "--verify"]);
+        let t = text(&o);
+        assert!(
+            o.status.success() && t.contains("bit-identical"),
+            "{name}: {t}"
+        );
+    }
+}
