@@ -5,6 +5,7 @@ mod calibrate;
 mod inspect;
 mod render;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -36,6 +37,8 @@ enum Command {
     /// Calibrate a bonded material's micro-parameters by virtual tests (L27 design,
     /// Pearson table, regression, inverse solve, fine-tuning); resumable.
     Calibrate(calibrate::CalibrateArgs),
+    /// Run a wear scenario over loads × sliding speeds in parallel: mean COF table and plot.
+    Sweep(sweep::SweepArgs),
     /// Render particle frames of a recording as PNG (and a GIF animation).
     Render(render::RenderArgs),
     /// Plot recorded channels (TOPIC:FIELD) as an SVG line plot.
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => analytics::validate(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Render(args) => render::render(args),
+        Command::Sweep(args) => sweep::sweep(args),
         Command::Plot(args) => render::plot(args),
         Command::MaterialTest(args) => calibrate::material_test(args),
     };

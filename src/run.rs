@@ -83,6 +83,9 @@ pub struct Summary {
     pub energy: EnergySummary,
     pub bodies: Vec<BodySummary>,
     pub recording: Option<String>,
+    /// Per-cycle wear numbers of a `wear` measurement.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cycles: Option<Vec<tribodem_solvers::wear::CycleRecord>>,
 }
 
 #[derive(Serialize, Debug)]
@@ -92,6 +95,7 @@ pub struct EnergySummary {
     pub friction: f64,
     pub damping: f64,
     pub local_damping: f64,
+    pub bond_failure: f64,
     pub external_work: f64,
     pub balance_error: f64,
 }
@@ -221,6 +225,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         + ledger.friction
         + ledger.damping
         + ledger.local_damping
+        + ledger.bond_failure
         + ledger.external_work.abs())
     .max(f64::MIN_POSITIVE);
     let (completed, diagnosis) = match &outcome {
@@ -248,11 +253,17 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             friction: ledger.friction,
             damping: ledger.damping,
             local_damping: ledger.local_damping,
+            bond_failure: ledger.bond_failure,
             external_work: ledger.external_work,
             balance_error: ledger.balance() / scale,
         },
         bodies,
         recording: out.as_ref().map(|p| p.display().to_string()),
+        cycles: experiment
+            .simulation
+            .world
+            .get_resource::<tribodem_solvers::wear::WearProbe>()
+            .map(|w| w.cycles.clone()),
     };
     if let Some(path) = &args.json {
         std::fs::write(path, serde_json::to_string_pretty(&summary)?)

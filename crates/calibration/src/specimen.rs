@@ -147,6 +147,7 @@ pub fn shell(name: &str, spec: &SpecimenSpec, micro: &MicroParameters, seed: u64
         },
         domain: DomainSpec::Auto,
         analytics: Vec::new(),
+        measurements: Vec::new(),
     }
 }
 

@@ -128,6 +128,56 @@ pub enum Drive {
         /// Speed limit (m/s).
         max_speed: f64,
     },
+    /// Ball-on-flat reciprocating sliding (a tribometer): the servo of [`Drive::Servo`]
+    /// along `direction` holds the normal load, while the body slides along `slide` at
+    /// `sliding_speed`, forward for `stroke` then back, from the stage start; a cycle is
+    /// one stroke forward and one back (2 · stroke / sliding_speed).
+    Reciprocating {
+        /// Unit direction of the load, towards the sample (e.g. (0, −1)).
+        direction: Vector,
+        /// Normal load along −direction (N).
+        target_force: f64,
+        /// Time to ramp the load from 0 (s).
+        ramp_time: f64,
+        /// Servo gain (m/s per N).
+        gain: f64,
+        /// Speed limit of the servo (m/s).
+        max_speed: f64,
+        /// Unit sliding direction of the first stroke (e.g. (1, 0)).
+        slide: Vector,
+        /// Sliding speed V (m/s).
+        sliding_speed: f64,
+        /// Stroke length (m).
+        stroke: f64,
+        /// Time the body waits under load before sliding (s).
+        #[serde(default)]
+        dwell: f64,
+    },
+}
+
+impl Drive {
+    /// Sliding velocity of a reciprocating drive `elapsed` seconds after its start (zero
+    /// during the dwell), and the number of cycles completed.
+    pub fn sliding(&self, elapsed: f64) -> Option<(Vector, f64)> {
+        let Drive::Reciprocating {
+            slide,
+            sliding_speed,
+            stroke,
+            dwell,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        let t = elapsed - dwell;
+        if t < 0.0 || *stroke <= 0.0 || *sliding_speed <= 0.0 {
+            return Some((Vector::ZERO, 0.0));
+        }
+        let strokes = t * sliding_speed / stroke;
+        let forward = (strokes.floor() as u64).is_multiple_of(2);
+        let v = *slide * *sliding_speed * if forward { 1.0 } else { -1.0 };
+        Some((v, 0.5 * strokes))
+    }
 }
 
 impl Drive {

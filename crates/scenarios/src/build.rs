@@ -870,11 +870,41 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         });
     }
     let has_probes = !probes.0.is_empty();
+    let mut wear = None;
+    for (k, m) in s.measurements.iter().enumerate() {
+        let MeasurementSpec::Wear { body, coating } = m;
+        let Some(spec) = s.bodies.iter().find(|b| &b.name == body) else {
+            return Err(
+                ctx.inconsistent(format!("measurements[{k}]: no rigid body named `{body}`"))
+            );
+        };
+        if !matches!(spec.drive, Drive::Reciprocating { .. })
+            && !s.stages.iter().any(|st| {
+                st.drives
+                    .iter()
+                    .any(|d| &d.target == body && matches!(d.drive, Drive::Reciprocating { .. }))
+            })
+        {
+            return Err(ctx.inconsistent(format!(
+                "measurements[{k}]: the wear ball `{body}` needs a `reciprocating` drive (at the start or in a stage)"
+            )));
+        }
+        let table = world.resource::<MaterialTable>();
+        let coating = material_index(table, coating, &format!("measurements[{k}].coating"), &ctx)?;
+        wear = Some(tribodem_solvers::wear::WearProbe::new(body, coating));
+    }
+    let has_wear = wear.is_some();
+    if let Some(w) = wear {
+        world.insert_resource(w);
+    }
     world.insert_resource(probes);
     let mut schedule = new_step_schedule(LogLevel::Ignore);
     tribodem_solvers::add_explicit_solver(&mut schedule);
     if has_probes {
         schedule.add_systems(record_hertz_predictions.in_set(StepSystems::Measure));
+    }
+    if has_wear {
+        schedule.add_systems(tribodem_solvers::wear::measure_wear.in_set(StepSystems::Measure));
     }
     let simulation = Simulation::new(world, schedule, options.threads, total_steps)
         .map_err(|e| ctx.inconsistent(e))?;

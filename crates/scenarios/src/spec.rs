@@ -66,6 +66,24 @@ pub struct Scenario {
     /// Analytic solutions run beside the solver, recorded next to the measurements.
     #[serde(default)]
     pub analytics: Vec<AnalyticsSpec>,
+    /// Measurement systems run every step (their own channels and summary numbers).
+    #[serde(default)]
+    pub measurements: Vec<MeasurementSpec>,
+}
+
+/// A measurement system.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeasurementSpec {
+    /// Wear of a coating under a reciprocating ball (`/wear`, `/wear/cycles`; the run
+    /// summary's `cycles`): friction per cycle by force ratio and by energy, cracks per
+    /// cycle, wear depth, debris, depth of the largest lateral force beside Hertz.
+    Wear {
+        /// The ball: a rigid body with a `reciprocating` drive.
+        body: String,
+        /// The coating's material (its surface is the one that wears).
+        coating: String,
+    },
 }
 
 /// An analytic solution run beside the solver.

@@ -12,5 +12,6 @@
 pub mod explicit;
 pub mod hertz_probe;
 pub mod timestep;
+pub mod wear;
 
 pub use explicit::add_explicit_solver;

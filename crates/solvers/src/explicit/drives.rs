@@ -89,18 +89,57 @@ pub fn drive_velocity(
             ramp_time,
             gain,
             max_speed,
+        } => Some(servo(
+            *direction,
+            *target_force,
+            *ramp_time,
+            *gain,
+            *max_speed,
+            time - start.time,
+            reaction,
+        )),
+        Drive::Reciprocating {
+            direction,
+            target_force,
+            ramp_time,
+            gain,
+            max_speed,
+            ..
         } => {
             let elapsed = time - start.time;
-            let ramp = if *ramp_time > 0.0 {
-                (elapsed / ramp_time).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            let measured = -reaction.dot(*direction);
-            let speed = (gain * (target_force * ramp - measured)).clamp(-max_speed, *max_speed);
-            Some(*direction * speed)
+            let normal = servo(
+                *direction,
+                *target_force,
+                *ramp_time,
+                *gain,
+                *max_speed,
+                elapsed,
+                reaction,
+            );
+            let (sliding, _) = drive.sliding(elapsed).unwrap_or_default();
+            Some(normal + sliding)
         }
     }
+}
+
+/// Servo velocity along `direction`: gain × (ramped target − measured reaction), limited.
+fn servo(
+    direction: Vector,
+    target_force: f64,
+    ramp_time: f64,
+    gain: f64,
+    max_speed: f64,
+    elapsed: f64,
+    reaction: Vector,
+) -> Vector {
+    let ramp = if ramp_time > 0.0 {
+        (elapsed / ramp_time).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    let measured = -reaction.dot(direction);
+    let speed = (gain * (target_force * ramp - measured)).clamp(-max_speed, max_speed);
+    direction * speed
 }
 
 /// Displacement along a piecewise-linear path at time t (s) since its start.
@@ -151,6 +190,30 @@ mod tests {
         )
         .unwrap();
         assert_eq!(v, Vector::ZERO);
+    }
+
+    #[test]
+    fn reciprocating_slides_forward_then_back() {
+        let drive = Drive::Reciprocating {
+            direction: Vector::new(0.0, -1.0),
+            target_force: 1.0,
+            ramp_time: 0.0,
+            gain: 0.0,
+            max_speed: 0.1,
+            slide: Vector::X,
+            sliding_speed: 0.1,
+            stroke: 1e-3,
+            dwell: 1e-3,
+        };
+        let start = DriveStart::default();
+        let v =
+            |t: f64| drive_velocity(&drive, &start, Vector::ZERO, Vector::ZERO, t, 1e-6).unwrap();
+        assert_eq!(v(0.5e-3), Vector::ZERO); // dwell
+        assert_eq!(v(1.5e-3), Vector::new(0.1, 0.0)); // first stroke (10 ms long)
+        assert_eq!(v(12e-3), Vector::new(-0.1, 0.0)); // back
+        assert_eq!(v(22e-3), Vector::new(0.1, 0.0)); // second cycle
+        let (_, cycles) = drive.sliding(21e-3).unwrap();
+        assert!((cycles - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -1,0 +1,521 @@
+//! Wear measurements of a ball-on-flat reciprocating test on a bonded coating (the TBC
+//! study, sections 3–4), as a system in the `Measure` set.
+//!
+//! Every step, on `/wear`: the ball's friction and normal forces, their ratio, and the cycle.
+//! At the end of every cycle (one stroke forward and one back, from the ball's
+//! `reciprocating` drive), on `/wear/cycles` and in [`WearProbe::cycles`]:
+//! * `cof_force_ratio`: mean |F_t| / mean |F_n| over the cycle's sliding;
+//! * `cof_energy`: energy dissipated over the cycle (friction, damping, bond failure) /
+//!   (mean F_n × sliding distance), friction from energy;
+//! * `loss_factor`: that dissipated energy / the energy stored at the cycle's end (bond and
+//!   contact strain, kinetic): Q1/Q2 of the study's eq. 21 (its eq. 20, which turns the loss
+//!   factor into a friction coefficient, is not legible in our copy);
+//! * new cracks by mode, cumulative cracks and bond-failure energy;
+//! * wear depth: the largest drop of the coating's surface (bins one coating diameter wide)
+//!   below its height at the start, counting only particles still bonded to the bulk;
+//! * debris: particles not in the largest bonded cluster, their count, clusters, mass, and
+//!   how many lie in the track;
+//! * the depth below the surface of the largest lateral (along the sliding) inter-particle
+//!   force in the coating under the ball, at the cycle's end and, in the first cycle, when
+//!   the load is first on (intact coating), beside the Hertz line-contact prediction for
+//!   the depth of the largest subsurface shear, 0.786 b (SPEC.md §3.2);
+//! * the ball's inertial number over the cycle.
+
+use bevy_ecs::prelude::*;
+use serde::Serialize;
+use tribodem_contact_laws::hertz::{analyse, HertzGeometry};
+use tribodem_core::*;
+use tribodem_geometry::Vector;
+use tribodem_materials::effective_modulus;
+
+/// One finished cycle.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct CycleRecord {
+    /// Cycle number, from 1.
+    pub cycle: u64,
+    /// Mean |F_t| / mean |F_n| over the cycle.
+    pub cof_force_ratio: f64,
+    /// Dissipated energy / (mean F_n × sliding distance).
+    pub cof_energy: f64,
+    /// Dissipated energy / stored energy at the cycle's end.
+    pub loss_factor: f64,
+    /// Mean normal force on the ball (N).
+    pub normal_force: f64,
+    /// Bonds broken in tension during the cycle.
+    pub new_cracks_tensile: u64,
+    /// Bonds broken in shear during the cycle.
+    pub new_cracks_shear: u64,
+    /// Bonds broken since the start.
+    pub cracks: u64,
+    /// Strain energy released by broken bonds since the start (J).
+    pub bond_failure_energy: f64,
+    /// Largest drop of the coating surface (m).
+    pub wear_depth_max: f64,
+    /// Particles detached from the bonded bulk.
+    pub debris_particles: u64,
+    /// Detached clusters (single particles count as clusters).
+    pub debris_clusters: u64,
+    /// Mass of the debris (kg).
+    pub debris_mass: f64,
+    /// Debris particles within the track.
+    pub debris_in_track: u64,
+    /// Depth of the largest lateral inter-particle force under the ball (m).
+    pub lateral_force_depth: f64,
+    /// Hertz line-contact depth of the largest subsurface shear, 0.786 b (m).
+    pub hertz_shear_depth: f64,
+    /// Inertial number of the ball over the cycle, I = (V/R) d √(ρ/p) with the sliding
+    /// speed and the mean normal force (≪ 1e-3 is quasi-static; mass scaling raises it).
+    pub inertial_number: f64,
+    /// Depth (m) of the largest lateral inter-particle force under the ball when the load
+    /// is first reached, before sliding (the intact coating: the study's Fig. 6 reading);
+    /// the first cycle carries it.
+    pub lateral_force_depth_loaded: Option<f64>,
+}
+
+/// The wear probe of an experiment.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct WearProbe {
+    /// Name of the ball (a rigid body with a `reciprocating` drive).
+    pub body: String,
+    /// Material index of the coating whose surface wears.
+    pub coating: u16,
+    /// Left edge (m) and width (m) of the surface bins; set at the first measurement.
+    pub bins: Option<(f64, f64)>,
+    /// Surface height of the coating per bin at the start (m).
+    pub surface: Vec<f64>,
+    /// The finished cycles.
+    pub cycles: Vec<CycleRecord>,
+    current: CycleSums,
+    loaded_depth: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct CycleSums {
+    tangential: f64,
+    normal: f64,
+    samples: u64,
+    sliding_distance: f64,
+    dissipated_at_start: f64,
+    breaks_at_start: [u64; 2],
+}
+
+fn dissipated(l: &EnergyLedger) -> f64 {
+    l.friction + l.damping + l.local_damping + l.bond_failure
+}
+
+/// Union–find root with path halving.
+fn root(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+/// For each particle, whether it belongs to the largest cluster of intact bonds; bodies
+/// (not free) are left out of the clusters.
+pub fn bulk_membership(store: &ParticleStore, bonds: &BondStore) -> Vec<bool> {
+    let n = store.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    for (k, &(a, b)) in bonds.pairs.iter().enumerate() {
+        let (a, b) = (a as usize, b as usize);
+        if bonds.intact[k] && store.motion[a].is_free() && store.motion[b].is_free() {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            if ra != rb {
+                parent[ra] = rb;
+            }
+        }
+    }
+    let mut size = vec![0usize; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        size[r] += 1;
+    }
+    let biggest = (0..n).max_by_key(|&i| size[i]).unwrap_or(0);
+    (0..n).map(|i| root(&mut parent, i) == biggest).collect()
+}
+
+impl WearProbe {
+    /// A probe of ball `body` on the coating material `coating`.
+    pub fn new(body: &str, coating: u16) -> Self {
+        Self {
+            body: body.to_owned(),
+            coating,
+            ..Default::default()
+        }
+    }
+
+    /// Surface height per bin of the coating's particles that pass `keep` (m).
+    fn surface_now(&self, store: &ParticleStore, keep: &[bool]) -> Vec<f64> {
+        let Some((x0, w)) = self.bins else {
+            return Vec::new();
+        };
+        let mut top = vec![f64::NEG_INFINITY; self.surface.len()];
+        for (i, _) in keep.iter().enumerate().filter(|(_, k)| **k) {
+            if store.material[i] != self.coating {
+                continue;
+            }
+            let k = ((store.position[i].x - x0) / w).floor();
+            if k >= 0.0 && (k as usize) < top.len() {
+                let t = &mut top[k as usize];
+                *t = t.max(store.position[i].y + store.radius[i]);
+            }
+        }
+        top
+    }
+
+    /// Set the bins and the starting surface from the coating's particles.
+    fn initialise(&mut self, store: &ParticleStore) {
+        let coating: Vec<usize> = (0..store.len())
+            .filter(|&i| store.material[i] == self.coating)
+            .collect();
+        if coating.is_empty() {
+            return;
+        }
+        let r_max = coating.iter().map(|&i| store.radius[i]).fold(0.0, f64::max);
+        let (lo, hi) = coating
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &i| {
+                (a.min(store.position[i].x), b.max(store.position[i].x))
+            });
+        let width = 2.0 * r_max;
+        let count = ((hi - lo) / width).ceil() as usize + 1;
+        self.bins = Some((lo - 0.5 * width, width));
+        self.surface = vec![f64::NEG_INFINITY; count];
+        let all = vec![true; store.len()];
+        self.surface = self.surface_now(store, &all);
+    }
+}
+
+/// The ball's state for the measurement.
+struct Ball {
+    position: Vector,
+    reaction: Vector,
+    radius: f64,
+    material: u16,
+    sliding: Vector,
+    cycles: f64,
+    load_direction: Vector,
+}
+
+fn ball(probe: &WearProbe, clock: &SimulationClock, bodies: &BallQuery) -> Option<Ball> {
+    let (_, x, r, m, reaction, drive, start) =
+        bodies.iter().find(|(b, ..)| b.name == probe.body)?;
+    let (sliding, cycles) = drive.sliding(clock.time - start.time)?;
+    let Drive::Reciprocating { direction, .. } = drive else {
+        return None;
+    };
+    Some(Ball {
+        position: x.0,
+        reaction: reaction.0,
+        radius: r.0,
+        material: m.0,
+        sliding,
+        cycles,
+        load_direction: *direction,
+    })
+}
+
+type BallQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static RigidBody,
+        &'static Position,
+        &'static Radius,
+        &'static MaterialIndex,
+        &'static Reaction,
+        &'static Drive,
+        &'static DriveStart,
+    ),
+>;
+
+/// Depth below the surface (the current one, or the original) of the largest lateral
+/// inter-particle force in the coating within `reach` (m) of the ball (m); NaN when no
+/// coating contact carries force.
+fn lateral_force_depth(
+    probe: &WearProbe,
+    store: &ParticleStore,
+    contacts: &ContactStore,
+    bonds: &BondStore,
+    ball: &Ball,
+    reach: f64,
+    from_original_surface: bool,
+) -> f64 {
+    let slide = if ball.sliding.length() > 0.0 {
+        ball.sliding.normalize()
+    } else {
+        Vector::new(-ball.load_direction.y, ball.load_direction.x)
+    };
+    let all = vec![true; store.len()];
+    let surface = if from_original_surface {
+        probe.surface.clone()
+    } else {
+        probe.surface_now(store, &all)
+    };
+    let Some((x0, w)) = probe.bins else {
+        return f64::NAN;
+    };
+    // every inter-particle force in the coating: contacts and intact bonds
+    let n = &contacts.neighbours;
+    let contact_forces = (0..store.len()).flat_map(|i| {
+        (n.offsets[i] as usize..n.offsets[i + 1] as usize)
+            .map(move |k| (i, n.partners[k] as usize, contacts.force[k]))
+    });
+    let bond_forces = bonds
+        .pairs
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| bonds.intact[*k])
+        .map(|(k, &(a, b))| {
+            let (a, b) = (a as usize, b as usize);
+            let d = store.position[b] - store.position[a];
+            let normal = d.normalize_or_zero();
+            let tangent = Vector::new(-normal.y, normal.x);
+            let st = bonds.states[k];
+            (a, b, -normal * st.normal_force + tangent * st.shear_force)
+        });
+    let mut best = (0.0, f64::NAN);
+    for (i, j, f) in contact_forces.chain(bond_forces) {
+        if f == Vector::ZERO
+            || store.material[i] != probe.coating
+            || store.material[j] != probe.coating
+        {
+            continue;
+        }
+        let point = 0.5 * (store.position[i] + store.position[j]);
+        if (point.x - ball.position.x).abs() > reach {
+            continue;
+        }
+        let lateral = f.dot(slide).abs();
+        if lateral > best.0 {
+            let bin = ((point.x - x0) / w).floor();
+            let top = surface
+                .get(bin.max(0.0) as usize)
+                .copied()
+                .unwrap_or(f64::NAN);
+            best = (lateral, top - point.y);
+        }
+    }
+    best.1
+}
+
+/// The wear measurements of this step (see the module docs).
+#[allow(clippy::too_many_arguments)]
+pub fn measure_wear(
+    mut probe: ResMut<WearProbe>,
+    clock: Res<SimulationClock>,
+    config: Res<IntegratorConfig>,
+    ledger: Res<EnergyLedger>,
+    materials: Res<MaterialTable>,
+    store: Res<ParticleStore>,
+    contacts: Res<ContactStore>,
+    bonds: Res<BondStore>,
+    mut recorder: ResMut<Recorder>,
+    inertial: Res<InertialNumberInputs>,
+    bodies: BallQuery,
+) {
+    if probe.bins.is_none() {
+        probe.initialise(&store);
+        probe.current.dissipated_at_start = dissipated(&ledger);
+    }
+    let Some(b) = ball(&probe, &clock, &bodies) else {
+        return;
+    };
+    let normal = -b.reaction.dot(b.load_direction);
+    let tangential = if b.sliding.length() > 0.0 {
+        b.reaction.dot(b.sliding.normalize())
+    } else {
+        0.0
+    };
+    let finished = probe.cycles.len() as u64;
+    if b.sliding != Vector::ZERO {
+        let s = &mut probe.current;
+        s.tangential += tangential.abs();
+        s.normal += normal.abs();
+        s.samples += 1;
+        s.sliding_distance += b.sliding.length() * config.dt;
+        if probe.loaded_depth.is_none() {
+            // the first sliding step: the load is on, the coating still intact
+            let coating_radius = probe.bins.map_or(0.0, |(_, w)| 0.5 * w);
+            let depth = lateral_force_depth(
+                &probe,
+                &store,
+                &contacts,
+                &bonds,
+                &b,
+                4.0 * coating_radius,
+                true,
+            );
+            probe.loaded_depth = Some(depth);
+        }
+    } else if finished == 0 && b.cycles == 0.0 {
+        // still in the dwell: the cycle's energy count starts when sliding starts
+        probe.current.dissipated_at_start = dissipated(&ledger);
+        probe.current.breaks_at_start = bonds.breaks;
+    }
+    recorder.scalars(
+        "/wear",
+        "tribodem.Wear",
+        clock.time,
+        &[
+            ("time", clock.time),
+            ("cycle", b.cycles),
+            ("friction_force", tangential),
+            ("normal_force", normal),
+            (
+                "cof",
+                if normal > 0.0 {
+                    tangential.abs() / normal
+                } else {
+                    0.0
+                },
+            ),
+        ],
+    );
+    if (b.cycles.floor() as u64) <= finished {
+        return;
+    }
+    // a cycle has just ended
+    let bulk = bulk_membership(&store, &bonds);
+    let surface = probe.surface_now(&store, &bulk);
+    let wear_depth_max = probe
+        .surface
+        .iter()
+        .zip(&surface)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (a - b).max(0.0))
+        .fold(0.0, f64::max);
+    let coating = &materials.materials[probe.coating as usize];
+    let ball_material = &materials.materials[b.material as usize];
+    let s = probe.current.clone();
+    let mean_normal = if s.samples > 0 {
+        s.normal / s.samples as f64
+    } else {
+        0.0
+    };
+    let line_load = mean_normal / config.shape.thickness().unwrap_or(1.0);
+    let hertz = analyse(
+        HertzGeometry::Line,
+        line_load,
+        b.radius,
+        effective_modulus(ball_material, Some(coating)),
+        coating.poisson_ratio,
+        None,
+    );
+    // under the ball: a few contact half-widths, and at least two coating particles
+    let coating_radius = probe.bins.map_or(0.0, |(_, w)| 0.5 * w);
+    let reach = (2.0 * hertz.contact_radius).max(4.0 * coating_radius);
+    let depth = lateral_force_depth(&probe, &store, &contacts, &bonds, &b, reach, false);
+    let mut debris = (0u64, 0f64, 0u64);
+    let mut clusters = std::collections::BTreeSet::new();
+    // the track: from the ball's start (where it is back at a cycle's end) one stroke
+    // along the first sliding direction, widened by the ball's radius
+    let stroke = 0.5 * s.sliding_distance;
+    let first = bodies
+        .iter()
+        .find_map(|(body, .., drive, _)| match drive {
+            Drive::Reciprocating { slide, .. } if body.name == probe.body => Some(*slide),
+            _ => None,
+        })
+        .unwrap_or(Vector::X);
+    let in_track = |x: Vector| {
+        let along = (x - b.position).dot(first);
+        along >= -b.radius && along <= stroke + b.radius
+    };
+    let mut parent: Vec<usize> = (0..store.len()).collect();
+    for (k, &(x, y)) in bonds.pairs.iter().enumerate() {
+        if bonds.intact[k] {
+            let (rx, ry) = (root(&mut parent, x as usize), root(&mut parent, y as usize));
+            if rx != ry {
+                parent[rx] = ry;
+            }
+        }
+    }
+    for i in (0..store.len()).filter(|&i| !bulk[i] && store.motion[i].is_free()) {
+        debris.0 += 1;
+        debris.1 += store.mass[i] / config.mass_scaling;
+        if in_track(store.position[i]) {
+            debris.2 += 1;
+        }
+        clusters.insert(root(&mut parent, i));
+    }
+    let dissipated_now = dissipated(&ledger);
+    let q1 = dissipated_now - s.dissipated_at_start;
+    let q2 = ledger.stored + ledger.kinetic;
+    let record = CycleRecord {
+        cycle: finished + 1,
+        cof_force_ratio: if s.normal > 0.0 {
+            s.tangential / s.normal
+        } else {
+            0.0
+        },
+        cof_energy: if mean_normal > 0.0 && s.sliding_distance > 0.0 {
+            q1 / (mean_normal * s.sliding_distance)
+        } else {
+            0.0
+        },
+        loss_factor: if q2 > 0.0 { q1 / q2 } else { 0.0 },
+        normal_force: mean_normal,
+        new_cracks_tensile: bonds.breaks[0] - s.breaks_at_start[0],
+        new_cracks_shear: bonds.breaks[1] - s.breaks_at_start[1],
+        cracks: bonds.breaks[0] + bonds.breaks[1],
+        bond_failure_energy: ledger.bond_failure,
+        wear_depth_max,
+        debris_particles: debris.0,
+        debris_clusters: clusters.len() as u64,
+        debris_mass: debris.1,
+        debris_in_track: debris.2,
+        lateral_force_depth: depth,
+        hertz_shear_depth: hertz.max_shear_depth,
+        inertial_number: inertial.inertial_number(
+            b.radius,
+            if s.samples > 0 {
+                s.sliding_distance / (s.samples as f64 * config.dt)
+            } else {
+                0.0
+            },
+            mean_normal,
+        ),
+        lateral_force_depth_loaded: if finished == 0 {
+            probe.loaded_depth
+        } else {
+            None
+        },
+    };
+    if let Ok(value) = serde_json::to_value(&record) {
+        recorder.json("/wear/cycles", "tribodem.WearCycle", clock.time, &value);
+    }
+    probe.cycles.push(record);
+    probe.current = CycleSums {
+        dissipated_at_start: dissipated_now,
+        breaks_at_start: bonds.breaks,
+        ..Default::default()
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bulk_is_the_largest_bonded_cluster() {
+        let mut store = ParticleStore::default();
+        store.resize(5);
+        let bonds = BondStore {
+            pairs: vec![(0, 1), (1, 2), (3, 4)],
+            intact: vec![true, true, true],
+            ..Default::default()
+        };
+        assert_eq!(
+            bulk_membership(&store, &bonds),
+            vec![true, true, true, false, false]
+        );
+        let broken = BondStore {
+            intact: vec![true, false, true],
+            ..bonds
+        };
+        // {0, 1} and {3, 4} tie; 2 is alone either way
+        assert!(!bulk_membership(&store, &broken)[2]);
+    }
+}

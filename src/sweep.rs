@@ -1,0 +1,210 @@
+//! `tribodem sweep`: a wear scenario over loads × sliding speeds, in parallel, with the mean
+//! friction coefficient per run as a table, JSON and an SVG plot beside the TBC study's trend.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use tribodem_core::Drive;
+use tribodem_solvers::wear::{CycleRecord, WearProbe};
+
+/// Arguments of `tribodem sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// A scenario with a `wear` measurement and a ball on a `reciprocating` drive.
+    pub scenario: String,
+    /// Normal loads (N), comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,25")]
+    pub loads: Vec<f64>,
+    /// Sliding speeds (m/s), comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "0.10,0.13,0.16")]
+    pub speeds: Vec<f64>,
+    /// Cycles per run (the stage is lengthened or shortened to fit them).
+    #[arg(long, default_value_t = 2)]
+    pub cycles: u32,
+    /// Write the table as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Write the COF-vs-load plot (SVG) here.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// One run of the sweep.
+#[derive(Serialize, Debug, Clone)]
+pub struct SweepRun {
+    /// Normal load (N).
+    pub load: f64,
+    /// Sliding speed (m/s).
+    pub speed: f64,
+    /// Mean over the cycles of the force-ratio COF.
+    pub cof_force_ratio: f64,
+    /// Mean over the cycles of the energy COF.
+    pub cof_energy: f64,
+    /// Cracks at the end.
+    pub cracks: u64,
+    /// Wear depth at the end (m).
+    pub wear_depth_max: f64,
+    /// Largest inertial number of the ball.
+    pub inertial_number_max: f64,
+    /// The cycles.
+    pub cycles: Vec<CycleRecord>,
+    /// Why the run stopped early, if it did.
+    pub diagnosis: Option<String>,
+}
+
+/// The TBC study's Fig. 11 trend at 0.10 m/s: (load N, COF), as its text gives it.
+pub const PAPER_TREND: [(f64, f64); 2] = [(5.0, 0.58), (25.0, 0.51)];
+
+fn run_one(text: &str, source: &str, load: f64, speed: f64, cycles: u32) -> Result<SweepRun> {
+    let mut s = tribodem_scenarios::parse(text, source).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut duration = None;
+    for b in &mut s.bodies {
+        if let Drive::Reciprocating {
+            target_force,
+            sliding_speed,
+            stroke,
+            dwell,
+            ..
+        } = &mut b.drive
+        {
+            *target_force = load;
+            *sliding_speed = speed;
+            duration = Some(*dwell + cycles as f64 * 2.0 * *stroke / speed);
+        }
+    }
+    let Some(duration) = duration else {
+        bail!("{source}: no rigid body with a `reciprocating` drive to sweep");
+    };
+    let steps = (duration / s.time_step).ceil() as u64 + 10;
+    s.stages.truncate(1);
+    s.stages[0].steps = steps;
+    let mut e = tribodem_scenarios::build(
+        &s,
+        tribodem_scenarios::BuildOptions {
+            file: source.into(),
+            threads: 1,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let outcome = e.simulation.run(steps, |_| {});
+    let diagnosis = match outcome {
+        tribodem_core::RunOutcome::Halted { diagnosis, .. } => Some(diagnosis),
+        _ => None,
+    };
+    let probe = e
+        .simulation
+        .world
+        .get_resource::<WearProbe>()
+        .cloned()
+        .with_context(|| format!("{source}: the scenario has no `wear` measurement"))?;
+    let c = &probe.cycles;
+    let mean = |f: fn(&CycleRecord) -> f64| {
+        if c.is_empty() {
+            f64::NAN
+        } else {
+            c.iter().map(f).sum::<f64>() / c.len() as f64
+        }
+    };
+    Ok(SweepRun {
+        load,
+        speed,
+        cof_force_ratio: mean(|r| r.cof_force_ratio),
+        cof_energy: mean(|r| r.cof_energy),
+        cracks: c.last().map_or(0, |r| r.cracks),
+        wear_depth_max: c.last().map_or(f64::NAN, |r| r.wear_depth_max),
+        inertial_number_max: c.iter().map(|r| r.inertial_number).fold(0.0, f64::max),
+        cycles: probe.cycles,
+        diagnosis,
+    })
+}
+
+pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    let (text, source) = crate::run::load_scenario(Some(&args.scenario))?;
+    let combos: Vec<(f64, f64)> = args
+        .speeds
+        .iter()
+        .flat_map(|&v| args.loads.iter().map(move |&p| (p, v)))
+        .collect();
+    eprintln!(
+        "sweep: {} runs ({} loads × {} speeds), {} cycles each, in parallel",
+        combos.len(),
+        args.loads.len(),
+        args.speeds.len(),
+        args.cycles
+    );
+    let start = std::time::Instant::now();
+    let runs: Vec<SweepRun> = combos
+        .par_iter()
+        .map(|&(p, v)| {
+            let r = run_one(&text, &source, p, v, args.cycles);
+            eprintln!(
+                "  [{:6.1} s] P = {p} N, V = {v} m/s done",
+                start.elapsed().as_secs_f64()
+            );
+            r
+        })
+        .collect::<Result<_>>()?;
+    println!(
+        "{:>8} {:>8} {:>10} {:>10} {:>8} {:>12} {:>10}",
+        "load_N", "speed", "cof_force", "cof_energy", "cracks", "wear_depth_m", "I_max"
+    );
+    for r in &runs {
+        println!(
+            "{:>8.2} {:>8.3} {:>10.3} {:>10.3} {:>8} {:>12.3e} {:>10.2e}{}",
+            r.load,
+            r.speed,
+            r.cof_force_ratio,
+            r.cof_energy,
+            r.cracks,
+            r.wear_depth_max,
+            r.inertial_number_max,
+            r.diagnosis
+                .as_ref()
+                .map_or(String::new(), |d| format!("  stopped: {d}"))
+        );
+    }
+    println!(
+        "the TBC study (Fig. 11, 0.10 m/s): COF ≈ {} at {} N falling to {} at {} N",
+        PAPER_TREND[0].1, PAPER_TREND[0].0, PAPER_TREND[1].1, PAPER_TREND[1].0
+    );
+    println!("sweep time {:.1} s", start.elapsed().as_secs_f64());
+    if let Some(path) = &args.json {
+        std::fs::write(path, serde_json::to_string_pretty(&runs)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &args.plot {
+        let mut series: Vec<(String, Vec<(f64, f64)>)> = args
+            .speeds
+            .iter()
+            .map(|&v| {
+                let pts = runs
+                    .iter()
+                    .filter(|r| r.speed == v)
+                    .map(|r| (r.load, r.cof_force_ratio))
+                    .collect();
+                (format!("tribodem, V = {v} m/s (force ratio)"), pts)
+            })
+            .collect();
+        series.push((
+            "TBC study, V = 0.10 m/s (Fig. 11 as stated)".into(),
+            PAPER_TREND.to_vec(),
+        ));
+        let list: Vec<tribodem_io::svg::Series> = series
+            .iter()
+            .map(|(n, p)| tribodem_io::svg::Series { name: n, points: p })
+            .collect();
+        let svg = tribodem_io::svg::line_plot(
+            "mean coefficient of friction vs normal load",
+            "normal load (N)",
+            "COF",
+            &list,
+        );
+        std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
+        println!("plot: {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
