@@ -44,6 +44,12 @@ pub struct RenderArgs {
     /// Draw the broken bonds so far as short segments (tension red, shear blue).
     #[arg(long)]
     pub cracks: bool,
+    /// Outline the debris: bonded particles no longer in the largest bonded cluster.
+    #[arg(long)]
+    pub debris: bool,
+    /// Draw the pair forces (contacts and bonds) as lines between centres, width ∝ force.
+    #[arg(long)]
+    pub force_chains: bool,
     /// Also assemble the rendered frames into `animation.gif`.
     #[arg(long)]
     pub gif: bool,
@@ -167,6 +173,108 @@ fn cracks(rec: &Recording, t: f64, diameter: f64) -> Vec<Segment> {
         .collect()
 }
 
+/// Particles detached from the largest bonded cluster at time t: the bonds as installed
+/// (`/bonds/list`) less those broken by then (`/bonds/breaks`).
+fn debris(rec: &Recording, t: f64, n: usize) -> Vec<bool> {
+    let Some(list) = rec
+        .topic("/bonds/list")
+        .find_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
+    else {
+        return vec![false; n];
+    };
+    let ids = |key: &str| -> Vec<usize> {
+        list[key]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_u64())
+                    .map(|v| v as usize)
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let (a, b) = (ids("a"), ids("b"));
+    let mut broken = vec![false; a.len()];
+    for m in rec.topic("/bonds/breaks") {
+        if let Ok(v) = serde_json::from_slice::<serde_json::Value>(&m.data) {
+            if v["time"].as_f64().is_some_and(|bt| bt <= t * (1.0 + 1e-12)) {
+                if let Some(k) = v["bond"].as_u64() {
+                    if let Some(x) = broken.get_mut(k as usize) {
+                        *x = true;
+                    }
+                }
+            }
+        }
+    }
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    let mut bonded = vec![false; n];
+    for (k, (&x, &y)) in a.iter().zip(&b).enumerate() {
+        if x >= n || y >= n {
+            continue;
+        }
+        bonded[x] = true;
+        bonded[y] = true;
+        if !broken[k] {
+            let (rx, ry) = (root(&mut parent, x), root(&mut parent, y));
+            if rx != ry {
+                parent[rx] = ry;
+            }
+        }
+    }
+    let mut size = vec![0usize; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        size[r] += 1;
+    }
+    let biggest = (0..n).max_by_key(|&i| size[i]).unwrap_or(0);
+    (0..n)
+        .map(|i| bonded[i] && root(&mut parent, i) != biggest)
+        .collect()
+}
+
+/// Pair-force lines of the frame at `step` (`/forces`), width ∝ force.
+fn force_chains(rec: &Recording, frame: &ParticleFrame) -> Vec<Segment> {
+    let Some(v) = rec
+        .topic("/forces")
+        .filter_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
+        .find(|v| v["step"].as_u64() == Some(frame.step))
+    else {
+        return Vec::new();
+    };
+    let nums = |key: &str| -> Vec<f64> {
+        v[key]
+            .as_array()
+            .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
+            .unwrap_or_default()
+    };
+    let (i, j, f) = (nums("i"), nums("j"), nums("force"));
+    let largest = f.iter().copied().fold(0.0, f64::max);
+    if largest <= 0.0 {
+        return Vec::new();
+    }
+    i.iter()
+        .zip(&j)
+        .zip(&f)
+        .filter(|(_, f)| **f > 0.05 * largest)
+        .filter_map(|((&a, &b), &f)| {
+            let (ra, rb) = (frame.rows.get(a as usize)?, frame.rows.get(b as usize)?);
+            Some(Segment {
+                a: (ra[1], ra[2]),
+                b: (rb[1], rb[2]),
+                colour: [40, 40, 40],
+                width: (4.0 * f / largest) as f32 + 0.3,
+            })
+        })
+        .collect()
+}
+
 /// Ids of the rigid bodies in a frame: rows at a body channel's position at that time.
 fn body_rows(rec: &Recording, frame: &ParticleFrame) -> Vec<usize> {
     let topics: Vec<&String> = rec
@@ -208,6 +316,11 @@ fn scene(
     range: (f64, f64),
 ) -> Scene {
     let bodies = body_rows(rec, frame);
+    let detached = if args.debris {
+        debris(rec, frame.time, frame.rows.len())
+    } else {
+        vec![false; frame.rows.len()]
+    };
     let discs = frame
         .rows
         .iter()
@@ -217,12 +330,15 @@ fn scene(
             y: r[2],
             radius: r[4],
             value: value(r, first.rows.get(k), args.color),
-            highlight: bodies.contains(&k),
+            highlight: bodies.contains(&k) || detached[k],
         })
         .collect();
     let mean_d =
         2.0 * frame.rows.iter().map(|r| r[4]).sum::<f64>() / frame.rows.len().max(1) as f64;
     let mut segments = walls(rec, frame.time, view);
+    if args.force_chains {
+        segments.extend(force_chains(rec, frame));
+    }
     if args.cracks {
         segments.extend(cracks(rec, frame.time, mean_d));
     }

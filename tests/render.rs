@@ -44,7 +44,9 @@ fn recorded_beam(name: &str) -> (std::path::PathBuf, String) {
     assert!(o.status.success(), "{}", text(&o));
     // the beam broke: its recording holds crack events for `--cracks` to draw
     let o = tribodem(&["inspect", out.to_str().unwrap()]);
-    assert!(text(&o).contains("/bonds/breaks"), "{}", text(&o));
+    for channel in ["/bonds/breaks", "/bonds/list", "/forces"] {
+        assert!(text(&o).contains(channel), "{channel}: {}", text(&o));
+    }
     (dir, out.to_str().unwrap().to_owned())
 }
 
@@ -62,6 +64,8 @@ fn issue_render_writes_pngs_and_a_gif_with_cracks() {
         "--color",
         "displacement",
         "--cracks",
+        "--debris",
+        "--force-chains",
         "--gif",
     ]);
     let t = text(&o);

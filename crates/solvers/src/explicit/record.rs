@@ -157,6 +157,41 @@ fn write_bonds(
     }
 }
 
+/// The pair forces at a particle frame (`/forces`): every particle–particle contact that
+/// carries force and every intact bond, as parallel arrays `i`, `j`, `force` (magnitude,
+/// N) and `bond` (1 for a bond), for force-chain pictures.
+fn write_interactions(
+    recorder: &mut Recorder,
+    clock: &SimulationClock,
+    contacts: &ContactStore,
+    bonds: &BondStore,
+) {
+    let (mut i, mut j, mut f, mut kind) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let n = &contacts.neighbours;
+    for (k, (&a, &b)) in n.owners.iter().zip(&n.partners).enumerate() {
+        let magnitude = contacts.force.get(k).map_or(0.0, |v| v.length());
+        if magnitude > 0.0 {
+            i.push(a);
+            j.push(b);
+            f.push(magnitude);
+            kind.push(0u8);
+        }
+    }
+    for (k, &(a, b)) in bonds.pairs.iter().enumerate() {
+        if bonds.intact[k] {
+            let st = bonds.states[k];
+            i.push(a);
+            j.push(b);
+            f.push(st.normal_force.hypot(st.shear_force));
+            kind.push(1u8);
+        }
+    }
+    let value = serde_json::json!({
+        "step": clock.step, "time": clock.time, "i": i, "j": j, "force": f, "bond": kind,
+    });
+    recorder.json("/forces", "tribodem.PairForces", clock.time, &value);
+}
+
 /// Write this step: scalars, bodies and walls every step, particles at the interval.
 /// Nothing is written for a step that failed the health check, so the recording ends at
 /// the last good step.
@@ -207,11 +242,18 @@ pub fn record_step(
     if clock.step.is_multiple_of(recorder.state_interval) || clock.step == plan.total_steps {
         let frame = particle_frame(&clock, &particles);
         recorder.frame(&frame);
+        write_interactions(&mut recorder, &clock, &contacts, &bonds.0);
     }
 }
 
 /// Write the initial state (step 0) before the first step.
 pub fn record_initial_state(world: &mut World) {
+    let bond_list = world.get_resource::<BondStore>().and_then(|b| {
+        (!b.pairs.is_empty()).then(|| {
+            let (a, c): (Vec<u32>, Vec<u32>) = b.pairs.iter().copied().unzip();
+            serde_json::json!({ "a": a, "b": c })
+        })
+    });
     let mut state: bevy_ecs::system::SystemState<(
         Res<SimulationClock>,
         ResMut<Recorder>,
@@ -229,4 +271,8 @@ pub fn record_initial_state(world: &mut World) {
     write_bodies_and_walls(&mut recorder, clock.time, &inertial, &bodies, &walls);
     let frame = particle_frame(&clock, &particles);
     recorder.frame(&frame);
+    // the bonds as installed: with `/bonds/breaks`, any later bond network follows
+    if let Some(bonds) = bond_list {
+        recorder.json("/bonds/list", "tribodem.BondList", clock.time, &bonds);
+    }
 }
