@@ -51,6 +51,13 @@ pub struct CycleRecord {
     pub bond_failure_energy: f64,
     /// Largest drop of the coating surface (m).
     pub wear_depth_max: f64,
+    /// The wear profile: drop of the coating surface below its starting height, per bin
+    /// one coating diameter wide from `profile_x0` (m); null where no coating is left.
+    pub wear_profile: Vec<Option<f64>>,
+    /// Left edge of the first profile bin (m) and the bin width (m).
+    pub profile_x0: f64,
+    /// Bin width (m).
+    pub profile_bin: f64,
     /// Particles detached from the bonded bulk.
     pub debris_particles: u64,
     /// Detached clusters (single particles count as clusters).
@@ -379,13 +386,14 @@ pub fn measure_wear(
     // a cycle has just ended
     let bulk = bulk_membership(&store, &bonds);
     let surface = probe.surface_now(&store, &bulk);
-    let wear_depth_max = probe
+    let wear_profile: Vec<Option<f64>> = probe
         .surface
         .iter()
         .zip(&surface)
-        .filter(|(a, b)| a.is_finite() && b.is_finite())
-        .map(|(a, b)| (a - b).max(0.0))
-        .fold(0.0, f64::max);
+        .map(|(a, b)| (a.is_finite() && b.is_finite()).then(|| (a - b).max(0.0)))
+        .collect();
+    let wear_depth_max = wear_profile.iter().flatten().copied().fold(0.0, f64::max);
+    let (profile_x0, profile_bin) = probe.bins.unwrap_or_default();
     let coating = &materials.materials[probe.coating as usize];
     let ball_material = &materials.materials[b.material as usize];
     let s = probe.current.clone();
@@ -462,6 +470,9 @@ pub fn measure_wear(
         cracks: bonds.breaks[0] + bonds.breaks[1],
         bond_failure_energy: ledger.bond_failure,
         wear_depth_max,
+        wear_profile,
+        profile_x0,
+        profile_bin,
         debris_particles: debris.0,
         debris_clusters: clusters.len() as u64,
         debris_mass: debris.1,
