@@ -4,6 +4,7 @@ mod analytics;
 mod calibrate;
 mod inspect;
 mod render;
+mod report;
 mod run;
 mod sweep;
 

@@ -88,7 +88,7 @@ fn frames(rec: &Recording) -> Vec<ParticleFrame> {
 }
 
 /// Numbers of a JSON channel's field, with the message times (s).
-fn field(rec: &Recording, topic: &str, name: &str) -> Vec<(f64, f64)> {
+pub(crate) fn field(rec: &Recording, topic: &str, name: &str) -> Vec<(f64, f64)> {
     rec.topic(topic)
         .filter_map(|m| {
             let v: serde_json::Value = serde_json::from_slice(&m.data).ok()?;
@@ -556,4 +556,46 @@ pub fn plot(args: PlotArgs) -> Result<ExitCode> {
     std::fs::write(&out, svg).with_context(|| format!("writing {}", out.display()))?;
     println!("plot: {}", out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The first and last frames, coloured by material, with cracks, debris and force chains
+/// when the recording has them, written into `dir` for a report: (file, caption).
+pub(crate) fn report_frames(rec: &Recording, dir: &Path) -> Result<Vec<(String, String)>> {
+    let all = frames(rec);
+    let (Some(first), Some(last)) = (all.first(), all.last()) else {
+        return Ok(Vec::new());
+    };
+    let bonded = rec.channels.contains_key("/bonds/list");
+    let args = RenderArgs {
+        file: PathBuf::new(),
+        out: None,
+        step: None,
+        every: None,
+        color: ColourBy::Material,
+        cracks: bonded,
+        debris: bonded,
+        force_chains: false,
+        gif: false,
+        width: 900,
+    };
+    let view = view_of(first);
+    let mut out = Vec::new();
+    for (name, f) in [("first", first), ("last", last)] {
+        let s = scene(rec, f, first, view, &args, (0.0, 1.0));
+        let pixmap = tribodem_render::render(&s, args.width).context("the picture is too large")?;
+        let file = format!("frame-{name}.png");
+        std::fs::write(
+            dir.join(&file),
+            tribodem_render::png(&pixmap).map_err(anyhow::Error::msg)?,
+        )
+        .with_context(|| format!("writing {file}"))?;
+        out.push((
+            file,
+            format!(
+                "step {}, t = {:.6e} s, coloured by material",
+                f.step, f.time
+            ),
+        ));
+    }
+    Ok(out)
 }

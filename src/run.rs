@@ -35,6 +35,9 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Write a run report (index.html with the summary, plots and frames) into this folder.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 /// The scenario text and where it came from.
@@ -286,6 +289,19 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     }
     if let Err(e) = finish {
         anyhow::bail!("the recording could not be completed: {e}");
+    }
+    if let Some(dir) = &args.report {
+        match &out {
+            Some(path) => {
+                crate::report::write_report(path, &summary, dir)?;
+                if !args.quiet {
+                    eprintln!("report: {}", dir.join("index.html").display());
+                }
+            }
+            None => {
+                eprintln!("warning: --report needs a recording; none was written (--no-record)")
+            }
+        }
     }
     if let Some(d) = diagnosis {
         eprintln!("error: the run stopped: {d}");

@@ -173,3 +173,32 @@ fn issue_replay_verify_passes_on_every_bundled_scenario() {
         );
     }
 }
+
+#[test]
+fn issue_run_report_is_an_html_page_with_its_pictures() {
+    let (dir, _) = recorded_beam("report");
+    let report = dir.join("report");
+    let o = tribodem(&[
+        "run",
+        dir.join("senb.ron").to_str().unwrap(),
+        "--out",
+        dir.join("again.mcap").to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(html.starts_with("<!doctype html>") && html.contains("</html>"));
+    // every picture the page shows is there
+    for src in html
+        .split("src=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap()])
+    {
+        assert!(report.join(src).exists(), "{src} missing");
+    }
+    for needed in ["energy.svg", "cracks.svg", "frame-last.png"] {
+        assert!(html.contains(needed), "{needed}");
+    }
+}
