@@ -13,16 +13,17 @@ fn escape(text: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// (file, title, channels as (topic, field), abscissa) of the plots a report shows, for the
-/// channels the recording has.
-fn plot_specs(
-    rec: &Recording,
-) -> Vec<(
-    String,
-    String,
-    Vec<(String, String)>,
-    Option<(String, String)>,
-)> {
+/// One plot of a report: file name, title, the channels (topic, field), the abscissa
+/// (a field of the same topic; time when `None`).
+struct PlotSpec {
+    file: String,
+    title: String,
+    channels: Vec<(String, String)>,
+    x: Option<(String, String)>,
+}
+
+/// The plots a report shows, for the channels the recording has.
+fn plot_specs(rec: &Recording) -> Vec<PlotSpec> {
     let mut out = Vec::new();
     if rec.channels.contains_key("/scalars") {
         let fields = [
@@ -31,49 +32,49 @@ fn plot_specs(
             "external_work",
             "energy_balance",
         ];
-        out.push((
-            "energy.svg".into(),
-            "energies (J) against time".into(),
-            fields
+        out.push(PlotSpec {
+            file: "energy.svg".into(),
+            title: "energies (J) against time".into(),
+            channels: fields
                 .iter()
                 .map(|f| ("/scalars".into(), f.to_string()))
                 .collect(),
-            None,
-        ));
+            x: None,
+        });
     }
     for topic in rec.channels.keys().filter(|t| t.starts_with("/bodies/")) {
         let name = topic.trim_start_matches("/bodies/");
         if name.starts_with("grip_") {
             continue;
         }
-        out.push((
-            format!("body-{name}.svg"),
-            format!("reaction on `{name}` (N) against time"),
-            vec![(topic.clone(), "fx".into()), (topic.clone(), "fy".into())],
-            None,
-        ));
+        out.push(PlotSpec {
+            file: format!("body-{name}.svg"),
+            title: format!("reaction on `{name}` (N) against time"),
+            channels: vec![(topic.clone(), "fx".into()), (topic.clone(), "fy".into())],
+            x: None,
+        });
     }
     if rec.channels.contains_key("/bonds") {
-        out.push((
-            "cracks.svg".into(),
-            "broken bonds against time".into(),
-            vec![
+        out.push(PlotSpec {
+            file: "cracks.svg".into(),
+            title: "broken bonds against time".into(),
+            channels: vec![
                 ("/bonds".into(), "cracks_tension".into()),
                 ("/bonds".into(), "cracks_shear".into()),
             ],
-            None,
-        ));
+            x: None,
+        });
     }
     if rec.channels.contains_key("/wear/cycles") {
-        out.push((
-            "cof.svg".into(),
-            "coefficient of friction per cycle".into(),
-            vec![
+        out.push(PlotSpec {
+            file: "cof.svg".into(),
+            title: "coefficient of friction per cycle".into(),
+            channels: vec![
                 ("/wear/cycles".into(), "cof_force_ratio".into()),
                 ("/wear/cycles".into(), "cof_energy".into()),
             ],
-            Some(("/wear/cycles".into(), "cycle".into())),
-        ));
+            x: Some(("/wear/cycles".into(), "cycle".into())),
+        });
     }
     out
 }
