@@ -182,13 +182,14 @@ pub fn write_report(recording: &Path, summary: &crate::run::Summary, dir: &Path)
         let _ = write!(html, "</table>");
     }
     let _ = write!(html, "<h2>Plots</h2>");
-    for (file, title, channels, x) in plot_specs(&rec) {
-        std::fs::write(dir.join(&file), plot(&rec, &title, &channels, &x))
-            .with_context(|| format!("writing {file}"))?;
+    for p in plot_specs(&rec) {
+        std::fs::write(dir.join(&p.file), plot(&rec, &p.title, &p.channels, &p.x))
+            .with_context(|| format!("writing {}", p.file))?;
         let _ = write!(
             html,
-            "<p><img src=\"{file}\" alt=\"{}\"></p>",
-            escape(&title)
+            "<p><img src=\"{}\" alt=\"{}\"></p>",
+            p.file,
+            escape(&p.title)
         );
     }
     let _ = write!(html, "<h2>Frames</h2>");
