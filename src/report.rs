@@ -201,9 +201,9 @@ pub fn write_report(recording: &Path, summary: &crate::run::Summary, dir: &Path)
         );
     }
     let scenario = rec.metadata.get("scenario").cloned().unwrap_or_default();
-    let _ = write!(
+    let _ = writeln!(
         html,
-        "<h2>Scenario</h2><pre>{}</pre></body></html>\n",
+        "<h2>Scenario</h2><pre>{}</pre></body></html>",
         escape(&scenario)
     );
     std::fs::write(dir.join("index.html"), html).context("writing index.html")?;
