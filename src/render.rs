@@ -206,37 +206,21 @@ fn debris(rec: &Recording, t: f64, n: usize) -> Vec<bool> {
             }
         }
     }
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
     let mut bonded = vec![false; n];
-    for (k, (&x, &y)) in a.iter().zip(&b).enumerate() {
-        if x >= n || y >= n {
-            continue;
-        }
-        bonded[x] = true;
-        bonded[y] = true;
-        if !broken[k] {
-            let (rx, ry) = (root(&mut parent, x), root(&mut parent, y));
-            if rx != ry {
-                parent[rx] = ry;
-            }
+    for (&x, &y) in a.iter().zip(&b) {
+        if x < n && y < n {
+            bonded[x] = true;
+            bonded[y] = true;
         }
     }
-    let mut size = vec![0usize; n];
-    for i in 0..n {
-        let r = root(&mut parent, i);
-        size[r] += 1;
-    }
-    let biggest = (0..n).max_by_key(|&i| size[i]).unwrap_or(0);
-    (0..n)
-        .map(|i| bonded[i] && root(&mut parent, i) != biggest)
-        .collect()
+    let intact = a
+        .iter()
+        .zip(&b)
+        .zip(&broken)
+        .filter(|(_, gone)| !**gone)
+        .map(|((&x, &y), _)| (x, y));
+    let bulk = tribodem_geometry::largest_cluster(&tribodem_geometry::cluster_labels(n, intact));
+    (0..n).map(|i| bonded[i] && !bulk[i]).collect()
 }
 
 /// Pair-force lines of the frame at `step` (`/forces`), width ∝ force.

@@ -25,7 +25,7 @@ use bevy_ecs::prelude::*;
 use serde::Serialize;
 use tribodem_contact_laws::hertz::{analyse, HertzGeometry};
 use tribodem_core::*;
-use tribodem_geometry::Vector;
+use tribodem_geometry::{cluster_labels, largest_cluster, Vector};
 use tribodem_materials::effective_modulus;
 
 /// One finished cycle.
@@ -110,36 +110,22 @@ fn dissipated(l: &EnergyLedger) -> f64 {
     l.friction + l.damping + l.local_damping + l.bond_failure
 }
 
-/// Union–find root with path halving.
-fn root(parent: &mut [usize], mut i: usize) -> usize {
-    while parent[i] != i {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    i
+/// For each particle, whether it belongs to the largest cluster of intact bonds between
+/// free particles (bodies are left out).
+pub fn bulk_membership(store: &ParticleStore, bonds: &BondStore) -> Vec<bool> {
+    largest_cluster(&bond_clusters(store, bonds))
 }
 
-/// For each particle, whether it belongs to the largest cluster of intact bonds; bodies
-/// (not free) are left out of the clusters.
-pub fn bulk_membership(store: &ParticleStore, bonds: &BondStore) -> Vec<bool> {
-    let n = store.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    for (k, &(a, b)) in bonds.pairs.iter().enumerate() {
-        let (a, b) = (a as usize, b as usize);
-        if bonds.intact[k] && store.motion[a].is_free() && store.motion[b].is_free() {
-            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-            if ra != rb {
-                parent[ra] = rb;
-            }
-        }
-    }
-    let mut size = vec![0usize; n];
-    for i in 0..n {
-        let r = root(&mut parent, i);
-        size[r] += 1;
-    }
-    let biggest = (0..n).max_by_key(|&i| size[i]).unwrap_or(0);
-    (0..n).map(|i| root(&mut parent, i) == biggest).collect()
+/// Cluster labels of the intact bonds between free particles.
+fn bond_clusters(store: &ParticleStore, bonds: &BondStore) -> Vec<usize> {
+    let pairs = bonds
+        .pairs
+        .iter()
+        .zip(&bonds.intact)
+        .filter(|(_, ok)| **ok)
+        .map(|(&(a, b), _)| (a as usize, b as usize))
+        .filter(|&(a, b)| store.motion[a].is_free() && store.motion[b].is_free());
+    cluster_labels(store.len(), pairs)
 }
 
 impl WearProbe {
@@ -431,22 +417,14 @@ pub fn measure_wear(
         let along = (x - b.position).dot(first);
         along >= -b.radius && along <= stroke + b.radius
     };
-    let mut parent: Vec<usize> = (0..store.len()).collect();
-    for (k, &(x, y)) in bonds.pairs.iter().enumerate() {
-        if bonds.intact[k] {
-            let (rx, ry) = (root(&mut parent, x as usize), root(&mut parent, y as usize));
-            if rx != ry {
-                parent[rx] = ry;
-            }
-        }
-    }
+    let labels = bond_clusters(&store, &bonds);
     for i in (0..store.len()).filter(|&i| !bulk[i] && store.motion[i].is_free()) {
         debris.0 += 1;
         debris.1 += store.mass[i] / config.mass_scaling;
         if in_track(store.position[i]) {
             debris.2 += 1;
         }
-        clusters.insert(root(&mut parent, i));
+        clusters.insert(labels[i]);
     }
     let dissipated_now = dissipated(&ledger);
     let q1 = dissipated_now - s.dissipated_at_start;
