@@ -150,6 +150,8 @@ fn issue_replay_verify_passes_on_every_bundled_scenario() {
         ("chung-ooi-3", None),
         ("chung-ooi-4", None),
         ("settle2d", Some("300")),
+        ("tbc-wear-reduced", Some("2000")),
+        ("bonded-indentation", Some("2000")),
     ] {
         let out = dir.join(format!("{name}.mcap"));
         let bundled = format!("bundled:{name}");

@@ -37,6 +37,14 @@ pub const BUNDLED: &[(&str, &str)] = &[
         include_str!("../../../scenarios/chung-ooi/test4-al-oxide.ron"),
     ),
     (
+        "tbc-wear-reduced",
+        include_str!("../../../scenarios/tbc/wear-reduced.ron"),
+    ),
+    (
+        "bonded-indentation",
+        include_str!("../../../scenarios/bonded/indentation.ron"),
+    ),
+    (
         "settle2d",
         include_str!("../../../scenarios/bench/settle2d.ron"),
     ),
