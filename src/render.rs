@@ -72,7 +72,7 @@ pub struct PlotArgs {
     /// More recordings whose same channels are drawn on the same plot.
     #[arg(long)]
     pub overlay: Vec<PathBuf>,
-    /// Output SVG file (default: FILE without extension, plus `-plot.svg`).
+    /// Output file, `.svg` or `.png` (default: FILE without extension, plus `-plot.svg`).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -531,13 +531,22 @@ pub fn plot(args: PlotArgs) -> Result<ExitCode> {
             .unwrap_or("recording");
         args.file.with_file_name(format!("{stem}-plot.svg"))
     });
-    if out.extension().and_then(|e| e.to_str()) != Some("svg") {
-        bail!(
-            "--out {}: plots are written as SVG (.svg); PNG plots are not supported yet",
-            out.display()
-        );
+    match out.extension().and_then(|e| e.to_str()) {
+        Some("svg") => {
+            std::fs::write(&out, svg).with_context(|| format!("writing {}", out.display()))?
+        }
+        Some("png") => {
+            let y_label = args.channels.join(", ");
+            let pixmap = tribodem_render::plot::line_plot_png(&title, &x_label, &y_label, &list)
+                .context("cannot make the picture")?;
+            std::fs::write(
+                &out,
+                tribodem_render::png(&pixmap).map_err(anyhow::Error::msg)?,
+            )
+            .with_context(|| format!("writing {}", out.display()))?
+        }
+        _ => bail!("--out {}: give a .svg or .png file", out.display()),
     }
-    std::fs::write(&out, svg).with_context(|| format!("writing {}", out.display()))?;
     println!("plot: {}", out.display());
     Ok(ExitCode::SUCCESS)
 }

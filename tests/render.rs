@@ -121,6 +121,17 @@ fn issue_plot_draws_recorded_channels_and_names_unknown_ones() {
         dir.join("load.svg").to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o));
+    // the same as PNG
+    let png = dir.join("load.png");
+    let o = tribodem(&[
+        "plot",
+        &rec,
+        "/bodies/loader:fy",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
     let o = tribodem(&["plot", &rec, "/nothing:here"]);
     let t = text(&o);
     assert_eq!(o.status.code(), Some(2), "{t}");

@@ -23,7 +23,7 @@ const COLOURS: [&str; 6] = [
 ];
 
 /// Round tick positions covering [lo, hi] (about five of them).
-fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+pub fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = (hi - lo).max(f64::MIN_POSITIVE);
     let raw = span / 5.0;
     let magnitude = 10f64.powf(raw.log10().floor());
@@ -37,7 +37,8 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+/// The finite range of `values`, widened when it is a single value ((0, 1) when empty).
+pub fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {

@@ -6,6 +6,7 @@
 //! A [`Scene`] is plain data in SI units; [`render`] turns it into a pixmap.
 
 mod font;
+pub mod plot;
 
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
