@@ -113,3 +113,35 @@ fn issue_wear_needs_a_reciprocating_ball() {
     assert_eq!(o.status.code(), Some(2), "{t}");
     assert!(t.contains("reciprocating"), "{t}");
 }
+
+#[test]
+fn issue_non_physical_tribometer_drives_are_refused() {
+    let dir = scratch("wear-drive");
+    for (name, from, to, needle) in [
+        (
+            "stroke",
+            "stroke: 0.5e-4",
+            "stroke: -0.5e-4",
+            "bodies[0].drive.stroke",
+        ),
+        (
+            "speed",
+            "sliding_speed: 0.1",
+            "sliding_speed: 0.0",
+            "bodies[0].drive.sliding_speed",
+        ),
+        (
+            "slide",
+            "slide: (1.0, 0.0)",
+            "slide: (2.0, 0.0)",
+            "unit vector",
+        ),
+    ] {
+        let file = dir.join(format!("{name}.ron"));
+        std::fs::write(&file, short_case().replace(from, to)).unwrap();
+        let o = tribodem(&["run", file.to_str().unwrap(), "--no-record", "-q"]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {t}");
+        assert!(t.contains(needle), "{name}: {t}");
+    }
+}

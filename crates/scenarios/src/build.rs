@@ -337,6 +337,80 @@ fn missing_pair(s: &Scenario, a: &str, b: &str, ctx: &Ctx) -> ScenarioError {
     ))
 }
 
+/// Refuse drives whose numbers cannot move anything sensibly (`path` names the drive).
+fn check_drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError> {
+    let unit = |v: Vector, field: &str| {
+        if v.is_finite() && (v.length() - 1.0).abs() < 1e-6 {
+            Ok(())
+        } else {
+            Err(ctx.invalid(
+                format!("{path}.{field}"),
+                format!("{v:?}"),
+                "must be a unit vector, e.g. (0.0, -1.0)",
+            ))
+        }
+    };
+    let non_negative = |v: f64, field: &str| {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(ctx.invalid(format!("{path}.{field}"), v, "must be finite and ≥ 0"))
+        }
+    };
+    match *drive {
+        Drive::Servo {
+            direction,
+            target_force,
+            ramp_time,
+            gain,
+            max_speed,
+        } => {
+            unit(direction, "direction")?;
+            non_negative(target_force, "target_force")?;
+            non_negative(ramp_time, "ramp_time")?;
+            non_negative(gain, "gain")?;
+            finite_positive(
+                ctx,
+                &format!("{path}.max_speed"),
+                max_speed,
+                "the speed limit",
+            )
+        }
+        Drive::Reciprocating {
+            direction,
+            target_force,
+            ramp_time,
+            gain,
+            max_speed,
+            slide,
+            sliding_speed,
+            stroke,
+            dwell,
+        } => {
+            unit(direction, "direction")?;
+            unit(slide, "slide")?;
+            non_negative(target_force, "target_force")?;
+            non_negative(ramp_time, "ramp_time")?;
+            non_negative(gain, "gain")?;
+            non_negative(dwell, "dwell")?;
+            finite_positive(
+                ctx,
+                &format!("{path}.max_speed"),
+                max_speed,
+                "the speed limit",
+            )?;
+            finite_positive(
+                ctx,
+                &format!("{path}.sliding_speed"),
+                sliding_speed,
+                "the sliding speed",
+            )?;
+            finite_positive(ctx, &format!("{path}.stroke"), stroke, "the stroke")
+        }
+        _ => Ok(()),
+    }
+}
+
 fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
     for (k, w) in s.walls.iter().enumerate() {
         match w.shape {
@@ -623,6 +697,17 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         }
     }
     check_walls(s, &ctx)?;
+    for (k, b) in s.bodies.iter().enumerate() {
+        check_drive(&b.drive, &format!("bodies[{k}].drive"), &ctx)?;
+    }
+    for (k, w) in s.walls.iter().enumerate() {
+        check_drive(&w.drive, &format!("walls[{k}].drive"), &ctx)?;
+    }
+    for (k, st) in s.stages.iter().enumerate() {
+        for (c, d) in st.drives.iter().enumerate() {
+            check_drive(&d.drive, &format!("stages[{k}].drives[{c}].drive"), &ctx)?;
+        }
+    }
     check_initial_overlaps(&seeds, &ctx)?;
     let wall_materials: Vec<u16> = s
         .walls
