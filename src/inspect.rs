@@ -17,9 +17,17 @@ pub struct ReplayArgs {
     /// Re-run the embedded scenario and check every particle frame bit for bit.
     #[arg(long)]
     pub verify: bool,
-    /// Threads for --verify (0 = all cores).
+    /// Threads for --verify and --from (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
+    /// Restart the run from the last full-state frame at or before this step and run it to
+    /// the recording's last step (a restart file is just a recording).
+    #[arg(long)]
+    pub from: Option<u64>,
+    /// Where --from records the continued run (default: FILE without extension, plus
+    /// `-from-STEP.mcap`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 fn open(file: &Path) -> Result<Recording> {
@@ -96,6 +104,17 @@ pub fn replay(args: ReplayArgs) -> Result<ExitCode> {
     }
     if args.verify {
         return verify(&rec, args.threads);
+    }
+    if let Some(step) = args.from {
+        let out = args.out.clone().unwrap_or_else(|| {
+            let stem = args
+                .file
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("recording");
+            args.file.with_file_name(format!("{stem}-from-{step}.mcap"))
+        });
+        return crate::restart::restart(&rec, step, &out, args.threads);
     }
     Ok(ExitCode::SUCCESS)
 }

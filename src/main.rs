@@ -5,6 +5,7 @@ mod calibrate;
 mod inspect;
 mod render;
 mod report;
+mod restart;
 mod run;
 mod sweep;
 

@@ -137,7 +137,16 @@ pub fn prepare(
                 .into(),
             };
             let writer = RecordingWriter::create(path, &meta, WriterOptions::default())?;
-            Some(Recorder::new(writer, scenario.recording.state_interval))
+            Some({
+                let mut r = Recorder::new(writer, scenario.recording.state_interval);
+                let interval = scenario.recording.state_interval.max(1);
+                r.restart_interval = scenario
+                    .recording
+                    .restart_interval
+                    .unwrap_or(10 * interval)
+                    .max(interval);
+                r
+            })
         }
         None => None,
     };

@@ -144,6 +144,7 @@ pub fn shell(name: &str, spec: &SpecimenSpec, micro: &MicroParameters, seed: u64
         }],
         recording: RecordingSpec {
             state_interval: 1000,
+            restart_interval: None,
         },
         domain: DomainSpec::Auto,
         analytics: Vec::new(),

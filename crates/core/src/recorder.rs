@@ -15,6 +15,9 @@ pub struct Recorder {
     pub error: Option<String>,
     /// Steps at which a particle frame was written.
     pub frames_written: u64,
+    /// Write the full state a run restarts from (`/state`) every this many steps (0 = only
+    /// at the last step).
+    pub restart_interval: u64,
 }
 
 impl Recorder {
@@ -25,6 +28,7 @@ impl Recorder {
             state_interval: state_interval.max(1),
             error: None,
             frames_written: 0,
+            restart_interval: 0,
         }
     }
 

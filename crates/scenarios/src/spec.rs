@@ -382,6 +382,11 @@ pub struct RecordingSpec {
     /// Particle frame every this many steps (scalars are recorded every step).
     #[serde(default = "hundred")]
     pub state_interval: u64,
+    /// Full restart state (`/state`: contact histories, bond states) every this many steps,
+    /// at a particle frame; `tribodem replay FILE --from STEP` restarts there. Default: every
+    /// tenth frame (and always the last step).
+    #[serde(default)]
+    pub restart_interval: Option<u64>,
 }
 
 fn hundred() -> u64 {
@@ -392,6 +397,7 @@ impl Default for RecordingSpec {
     fn default() -> Self {
         Self {
             state_interval: 100,
+            restart_interval: None,
         }
     }
 }

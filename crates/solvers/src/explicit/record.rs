@@ -192,6 +192,58 @@ fn write_interactions(
     recorder.json("/forces", "tribodem.PairForces", clock.time, &value);
 }
 
+/// The state a run restarts from, beyond the particle frame and the per-step channels
+/// (`/state`): every non-empty contact history (particle pairs and particle–wall pairs), and
+/// every bond's forces, moment, opening and whether it is intact.
+fn write_restart_state(
+    recorder: &mut Recorder,
+    clock: &SimulationClock,
+    contacts: &ContactStore,
+    walls: &WallStore,
+    bonds: &BondStore,
+) {
+    let zero = tribodem_contact_laws::ContactHistory::default();
+    let row = |h: &tribodem_contact_laws::ContactHistory| {
+        [
+            h.tangential.x,
+            h.tangential.y,
+            h.rolling,
+            h.extra[0],
+            h.extra[1],
+        ]
+    };
+    let n = &contacts.neighbours;
+    let (mut owner, mut partner, mut history) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, h) in contacts.history.iter().enumerate() {
+        if *h != zero {
+            owner.push(n.owners[k]);
+            partner.push(n.partners[k]);
+            history.extend(row(h));
+        }
+    }
+    let (mut particle, mut wall, mut wall_history) = (Vec::new(), Vec::new(), Vec::new());
+    for (c, h) in walls.candidates.iter().zip(&walls.history) {
+        if *h != zero {
+            particle.push(c.particle);
+            wall.push(c.wall);
+            wall_history.extend(row(h));
+        }
+    }
+    let bond_state: Vec<f64> = bonds
+        .states
+        .iter()
+        .flat_map(|s| [s.normal_force, s.shear_force, s.moment, s.opening])
+        .collect();
+    let value = serde_json::json!({
+        "step": clock.step,
+        "time": clock.time,
+        "contacts": {"owner": owner, "partner": partner, "history": history},
+        "walls": {"particle": particle, "wall": wall, "history": wall_history},
+        "bonds": {"state": bond_state, "intact": bonds.intact, "breaks": bonds.breaks},
+    });
+    recorder.json("/state", "tribodem.RestartState", clock.time, &value);
+}
+
 /// Write this step: scalars, bodies and walls every step, particles at the interval.
 /// Nothing is written for a step that failed the health check, so the recording ends at
 /// the last good step.
@@ -208,6 +260,7 @@ pub fn record_step(
     walls: Query<(&Wall, &Reaction)>,
     inertial: Res<InertialNumberInputs>,
     bonds: (Res<BondStore>, Res<BondBreaks>),
+    walls_store: Res<WallStore>,
 ) {
     if recorder.writer.is_none() {
         return;
@@ -243,6 +296,10 @@ pub fn record_step(
         let frame = particle_frame(&clock, &particles);
         recorder.frame(&frame);
         write_interactions(&mut recorder, &clock, &contacts, &bonds.0);
+        let restart = recorder.restart_interval;
+        if (restart > 0 && clock.step.is_multiple_of(restart)) || clock.step == plan.total_steps {
+            write_restart_state(&mut recorder, &clock, &contacts, &walls_store, &bonds.0);
+        }
     }
 }
 
