@@ -30,7 +30,8 @@ pub struct ReplayArgs {
     pub out: Option<PathBuf>,
 }
 
-fn open(file: &Path) -> Result<Recording> {
+/// Read a recording, warning when it is incomplete.
+pub fn open(file: &Path) -> Result<Recording> {
     let rec = tribodem_io::read(file)?;
     if let Some(ReadStatus::Truncated { chunks, reason, .. }) = &rec.status {
         eprintln!(
@@ -134,7 +135,9 @@ pub fn first_difference(a: &ParticleFrame, b: &ParticleFrame) -> Option<(usize, 
     None
 }
 
-fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
+/// The scenario a recording embeds: its text, where it came from, and the step override
+/// the run had (`--steps`).
+pub fn embedded_scenario(rec: &Recording) -> Result<(&str, String, Option<u64>)> {
     let Some(text) = rec.metadata.get("scenario") else {
         bail!("the recording has no embedded scenario (metadata record `tribodem`)");
     };
@@ -147,6 +150,11 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
         .metadata
         .get("steps")
         .and_then(|s| s.parse::<u64>().ok());
+    Ok((text, source, steps))
+}
+
+fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
+    let (text, source, steps) = embedded_scenario(rec)?;
     let recorded: Vec<ParticleFrame> = rec
         .topic("/particles")
         .map(|m| ParticleFrame::from_json(&m.data))

@@ -1,6 +1,7 @@
 //! `tribodem render` (particle frames as PNG, an animation as GIF) and `tribodem plot`
 //! (recorded channels as SVG line plots).
 
+use crate::inspect::open;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use std::collections::BTreeMap;
@@ -75,10 +76,6 @@ pub struct PlotArgs {
     /// Output file, `.svg` or `.png` (default: FILE without extension, plus `-plot.svg`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-}
-
-fn open(file: &Path) -> Result<Recording> {
-    tribodem_io::read(file).with_context(|| format!("reading {}", file.display()))
 }
 
 fn frames(rec: &Recording) -> Vec<ParticleFrame> {

@@ -243,18 +243,7 @@ fn restore(
 /// Restart the run of `rec` from its last full-state frame at or before `step`, recording
 /// to `out`; the run goes to the recording's last step.
 pub fn restart(rec: &Recording, step: u64, out: &Path, threads: usize) -> Result<ExitCode> {
-    let Some(text) = rec.metadata.get("scenario") else {
-        bail!("the recording has no embedded scenario (metadata record `tribodem`)");
-    };
-    let source = rec
-        .metadata
-        .get("scenario_source")
-        .cloned()
-        .unwrap_or_default();
-    let steps = rec
-        .metadata
-        .get("steps")
-        .and_then(|s| s.parse::<u64>().ok());
+    let (text, source, steps) = crate::inspect::embedded_scenario(rec)?;
     let states: Vec<serde_json::Value> = rec
         .topic("/state")
         .filter_map(|m| serde_json::from_slice(&m.data).ok())

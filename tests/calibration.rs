@@ -103,14 +103,7 @@ fn issue_material_test_reports_strength_cracks_curve_and_a_runnable_scenario() {
 
     // the written scenario runs as it is, and its recording holds the cracks
     let out = dir.join("bending.mcap");
-    let o = tribodem(&[
-        "run",
-        scenario.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
+    record(&scenario, &out);
     let export = dir.join("csv");
     let o = tribodem(&[
         "replay",

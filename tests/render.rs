@@ -34,14 +34,7 @@ fn recorded_beam(name: &str) -> (std::path::PathBuf, String) {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let out = dir.join("senb.mcap");
-    let o = tribodem(&[
-        "run",
-        scenario.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
+    record(&scenario, &out);
     // the beam broke: its recording holds crack events for `--cracks` to draw
     let o = tribodem(&["inspect", out.to_str().unwrap()]);
     for channel in ["/bonds/breaks", "/bonds/list", "/forces"] {

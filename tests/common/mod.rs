@@ -71,3 +71,15 @@ print(",".join(sorted(names)) + "|" + str(n))
         Err(String::from_utf8_lossy(&o.stderr).to_string())
     }
 }
+
+/// `tribodem run SCENARIO --out OUT -q`, asserting that it succeeds.
+pub fn record(scenario: &std::path::Path, out: &std::path::Path) {
+    let o = tribodem(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+}
