@@ -60,12 +60,17 @@ pub fn sync_into_store(
     }
     // changes are rare (all particles only at the first step): one lock per changed particle
     let found = std::sync::Mutex::new(Vec::new());
-    changed.par_iter().for_each(|(e, id)| {
+    let push = |(e, id): (Entity, &ParticleId)| {
         found
             .lock()
             .unwrap_or_else(|p| p.into_inner())
             .push((id.0, e));
-    });
+    };
+    if n < SERIAL_BELOW {
+        changed.iter().for_each(push);
+    } else {
+        changed.par_iter().for_each(push);
+    }
     let mut found = found.into_inner().unwrap_or_else(|p| p.into_inner());
     found.sort_unstable_by_key(|(id, _)| *id);
     found.dedup_by_key(|(id, _)| *id);
@@ -386,16 +391,35 @@ pub fn write_back_components(
     )>,
 ) {
     let s = &*store;
-    particles.par_iter_mut().for_each(
-        |(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion)| {
-            let i = id.0 as usize;
-            x.bypass_change_detection().0 = s.position[i];
-            v.bypass_change_detection().0 = s.velocity[i];
-            a.bypass_change_detection().0 = s.angle[i];
-            w.bypass_change_detection().0 = s.angular_velocity[i];
-            f.bypass_change_detection().0 = s.total_force[i];
-            t.bypass_change_detection().0 = s.total_torque[i];
-            *motion.bypass_change_detection() = s.motion[i];
-        },
-    );
+    let write = |(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion): WriteBackItem| {
+        let i = id.0 as usize;
+        x.bypass_change_detection().0 = s.position[i];
+        v.bypass_change_detection().0 = s.velocity[i];
+        a.bypass_change_detection().0 = s.angle[i];
+        w.bypass_change_detection().0 = s.angular_velocity[i];
+        f.bypass_change_detection().0 = s.total_force[i];
+        t.bypass_change_detection().0 = s.total_torque[i];
+        *motion.bypass_change_detection() = s.motion[i];
+    };
+    // bevy's task pool wakes up for a parallel pass at a cost that a few thousand particles
+    // do not repay (a 1,022-disc run was 20 % slower on two threads than on one)
+    if s.len() < SERIAL_BELOW {
+        particles.iter_mut().for_each(write);
+    } else {
+        particles.par_iter_mut().for_each(write);
+    }
 }
+
+/// Below this many particles the component passes run serially.
+const SERIAL_BELOW: usize = 8192;
+
+type WriteBackItem<'a> = (
+    &'a ParticleId,
+    Mut<'a, Position>,
+    Mut<'a, Velocity>,
+    Mut<'a, Angle>,
+    Mut<'a, AngularVelocity>,
+    Mut<'a, Force>,
+    Mut<'a, Torque>,
+    Mut<'a, Motion>,
+);
