@@ -75,6 +75,22 @@ fn plot_specs(rec: &Recording) -> Vec<PlotSpec> {
             ],
             x: Some(("/wear/cycles".into(), "cycle".into())),
         });
+        out.push(PlotSpec {
+            file: "cracks-per-cycle.svg".into(),
+            title: "new and cumulative cracks per cycle".into(),
+            channels: vec![
+                ("/wear/cycles".into(), "new_cracks_tensile".into()),
+                ("/wear/cycles".into(), "new_cracks_shear".into()),
+                ("/wear/cycles".into(), "cracks".into()),
+            ],
+            x: Some(("/wear/cycles".into(), "cycle".into())),
+        });
+        out.push(PlotSpec {
+            file: "bond-failure-energy.svg".into(),
+            title: "cumulative bond-failure energy (J) per cycle".into(),
+            channels: vec![("/wear/cycles".into(), "bond_failure_energy".into())],
+            x: Some(("/wear/cycles".into(), "cycle".into())),
+        });
     }
     out
 }
