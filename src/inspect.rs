@@ -30,6 +30,15 @@ pub struct ReplayArgs {
     pub out: Option<PathBuf>,
 }
 
+/// A path next to `file`: its name without the extension, plus `suffix`.
+pub fn beside(file: &Path, suffix: &str) -> PathBuf {
+    let stem = file
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("recording");
+    file.with_file_name(format!("{stem}{suffix}"))
+}
+
 /// Read a recording, warning when it is incomplete.
 pub fn open(file: &Path) -> Result<Recording> {
     let rec = tribodem_io::read(file)?;
@@ -107,14 +116,10 @@ pub fn replay(args: ReplayArgs) -> Result<ExitCode> {
         return verify(&rec, args.threads);
     }
     if let Some(step) = args.from {
-        let out = args.out.clone().unwrap_or_else(|| {
-            let stem = args
-                .file
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("recording");
-            args.file.with_file_name(format!("{stem}-from-{step}.mcap"))
-        });
+        let out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| beside(&args.file, &format!("-from-{step}.mcap")));
         return crate::restart::restart(&rec, step, &out, args.threads);
     }
     Ok(ExitCode::SUCCESS)

@@ -1,7 +1,7 @@
 //! `tribodem render` (particle frames as PNG, an animation as GIF) and `tribodem plot`
 //! (recorded channels as SVG line plots).
 
-use crate::inspect::open;
+use crate::inspect::{beside, open};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use std::collections::BTreeMap;
@@ -409,14 +409,10 @@ pub fn render(args: RenderArgs) -> Result<ExitCode> {
     } else {
         (range.0, range.0 + 1.0)
     };
-    let out = args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .file
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("recording");
-        args.file.with_file_name(format!("{stem}-frames"))
-    });
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| beside(&args.file, "-frames"));
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let start = std::time::Instant::now();
     let mut pictures = Vec::new();
@@ -520,14 +516,10 @@ pub fn plot(args: PlotArgs) -> Result<ExitCode> {
         .unwrap_or("")
         .to_owned();
     let svg = tribodem_io::svg::line_plot(&title, &x_label, &args.channels.join(", "), &list);
-    let out = args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .file
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("recording");
-        args.file.with_file_name(format!("{stem}-plot.svg"))
-    });
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| beside(&args.file, "-plot.svg"));
     match out.extension().and_then(|e| e.to_str()) {
         Some("svg") => {
             std::fs::write(&out, svg).with_context(|| format!("writing {}", out.display()))?

@@ -7,6 +7,8 @@
 //! second particle (b) relative to the first (a): Δδn > 0 opens the bond, Δδs is the slip of
 //! b along the tangent t = ẑ × n (n from a to b), Δθ = (ω_b − ω_a) h.
 
+use tribodem_geometry::Vector;
+
 /// Parallel-bond parameters of one bond (SI units; P&C 2004 notation).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParallelBond {
@@ -92,6 +94,14 @@ pub struct BondState {
     pub moment: f64,
     /// Opening of the bond since it was installed (m); the contact bond's tension spring.
     pub opening: f64,
+}
+
+impl BondState {
+    /// Force the bond exerts on particle b (N), given the unit normal `n` from a to b:
+    /// −F̄n n + F̄s t with t = ẑ × n (tension pulls b towards a).
+    pub fn force_on_b(&self, n: Vector) -> Vector {
+        -n * self.normal_force + Vector::new(-n.y, n.x) * self.shear_force
+    }
 }
 
 /// Relative motion of one step.

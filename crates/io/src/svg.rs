@@ -17,9 +17,16 @@ const LEFT: f64 = 90.0;
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
-const MAX_POINTS: usize = 4000;
-const COLOURS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+/// At most this many points of a series are drawn (long series are thinned evenly).
+pub const MAX_POINTS: usize = 4000;
+/// The series colours of a plot (RGB), shared with the PNG plots of `tribodem-render`.
+pub const COLOURS: [[u8; 3]; 6] = [
+    [31, 119, 180],
+    [214, 39, 40],
+    [44, 160, 44],
+    [148, 103, 189],
+    [255, 127, 14],
+    [23, 190, 207],
 ];
 
 /// Round tick positions covering [lo, hi] (about five of them).
@@ -116,7 +123,8 @@ pub fn line_plot(title: &str, x_label: &str, y_label: &str, series: &[Series]) -
         escape(y_label)
     );
     for (k, s) in series.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let [r, g, b] = COLOURS[k % COLOURS.len()];
+        let colour = format!("#{r:02x}{g:02x}{b:02x}");
         // a few thousand points are as many as a plot can show: thin long series evenly
         let stride = (s.points.len() / MAX_POINTS).max(1);
         let points: Vec<String> = s

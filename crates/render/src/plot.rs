@@ -3,7 +3,7 @@
 
 use crate::font::draw_text;
 use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
-use tribodem_io::svg::{range, ticks, Series};
+use tribodem_io::svg::{range, ticks, Series, COLOURS, MAX_POINTS};
 
 const WIDTH: u32 = 900;
 const HEIGHT: u32 = 560;
@@ -11,14 +11,6 @@ const LEFT: f32 = 110.0;
 const RIGHT: f32 = 24.0;
 const TOP: f32 = 44.0;
 const BOTTOM: f32 = 70.0;
-const COLOURS: [[u8; 3]; 6] = [
-    [31, 119, 180],
-    [214, 39, 40],
-    [44, 160, 44],
-    [148, 103, 189],
-    [255, 127, 14],
-    [23, 190, 207],
-];
 
 fn paint(rgb: [u8; 3]) -> Paint<'static> {
     let mut p = Paint::default();
@@ -107,7 +99,7 @@ pub fn line_plot_png(
     draw_text(&mut pixmap, y_label, LEFT, TOP - 16.0, 1.5, [20, 20, 20]);
     for (k, s) in series.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
-        let stride = (s.points.len() / 4000).max(1);
+        let stride = (s.points.len() / MAX_POINTS).max(1);
         let mut pb = PathBuilder::new();
         let mut started = false;
         for p in s

@@ -262,11 +262,8 @@ fn lateral_force_depth(
         .filter(|(k, _)| bonds.intact[*k])
         .map(|(k, &(a, b))| {
             let (a, b) = (a as usize, b as usize);
-            let d = store.position[b] - store.position[a];
-            let normal = d.normalize_or_zero();
-            let tangent = Vector::new(-normal.y, normal.x);
-            let st = bonds.states[k];
-            (a, b, -normal * st.normal_force + tangent * st.shear_force)
+            let normal = (store.position[b] - store.position[a]).normalize_or_zero();
+            (a, b, bonds.states[k].force_on_b(normal))
         });
     let mut best = (0.0, f64::NAN);
     for (i, j, f) in contact_forces.chain(bond_forces) {

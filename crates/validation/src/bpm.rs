@@ -246,10 +246,7 @@ fn lattice_stress(stiffness_ratio: f64, strain: (f64, f64)) -> (f64, f64) {
             continue;
         }
         let l = store.position[b as usize] - store.position[a as usize];
-        let n = l.normalize();
-        let t = Vector::new(-n.y, n.x);
-        let st = bonds.states[k];
-        let on_b = -n * st.normal_force + t * st.shear_force;
+        let on_b = bonds.states[k].force_on_b(l.normalize());
         sxx -= on_b.x * l.x;
         syy -= on_b.y * l.y;
     }

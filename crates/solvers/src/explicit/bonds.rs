@@ -74,7 +74,7 @@ fn advance_one(
             ..Default::default()
         };
     }
-    let force_b = -n * state.normal_force + t * state.shear_force;
+    let force_b = state.force_on_b(n);
     BondOutcome {
         force_b,
         torque: (
