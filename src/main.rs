@@ -2,6 +2,7 @@
 
 mod analytics;
 mod calibrate;
+mod diagnose;
 mod inspect;
 mod render;
 mod report;
@@ -48,6 +49,9 @@ enum Command {
     /// Run one virtual test (compression, tension, bending, notched_bending, brazilian)
     /// of a bonded material and print its readings.
     MaterialTest(calibrate::MaterialTestArgs),
+    /// Diagnose a lab recording against a model: calibrate the baseline with its instrument,
+    /// locate the mismatch, attribute it to a mechanism, refit and report.
+    Diagnose(diagnose::DiagnoseArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,6 +67,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::sweep(args),
         Command::Plot(args) => render::plot(args),
         Command::MaterialTest(args) => calibrate::material_test(args),
+        Command::Diagnose(args) => diagnose::diagnose(args),
     };
     match result {
         Ok(code) => code,

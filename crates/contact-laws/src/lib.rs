@@ -15,7 +15,9 @@ pub mod hertz;
 pub mod law;
 pub mod mixing;
 pub mod registry;
+pub mod sliding_friction;
 pub mod spec;
+pub mod sphere_contact;
 
 pub use bond::{
     advance_bond, bond_stiffness, bond_strain_energy, parallel_bond_stresses, BondIncrement,
@@ -31,4 +33,9 @@ pub use law::{
 };
 pub use mixing::{mix_geometric, MixingRule};
 pub use registry::{CustomLawSpec, LawError, LawRegistry, PairContext};
+pub use sliding_friction::{SlidingFriction, SlidingState};
 pub use spec::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};
+pub use sphere_contact::{
+    dmt_pull_off_force, hertz_sphere_force, work_of_adhesion_dmt, work_of_adhesion_jkr,
+    SphereContact, SphereHistory,
+};

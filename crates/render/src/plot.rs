@@ -39,6 +39,17 @@ pub fn line_plot_png(
     y_label: &str,
     series: &[Series],
 ) -> Option<Pixmap> {
+    line_plot_png_shaded(title, x_label, y_label, series, &[])
+}
+
+/// A line plot with vertical bands shaded over the x ranges `bands` (located windows).
+pub fn line_plot_png_shaded(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    bands: &[(f64, f64)],
+) -> Option<Pixmap> {
     let mut pixmap = Pixmap::new(WIDTH, HEIGHT)?;
     pixmap.fill(Color::WHITE);
     let all = || series.iter().flat_map(|s| s.points.iter());
@@ -47,6 +58,14 @@ pub fn line_plot_png(
     let (pw, ph) = (WIDTH as f32 - LEFT - RIGHT, HEIGHT as f32 - TOP - BOTTOM);
     let sx = |x: f64| LEFT + ((x - x0) / (x1 - x0)) as f32 * pw;
     let sy = |y: f64| TOP + ph - ((y - y0) / (y1 - y0)) as f32 * ph;
+    for &(a, b) in bands {
+        let (pa, pb) = (sx(a.max(x0)), sx(b.min(x1)));
+        if let Some(rect) = Rect::from_xywh(pa.min(pb), TOP, (pb - pa).abs().max(1.0), ph) {
+            let mut shade = paint([255, 200, 120]);
+            shade.set_color(Color::from_rgba8(255, 190, 100, 110));
+            pixmap.fill_rect(rect, &shade, Transform::identity(), None);
+        }
+    }
     draw_text(&mut pixmap, title, LEFT, 14.0, 2.0, [20, 20, 20]);
     for x in ticks(x0, x1) {
         let px = sx(x);

@@ -1,0 +1,485 @@
+//! The AFM colloidal-probe force curve: a cantilever spring (k) in series with a sphere–flat
+//! contact, solved quasi-statically at each piezo position.
+//!
+//! Instrument model: measured deflection = true deflection + offset + virtual deflection ×
+//! z + drift × t (linear terms), and piezo hysteresis: the real travel is z − H_a·4u(1−u) on
+//! approach and z + H_r·4u(1−u) on retract, u = (z_max − z)/(z_max − z_min) (a loop that
+//! closes at both ends of the travel). Physics: k d = F(δ), δ = z − z_c − d, F the [`SphereContact`] law (Hertz; with
+//! DMT adhesion and plastic yield as mechanisms).
+
+use crate::case::{Case, Experiment};
+use crate::fit::Param;
+use crate::model::{CandidateFit, ExperimentModel, Mechanism, Readings};
+use crate::samples::Samples;
+use crate::stats::{least_squares, robust_sigma};
+use tribodem_contact_laws::{
+    work_of_adhesion_dmt, work_of_adhesion_jkr, SphereContact, SphereHistory,
+};
+
+/// An AFM force curve ready to fit.
+pub struct AfmModel {
+    time: Vec<f64>,
+    z: Vec<f64>,
+    deflection: Vec<f64>,
+    weights: Vec<f64>,
+    regressors: Vec<Vec<f64>>,
+    turn: usize,
+    z_range: (f64, f64),
+    /// Cantilever stiffness (N/m).
+    pub stiffness: f64,
+    /// ΣR* (m).
+    pub radius: f64,
+    probe_compliance: f64,
+    sample_poisson: f64,
+    nominal_modulus: f64,
+    /// Contact point first guess (m) and noise of the free part (m).
+    guess: (f64, f64),
+    /// Largest adhesive pull seen on retract, as a first guess (N).
+    pull_guess: f64,
+    /// Fit only the approach branch (the standard AFM analysis of the sample's modulus).
+    approach_only: bool,
+}
+
+pub(crate) const LIBRARY: &[Mechanism] = &[Mechanism::Adhesion, Mechanism::Plasticity];
+
+impl AfmModel {
+    /// Build from a case and its samples; `spikes` get weight 0.
+    pub fn new(case: &Case, samples: &Samples, spikes: &[usize], approach_only: bool) -> AfmModel {
+        let Experiment::AfmForceCurve {
+            effective_radius,
+            cantilever_stiffness,
+            ..
+        } = case.experiment
+        else {
+            unreachable!("an AFM model is built for an AFM case")
+        };
+        let time = samples.column("time_s").unwrap_or_default().to_vec();
+        let z = samples.column("z_m").unwrap_or_default().to_vec();
+        let deflection = samples.column("deflection_m").unwrap_or_default().to_vec();
+        let n = z.len();
+        let turn = (0..n).max_by(|&a, &b| z[a].total_cmp(&z[b])).unwrap_or(0);
+        let mut weights = vec![1.0; n];
+        for &i in spikes {
+            weights[i] = 0.0;
+        }
+        if approach_only {
+            for w in weights.iter_mut().skip(turn + 1) {
+                *w = 0.0;
+            }
+        }
+        let regressors = if approach_only {
+            vec![vec![1.0; n], z.clone()]
+        } else {
+            vec![vec![1.0; n], z.clone(), time.clone()]
+        };
+        let zmin = z.iter().cloned().fold(f64::INFINITY, f64::min);
+        let probe = case.probe.as_ref();
+        let e1 = probe
+            .and_then(|p| p.youngs_modulus)
+            .unwrap_or(f64::INFINITY);
+        let nu1 = probe.and_then(|p| p.poisson_ratio).unwrap_or(0.0);
+        let mut model = AfmModel {
+            time,
+            z,
+            deflection,
+            weights,
+            regressors,
+            turn,
+            z_range: (zmin, 0.0),
+            stiffness: cantilever_stiffness,
+            radius: effective_radius,
+            probe_compliance: (1.0 - nu1 * nu1) / e1,
+            sample_poisson: case.sample.poisson_ratio.unwrap_or(0.5),
+            nominal_modulus: case.sample.youngs_modulus.unwrap_or(1e9),
+            guess: (0.0, 0.0),
+            pull_guess: 0.0,
+            approach_only,
+        };
+        model.z_range.1 = model.z[turn];
+        model.guess = model.contact_guess();
+        model.pull_guess = model.pull_off_guess();
+        model
+    }
+
+    /// E* from the sample's modulus.
+    fn effective_modulus(&self, sample_e: f64) -> f64 {
+        let nu = self.sample_poisson;
+        1.0 / (self.probe_compliance + (1.0 - nu * nu) / sample_e)
+    }
+
+    /// The free-branch line (offset + slope in z) from the first 30 % of the approach, and
+    /// where the deflection first leaves it for good: (contact-point guess, noise).
+    fn contact_guess(&self) -> (f64, f64) {
+        let m = (self.turn * 3 / 10).max(10).min(self.turn.max(1));
+        let cols = vec![vec![1.0; m], self.z[..m].to_vec()];
+        let w: Vec<f64> = self.weights[..m].to_vec();
+        let beta = least_squares(&cols, &self.deflection[..m], &w);
+        let line = |i: usize| beta[0] + beta[1] * self.z[i];
+        let e: Vec<f64> = (0..=self.turn)
+            .map(|i| self.deflection[i] - line(i))
+            .collect();
+        let sigma = robust_sigma(&e[..m]).max(1e-300);
+        // the last approach sample still within 4σ of the free line, looking back from the top
+        let mut i = self.turn;
+        while i > 0 && e[i].abs() > 4.0 * sigma {
+            i -= 1;
+        }
+        (self.z[i], sigma)
+    }
+
+    fn pull_off_guess(&self) -> f64 {
+        let (_, sigma) = self.guess;
+        let m = (self.turn * 3 / 10).max(10).min(self.turn.max(1));
+        let cols = vec![vec![1.0; m], self.z[..m].to_vec()];
+        let beta = least_squares(&cols, &self.deflection[..m], &self.weights[..m]);
+        let lowest = (self.turn..self.z.len())
+            .map(|i| self.deflection[i] - beta[0] - beta[1] * self.z[i])
+            .fold(0.0f64, f64::min);
+        (-lowest - 3.0 * sigma).max(0.0) * self.stiffness
+    }
+
+    fn law(&self, set: &[Mechanism], params: &[Param], v: &[f64]) -> SphereContact {
+        let get = |name: &str| params.iter().position(|p| p.name == name).map(|k| v[k]);
+        SphereContact {
+            effective_modulus: self
+                .effective_modulus(get("sample_youngs_modulus").unwrap_or(self.nominal_modulus)),
+            radius: self.radius,
+            yield_pressure: set
+                .contains(&Mechanism::Plasticity)
+                .then(|| get("yield_pressure"))
+                .flatten(),
+            residual_depth: set
+                .contains(&Mechanism::Plasticity)
+                .then(|| get("residual_depth"))
+                .flatten(),
+            work_of_adhesion: if set.contains(&Mechanism::Adhesion) {
+                get("work_of_adhesion").unwrap_or(0.0)
+            } else {
+                0.0
+            },
+            attraction_range: get("attraction_range").unwrap_or(0.0),
+        }
+    }
+
+    /// Deflection (m) and contact flag at every sample.
+    fn solve(&self, set: &[Mechanism], v: &[f64]) -> (Vec<f64>, Vec<bool>) {
+        let params = self.params(set);
+        let law = self.law(set, &params, v);
+        let zc = v[0];
+        let (retract_loop, approach_loop) = (v[2], v[3]);
+        let (zmin, zmax) = self.z_range;
+        let mut history = SphereHistory::default();
+        let mut d = vec![0.0; self.z.len()];
+        let mut touching = vec![false; self.z.len()];
+        for i in 0..self.z.len() {
+            let u = ((zmax - self.z[i]) / (zmax - zmin).max(1e-300)).clamp(0.0, 1.0);
+            let bow = 4.0 * u * (1.0 - u);
+            let z = self.z[i]
+                + if i > self.turn {
+                    retract_loop * bow
+                } else {
+                    -approach_loop * bow
+                };
+            let s = z - zc;
+            let free = if history.in_contact {
+                None
+            } else {
+                self.free_equilibrium(&law, &history, s)
+            };
+            match free.or_else(|| self.contact_equilibrium(&law, &history, s)) {
+                Some((deflection, delta, contact)) => {
+                    if contact {
+                        law.force(delta, &mut history);
+                    } else {
+                        history.in_contact = false;
+                    }
+                    d[i] = deflection;
+                    touching[i] = contact;
+                }
+                None => {
+                    // contact lost: the tip springs back onto the attraction tail
+                    history.in_contact = false;
+                    let (deflection, _, _) = self
+                        .free_equilibrium(&law, &history, s)
+                        .unwrap_or((0.0, s, false));
+                    d[i] = deflection;
+                }
+            }
+        }
+        (d, touching)
+    }
+
+    /// Equilibrium in contact, k d = F(δ), δ = s − d: (deflection, depth, true), or None
+    /// when the contact cannot hold (the adhesion is exceeded).
+    fn contact_equilibrium(
+        &self,
+        law: &SphereContact,
+        history: &SphereHistory,
+        s: f64,
+    ) -> Option<(f64, f64, bool)> {
+        let k = self.stiffness;
+        let surface = law.residual_depth(history).max(0.0);
+        let g = |delta: f64| law.force_at(delta, history) - k * (s - delta);
+        let inside = surface + 1e-18_f64.max(surface * 1e-12);
+        if g(inside) >= 0.0 {
+            return None;
+        }
+        let pull = tribodem_contact_laws::dmt_pull_off_force(law.radius, law.work_of_adhesion);
+        let (mut lo, mut hi) = (inside, s + pull / k + 1e-15);
+        for _ in 0..48 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let delta = 0.5 * (lo + hi);
+        Some((s - delta, delta, true))
+    }
+
+    /// The stable equilibrium out of contact, on the attraction tail: k d = A(g), gap
+    /// g = surface − (s − d); None when there is none (the tip jumps into contact).
+    fn free_equilibrium(
+        &self,
+        law: &SphereContact,
+        history: &SphereHistory,
+        s: f64,
+    ) -> Option<(f64, f64, bool)> {
+        let k = self.stiffness;
+        let q = s - law.residual_depth(history).max(0.0);
+        let pull = tribodem_contact_laws::dmt_pull_off_force(law.radius, law.work_of_adhesion);
+        let d0 = law.attraction_range;
+        if pull == 0.0 || d0 <= 0.0 {
+            return (q <= 0.0).then_some((0.0, s, false));
+        }
+        let h = |g: f64| k * (g + q) - law.attraction(g);
+        // h is smallest where k = 2 F_ad D₀² / (D₀ + g)³; beyond it the root is stable
+        let g_min = ((2.0 * pull * d0 * d0 / k).cbrt() - d0).max(0.0);
+        let far = (-q).max(g_min);
+        if h(g_min) > 0.0 || far <= g_min {
+            return None;
+        }
+        let (mut lo, mut hi) = (g_min, far);
+        for _ in 0..48 {
+            let mid = 0.5 * (lo + hi);
+            if h(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let gap = 0.5 * (lo + hi);
+        Some((gap + q, s - (gap + q), false))
+    }
+}
+
+impl ExperimentModel for AfmModel {
+    fn channel(&self) -> &'static str {
+        "deflection_m"
+    }
+    fn axis(&self) -> &'static str {
+        "z_m"
+    }
+    fn observed(&self) -> &[f64] {
+        &self.deflection
+    }
+    fn axis_values(&self) -> &[f64] {
+        &self.z
+    }
+    fn time(&self) -> &[f64] {
+        &self.time
+    }
+    fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+    fn regressors(&self) -> &[Vec<f64>] {
+        &self.regressors
+    }
+    fn regressor_names(&self) -> Vec<&'static str> {
+        if self.approach_only {
+            vec!["deflection_offset", "virtual_deflection"]
+        } else {
+            vec![
+                "deflection_offset",
+                "virtual_deflection",
+                "deflection_drift",
+            ]
+        }
+    }
+    fn library(&self) -> &'static [Mechanism] {
+        LIBRARY
+    }
+
+    fn params(&self, set: &[Mechanism]) -> Vec<Param> {
+        let span = (self.z_range.1 - self.z_range.0).max(1e-12);
+        let mut p = vec![
+            Param {
+                name: "contact_point",
+                initial: self.guess.0,
+                lower: self.z_range.0 - span,
+                upper: self.z_range.1,
+                log: false,
+                scale: span * 1e-2,
+                neutral: None,
+            },
+            Param {
+                name: "sample_youngs_modulus",
+                initial: self.nominal_modulus,
+                lower: 1.0,
+                upper: 1e13,
+                log: true,
+                scale: 1.0,
+                neutral: None,
+            },
+            Param {
+                name: "piezo_hysteresis_retract",
+                initial: 0.0,
+                lower: -0.2 * span,
+                upper: 0.2 * span,
+                log: false,
+                scale: span * 1e-2,
+                neutral: None,
+            },
+            Param {
+                name: "piezo_hysteresis_approach",
+                initial: 0.0,
+                lower: -0.2 * span,
+                upper: 0.2 * span,
+                log: false,
+                scale: span * 1e-2,
+                neutral: None,
+            },
+        ];
+        if set.contains(&Mechanism::Adhesion) {
+            let w0 = work_of_adhesion_dmt(self.pull_guess, self.radius).max(1e-4);
+            p.push(Param {
+                name: "work_of_adhesion",
+                initial: w0,
+                lower: 1e-6,
+                upper: 100.0,
+                log: true,
+                scale: 1.0,
+                neutral: None,
+            });
+            p.push(Param {
+                name: "attraction_range",
+                initial: 1e-9,
+                lower: 1e-11,
+                upper: 1e-7,
+                log: true,
+                scale: 1.0,
+                neutral: None,
+            });
+        }
+        if set.contains(&Mechanism::Plasticity) {
+            p.push(Param {
+                name: "yield_pressure",
+                initial: 1e9,
+                lower: 1e3,
+                upper: 1e12,
+                log: true,
+                scale: 1.0,
+                neutral: Some(1e12),
+            });
+            p.push(Param {
+                name: "residual_depth",
+                initial: 1e-9,
+                lower: 0.0,
+                upper: span,
+                log: false,
+                scale: span * 1e-2,
+                neutral: None,
+            });
+        }
+        p
+    }
+
+    fn starts(&self, set: &[Mechanism], params: &[Param]) -> Vec<Vec<f64>> {
+        let base: Vec<f64> = params.iter().map(|p| p.initial).collect();
+        let mut starts = vec![base.clone()];
+        // the modulus is often far from its datasheet value: try a decade either side
+        for factor in [0.1, 10.0] {
+            let mut s = base.clone();
+            s[1] *= factor;
+            starts.push(s);
+        }
+        if set.contains(&Mechanism::Plasticity) {
+            let j = params
+                .iter()
+                .position(|p| p.name == "residual_depth")
+                .unwrap_or(0);
+            for depth in [0.5e-9f64, 2e-9, 5e-9] {
+                let mut s = base.clone();
+                s[j] = depth.min(params[j].upper);
+                starts.push(s);
+            }
+        }
+        starts
+    }
+
+    fn scanned(&self, set: &[Mechanism], params: &[Param]) -> Vec<usize> {
+        if set.contains(&Mechanism::Adhesion) {
+            params
+                .iter()
+                .position(|p| p.name == "work_of_adhesion")
+                .into_iter()
+                .collect()
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn physics(&self, set: &[Mechanism], values: &[f64]) -> Vec<f64> {
+        self.solve(set, values).0
+    }
+
+    fn phases(&self, set: &[Mechanism], values: &[f64]) -> Vec<&'static str> {
+        let (_, touching) = self.solve(set, values);
+        touching
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| match (i <= self.turn, c) {
+                (true, false) => "approach",
+                (true, true) => "contact",
+                (false, true) => "retract",
+                (false, false) => "pull-off",
+            })
+            .collect()
+    }
+
+    fn baseline_readings(&self, params: &[Param], values: &[f64]) -> Readings {
+        let mut r = Readings::new();
+        for (p, v) in params.iter().zip(values).take(2) {
+            r.insert(p.name.to_string(), *v);
+        }
+        r
+    }
+
+    fn mechanism_readings(&self, set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings) {
+        let mut values = Readings::new();
+        let mut sigmas = Readings::new();
+        for name in [
+            "work_of_adhesion",
+            "attraction_range",
+            "yield_pressure",
+            "residual_depth",
+        ] {
+            if let (Some(v), Some(s)) = (fit.value(name), fit.sigma(name)) {
+                values.insert(name.to_string(), v);
+                sigmas.insert(name.to_string(), s);
+            }
+        }
+        if set.contains(&Mechanism::Adhesion) {
+            if let Some(w) = fit.value("work_of_adhesion") {
+                let pull = tribodem_contact_laws::dmt_pull_off_force(self.radius, w);
+                values.insert("pull_off_force".into(), pull);
+                values.insert(
+                    "work_of_adhesion_jkr".into(),
+                    work_of_adhesion_jkr(pull, self.radius),
+                );
+            }
+        }
+        (values, sigmas)
+    }
+}

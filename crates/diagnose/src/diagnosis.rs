@@ -1,0 +1,464 @@
+//! The diagnosis of one case: read and check, calibrate the baseline with its instrument
+//! model, fit every candidate set of mechanisms, estimate the noise (level and correlation),
+//! compare the candidates by an information criterion on the effective sample size, locate
+//! the mismatch and report.
+
+use crate::afm::AfmModel;
+use crate::case::{Case, Experiment};
+use crate::indentation::IndentationModel;
+use crate::locate::{windows_folded, windows_in_order, Window};
+use crate::model::{fit_candidate, CandidateFit, ExperimentModel, Mechanism, Readings};
+use crate::samples::{read_samples, spikes, Samples};
+use crate::stats::integrated_time;
+use crate::tribometer::TribometerModel;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::Path;
+
+/// How much better (in criterion units, ≈ 2 ln of a likelihood ratio) a mechanism must make
+/// the fit to be kept: "very strong" evidence on Kass & Raftery's scale.
+pub const MIN_EVIDENCE: f64 = 10.0;
+/// Significance of a residual window, under the chosen model, above which the mismatch is
+/// reported as `unexplained`.
+pub const Z_UNEXPLAINED: f64 = 8.0;
+
+/// One candidate in the ranking.
+#[derive(Clone, Debug, Serialize)]
+pub struct CandidateSummary {
+    /// Mechanisms added to the baseline.
+    pub mechanisms: Vec<String>,
+    /// Residual RMS (channel units).
+    pub rms: f64,
+    /// Bayesian information criterion on the effective sample size (lower is better).
+    pub criterion: f64,
+    /// Fitted mechanism parameters.
+    pub parameters: Readings,
+}
+
+/// The result of a diagnosis (the `--json` report).
+#[derive(Clone, Debug, Serialize)]
+pub struct Diagnosis {
+    /// Case name.
+    pub case: String,
+    /// Experiment kind.
+    pub experiment: String,
+    /// Mechanisms the baseline lacks (vocabulary names; empty: none).
+    pub mechanisms: Vec<String>,
+    /// Their parameters (SI).
+    pub parameters: Readings,
+    /// One-sigma uncertainties, inflated for correlated noise.
+    pub uncertainties: Readings,
+    /// The calibrated baseline's own parameters.
+    pub baseline_parameters: Readings,
+    /// The instrument model as calibrated (offsets, drifts, hum, hysteresis, crosstalk).
+    pub instrument: Readings,
+    /// Where the calibrated baseline misses the recording.
+    pub mismatch: Vec<Window>,
+    /// Residual RMS of the calibrated baseline.
+    pub rms_before: f64,
+    /// Residual RMS of the final model.
+    pub rms_after: f64,
+    /// Noise level (standard deviation of the final residual, channel units).
+    pub noise: f64,
+    /// Integrated correlation time of the noise (samples).
+    pub noise_correlation_samples: f64,
+    /// Effective independent samples.
+    pub effective_samples: f64,
+    /// Samples left out of the fits as spikes (kept in the data).
+    pub spikes_excluded: usize,
+    /// Every candidate, best first.
+    pub candidates: Vec<CandidateSummary>,
+    /// One sentence.
+    pub verdict: String,
+    /// The channel fitted and the axis used.
+    pub channel: String,
+    /// Column the mismatch is measured along.
+    pub axis: String,
+    /// Curves for plots (not serialised).
+    #[serde(skip)]
+    pub curves: Curves,
+}
+
+/// Curves behind the report's plots.
+#[derive(Clone, Debug, Default)]
+pub struct Curves {
+    /// Time (s).
+    pub time: Vec<f64>,
+    /// The axis column.
+    pub axis: Vec<f64>,
+    /// Observed channel.
+    pub observed: Vec<f64>,
+    /// Calibrated baseline.
+    pub baseline: Vec<f64>,
+    /// Final model.
+    pub fitted: Vec<f64>,
+    /// Period of one cycle (s; 0 when the test has none).
+    pub cycle_time: f64,
+}
+
+fn required(case: &Case) -> (Vec<&'static str>, Vec<(&'static str, f64)>) {
+    match case.experiment {
+        Experiment::AfmForceCurve { .. } => (
+            vec!["time_s", "z_m", "deflection_m"],
+            vec![("z_m", 1e-3), ("deflection_m", 1e-3)],
+        ),
+        Experiment::Indentation { .. } => (
+            vec!["time_s", "depth_m", "force_N"],
+            vec![("depth_m", 1e-2), ("force_N", 1e3)],
+        ),
+        Experiment::ReciprocatingFriction { .. } => (
+            vec!["time_s", "position_m", "normal_force_N", "friction_force_N"],
+            vec![
+                ("position_m", 1.0),
+                ("normal_force_N", 1e5),
+                ("friction_force_N", 1e5),
+            ],
+        ),
+    }
+}
+
+/// Read the case's samples and check them.
+pub fn load(case_path: &Path) -> Result<(Case, Samples), String> {
+    let case = Case::load(case_path).map_err(|e| e.to_string())?;
+    let data = case.data_path(case_path);
+    let samples = read_samples(&data)?;
+    let (columns, limits) = required(&case);
+    samples.check(&data, &columns, &limits)?;
+    Ok((case, samples))
+}
+
+/// Diagnose a case file.
+pub fn diagnose_file(case_path: &Path) -> Result<Diagnosis, String> {
+    let (case, samples) = load(case_path)?;
+    Ok(diagnose(&case, &samples))
+}
+
+/// All sets of at most two mechanisms from `library` (the empty set first).
+fn candidate_sets(library: &[Mechanism]) -> Vec<Vec<Mechanism>> {
+    let mut sets = vec![Vec::new()];
+    for (i, a) in library.iter().enumerate() {
+        sets.push(vec![*a]);
+        for b in &library[i + 1..] {
+            sets.push(vec![*a, *b]);
+        }
+    }
+    sets
+}
+
+/// Diagnose loaded samples.
+pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
+    let (model, spikes_excluded, approach_only): (
+        Box<dyn ExperimentModel>,
+        usize,
+        Option<AfmModel>,
+    ) = match case.experiment {
+        Experiment::AfmForceCurve { .. } => {
+            let s = spikes(samples.column("deflection_m").unwrap_or_default(), 8.0);
+            (
+                Box::new(AfmModel::new(case, samples, &s, false)),
+                s.len(),
+                Some(AfmModel::new(case, samples, &s, true)),
+            )
+        }
+        Experiment::Indentation { .. } => {
+            let s = spikes(samples.column("force_N").unwrap_or_default(), 8.0);
+            (
+                Box::new(IndentationModel::new(case, samples, &s)),
+                s.len(),
+                None,
+            )
+        }
+        Experiment::ReciprocatingFriction { .. } => {
+            let mut s = spikes(samples.column("friction_force_N").unwrap_or_default(), 8.0);
+            s.extend(spikes(
+                samples.column("normal_force_N").unwrap_or_default(),
+                8.0,
+            ));
+            s.sort_unstable();
+            s.dedup();
+            (
+                Box::new(TribometerModel::new(case, samples, &s)),
+                s.len(),
+                None,
+            )
+        }
+    };
+    let model = model.as_ref();
+    let sets = candidate_sets(model.library());
+    // level by level, each set warm-started from the fits of its subsets
+    let mut fits: Vec<CandidateFit> = Vec::new();
+    for size in 0..=2 {
+        let level: Vec<&Vec<Mechanism>> = sets.iter().filter(|s| s.len() == size).collect();
+        let done = &fits;
+        let new: Vec<CandidateFit> = level
+            .par_iter()
+            .map(|set| {
+                let warm: Vec<&CandidateFit> = done
+                    .iter()
+                    .filter(|f| {
+                        f.set.len() + 1 == set.len() && f.set.iter().all(|m| set.contains(m))
+                    })
+                    .collect();
+                fit_candidate(model, set, &warm)
+            })
+            .collect();
+        fits.extend(new);
+    }
+    // a second pass seeds every candidate from every other's values: a larger set whose
+    // extra mechanism fitted to nothing may have found a better optimum of the shared ones
+    let seeded: Vec<CandidateFit> = fits
+        .par_iter()
+        .map(|f| {
+            let others: Vec<&CandidateFit> = fits.iter().filter(|o| o.set != f.set).collect();
+            let better = reseed(model, f, &others);
+            if better.rss < f.rss {
+                better
+            } else {
+                f.clone()
+            }
+        })
+        .collect();
+    let fits = seeded;
+    let w = model.weights();
+    let n = w.iter().sum::<f64>();
+    // the noise is what the most flexible candidate leaves
+    let flexible = fits
+        .iter()
+        .min_by(|a, b| a.rss.total_cmp(&b.rss))
+        .expect("the baseline is a candidate");
+    let tau = integrated_time(&weighted(&flexible.residual, w));
+    let n_eff = (n / tau).max(2.0);
+    let criterion = |f: &CandidateFit| {
+        n_eff * (f.rss / n).max(1e-300).ln() + f.parameter_count as f64 * n_eff.ln()
+    };
+    let sigma_noise = flexible.rms(w);
+    let active = |f: &CandidateFit| {
+        f.set
+            .iter()
+            .all(|m| effect(model, f, *m, sigma_noise) >= MIN_EFFECT)
+    };
+    let chosen = select(&fits, &criterion, &active);
+    let baseline = &fits[0];
+    let final_fit = &fits[chosen];
+    let sigma = final_fit.rms(w);
+    let phases = model.phases(&[], &baseline.values);
+    let mismatch = locate(model, case, &baseline.residual, &phases, sigma, tau);
+    let remaining = locate(
+        model,
+        case,
+        &final_fit.residual,
+        &model.phases(&final_fit.set, &final_fit.values),
+        sigma,
+        tau,
+    );
+    let mut mechanisms: Vec<String> = final_fit.set.iter().map(|m| m.name().to_string()).collect();
+    let (mut parameters, sigmas) = model.mechanism_readings(&final_fit.set, final_fit);
+    let uncertainties: Readings = sigmas
+        .into_iter()
+        .map(|(k, v)| (k, v * tau.sqrt()))
+        .collect();
+    if let Some(worst) = remaining.iter().find(|w| w.significance > Z_UNEXPLAINED) {
+        mechanisms.push("unexplained".into());
+        let centre = 0.5 * (worst.start + worst.end);
+        match (worst.axis.as_str(), &case.experiment) {
+            ("position_m", _) => parameters.insert("position".into(), centre),
+            _ => parameters.insert("time".into(), 0.5 * (worst.time.0 + worst.time.1)),
+        };
+    }
+    let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
+    if let Some(approach) = approach_only {
+        // the sample's modulus as AFM analysis software reads it: the approach segment after
+        // the contact point, force offset and contact point fitted (Hertz, rigid probe)
+        let fit = fit_candidate(&approach, &[], &[]);
+        baseline_parameters.insert("sample_youngs_modulus".into(), fit.values[1]);
+        baseline_parameters.insert("contact_point".into(), fit.values[0]);
+        baseline_parameters.insert(
+            "sample_youngs_modulus_both_branches".into(),
+            baseline.values[1],
+        );
+    }
+    let mut instrument = Readings::new();
+    for (name, value) in model.regressor_names().iter().zip(&final_fit.linear) {
+        instrument.insert(name.to_string(), *value);
+    }
+    for name in ["piezo_hysteresis_approach", "piezo_hysteresis_retract"] {
+        if let Some(h) = final_fit.value(name) {
+            instrument.insert(name.into(), h);
+        }
+    }
+    let mut order: Vec<usize> = (0..fits.len()).collect();
+    order.sort_by(|&a, &b| criterion(&fits[a]).total_cmp(&criterion(&fits[b])));
+    let candidates = order
+        .iter()
+        .map(|&k| CandidateSummary {
+            mechanisms: fits[k].set.iter().map(|m| m.name().to_string()).collect(),
+            rms: fits[k].rms(w),
+            criterion: criterion(&fits[k]),
+            parameters: model.mechanism_readings(&fits[k].set, &fits[k]).0,
+        })
+        .collect();
+    let verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
+    Diagnosis {
+        case: case.name.clone(),
+        experiment: experiment_name(case).into(),
+        mechanisms,
+        parameters,
+        uncertainties,
+        baseline_parameters,
+        instrument,
+        mismatch,
+        rms_before: baseline.rms(w),
+        rms_after: final_fit.rms(w),
+        noise: sigma,
+        noise_correlation_samples: tau,
+        effective_samples: n_eff,
+        spikes_excluded,
+        candidates,
+        verdict,
+        channel: model.channel().into(),
+        axis: model.axis().into(),
+        curves: Curves {
+            time: model.time().to_vec(),
+            axis: model.axis_values().to_vec(),
+            observed: model.observed().to_vec(),
+            baseline: baseline.prediction.clone(),
+            fitted: final_fit.prediction.clone(),
+            cycle_time: match case.experiment {
+                Experiment::ReciprocatingFriction { frequency, .. } => 1.0 / frequency,
+                _ => 0.0,
+            },
+        },
+    }
+}
+
+/// One Levenberg–Marquardt pass of `fit`'s set from each of `others`' values.
+fn reseed(
+    model: &dyn ExperimentModel,
+    fit: &CandidateFit,
+    others: &[&CandidateFit],
+) -> CandidateFit {
+    crate::model::refit_from(model, fit, others)
+}
+
+/// How far (in noise σ) the prediction moves somewhere when mechanism `m` is switched off
+/// with every other parameter kept: a mechanism that changes nothing above the noise is not
+/// a finding, however the criterion ranks it.
+fn effect(model: &dyn ExperimentModel, fit: &CandidateFit, m: Mechanism, sigma: f64) -> f64 {
+    let reduced: Vec<Mechanism> = fit.set.iter().copied().filter(|x| *x != m).collect();
+    let params = model.params(&reduced);
+    let values: Vec<f64> = params
+        .iter()
+        .map(|p| fit.value(p.name).unwrap_or(p.initial))
+        .collect();
+    let with = model.physics(&fit.set, &fit.values);
+    let without = model.physics(&reduced, &values);
+    let w = model.weights();
+    with.iter()
+        .zip(&without)
+        .zip(w)
+        .filter(|(_, wi)| **wi > 0.0)
+        .fold(0.0f64, |a, ((x, y), _)| a.max((x - y).abs()))
+        / sigma.max(1e-300)
+}
+
+/// The smallest effect (in σ) a kept mechanism must have somewhere in the recording.
+pub const MIN_EFFECT: f64 = 4.0;
+
+fn weighted(r: &[f64], w: &[f64]) -> Vec<f64> {
+    r.iter()
+        .zip(w)
+        .filter(|(_, wi)| **wi > 0.0)
+        .map(|(x, _)| *x)
+        .collect()
+}
+
+/// The best candidate by criterion among those whose every mechanism acts above the noise,
+/// then pruned: a mechanism stays only if removing it costs at least [`MIN_EVIDENCE`].
+fn select(
+    fits: &[CandidateFit],
+    criterion: &dyn Fn(&CandidateFit) -> f64,
+    active: &dyn Fn(&CandidateFit) -> bool,
+) -> usize {
+    let mut best = (0..fits.len())
+        .filter(|&k| fits[k].set.is_empty() || active(&fits[k]))
+        .min_by(|&a, &b| criterion(&fits[a]).total_cmp(&criterion(&fits[b])))
+        .unwrap_or(0);
+    loop {
+        let current = criterion(&fits[best]);
+        let simpler = fits[best].set.iter().filter_map(|m| {
+            let reduced: Vec<Mechanism> =
+                fits[best].set.iter().copied().filter(|x| x != m).collect();
+            fits.iter().position(|f| f.set == reduced)
+        });
+        let weakest = simpler.min_by(|&a, &b| criterion(&fits[a]).total_cmp(&criterion(&fits[b])));
+        match weakest {
+            Some(k) if criterion(&fits[k]) - current < MIN_EVIDENCE => best = k,
+            _ => return best,
+        }
+    }
+}
+
+fn locate(
+    model: &dyn ExperimentModel,
+    case: &Case,
+    residual: &[f64],
+    phases: &[&'static str],
+    sigma: f64,
+    tau: f64,
+) -> Vec<Window> {
+    let mut w = match case.experiment {
+        Experiment::ReciprocatingFriction {
+            amplitude,
+            frequency,
+            ..
+        } => windows_folded(
+            model.channel(),
+            model.axis_values(),
+            model.time(),
+            residual,
+            model.weights(),
+            amplitude,
+            frequency,
+            sigma,
+            tau,
+        ),
+        _ => windows_in_order(
+            model.channel(),
+            model.axis(),
+            model.axis_values(),
+            model.time(),
+            residual,
+            model.weights(),
+            phases,
+            sigma,
+            tau,
+        ),
+    };
+    w.sort_by(|a, b| b.significance.total_cmp(&a.significance));
+    w.truncate(20);
+    w
+}
+
+fn experiment_name(case: &Case) -> &'static str {
+    match case.experiment {
+        Experiment::AfmForceCurve { .. } => "AfmForceCurve",
+        Experiment::Indentation { .. } => "Indentation",
+        Experiment::ReciprocatingFriction { .. } => "ReciprocatingFriction",
+    }
+}
+
+fn verdict(mechanisms: &[String], parameters: &Readings, before: f64, after: f64) -> String {
+    if mechanisms.is_empty() {
+        return "the calibrated baseline explains the recording to within its noise and artefacts"
+            .into();
+    }
+    let params: Vec<String> = parameters
+        .iter()
+        .map(|(k, v)| format!("{k} = {v:.4e}"))
+        .collect();
+    format!(
+        "the baseline lacks {}: {}; residual RMS {before:.3e} → {after:.3e}",
+        mechanisms.join(" + "),
+        params.join(", ")
+    )
+}

@@ -1,0 +1,331 @@
+//! Ball-on-flat reciprocating friction: the [`SlidingFriction`] law driven by the recorded
+//! stage position under the recorded normal load.
+//!
+//! Instrument model: the normal-load channel is replaced by its periodic part (mean, drift
+//! and the first three stroke harmonics: load runout), which removes its noise and hum; the
+//! friction channel = law + offset + offset drift × t + crosstalk × load + 50 Hz and 60 Hz
+//! mains hum (sine and cosine), all linear.
+
+use crate::case::{Case, Experiment};
+use crate::fit::Param;
+use crate::model::{CandidateFit, ExperimentModel, Mechanism, Readings};
+use crate::samples::Samples;
+use crate::stats::least_squares;
+use std::f64::consts::PI;
+use tribodem_contact_laws::{SlidingFriction, SlidingState};
+
+/// A tribometer recording ready to fit.
+pub struct TribometerModel {
+    time: Vec<f64>,
+    position: Vec<f64>,
+    load: Vec<f64>,
+    friction: Vec<f64>,
+    weights: Vec<f64>,
+    regressors: Vec<Vec<f64>>,
+    /// Stroke amplitude (m).
+    pub amplitude: f64,
+    /// Stroke frequency (Hz).
+    pub frequency: f64,
+    /// First guess of μ: mean |F| / N.
+    mu_guess: f64,
+    cycles: f64,
+}
+
+pub(crate) const LIBRARY: &[Mechanism] = &[
+    Mechanism::MachineCompliance,
+    Mechanism::ViscousFriction,
+    Mechanism::ThirdBody,
+];
+
+fn hum(time: &[f64], hz: f64) -> [Vec<f64>; 2] {
+    [
+        time.iter().map(|t| (2.0 * PI * hz * t).sin()).collect(),
+        time.iter().map(|t| (2.0 * PI * hz * t).cos()).collect(),
+    ]
+}
+
+impl TribometerModel {
+    /// Build from a case and its samples; `spikes` (of either force channel) get weight 0.
+    pub fn new(case: &Case, samples: &Samples, spikes: &[usize]) -> TribometerModel {
+        let Experiment::ReciprocatingFriction {
+            amplitude,
+            frequency,
+            ..
+        } = case.experiment
+        else {
+            unreachable!("a tribometer model is built for a friction case")
+        };
+        let time = samples.column("time_s").unwrap_or_default().to_vec();
+        let position = samples.column("position_m").unwrap_or_default().to_vec();
+        let normal = samples
+            .column("normal_force_N")
+            .unwrap_or_default()
+            .to_vec();
+        let friction = samples
+            .column("friction_force_N")
+            .unwrap_or_default()
+            .to_vec();
+        let n = time.len();
+        let mut weights = vec![1.0; n];
+        for &i in spikes {
+            weights[i] = 0.0;
+        }
+        let load = periodic_load(&time, &normal, frequency, &weights);
+        let [s50, c50] = hum(&time, 50.0);
+        let [s60, c60] = hum(&time, 60.0);
+        let regressors = vec![vec![1.0; n], time.clone(), load.clone(), s50, c50, s60, c60];
+        let mu_guess =
+            friction.iter().map(|f| f.abs()).sum::<f64>() / load.iter().sum::<f64>().max(1e-300);
+        let cycles = (time[n - 1] - time[0]) * frequency;
+        TribometerModel {
+            time,
+            position,
+            load,
+            friction,
+            weights,
+            regressors,
+            amplitude,
+            frequency,
+            mu_guess,
+            cycles,
+        }
+    }
+
+    fn law(&self, set: &[Mechanism], params: &[Param], v: &[f64]) -> SlidingFriction {
+        let get = |name: &str| params.iter().position(|p| p.name == name).map(|k| v[k]);
+        SlidingFriction {
+            friction_coefficient: v[0],
+            viscous_coefficient: if set.contains(&Mechanism::ViscousFriction) {
+                get("viscous_coefficient").unwrap_or(0.0)
+            } else {
+                0.0
+            },
+            third_body: if set.contains(&Mechanism::ThirdBody) {
+                Some((
+                    get("steady_friction").unwrap_or(v[0]),
+                    get("decay_cycles").unwrap_or(1.0),
+                ))
+            } else {
+                None
+            },
+            tangential_stiffness: if set.contains(&Mechanism::MachineCompliance) {
+                get("tangential_stiffness")
+            } else {
+                None
+            },
+        }
+    }
+
+    /// Friction force (N) at every sample.
+    fn forces(&self, set: &[Mechanism], v: &[f64]) -> Vec<f64> {
+        let params = self.params(set);
+        let law = self.law(set, &params, v);
+        let cycle = 4.0 * self.amplitude;
+        let n = self.time.len();
+        let mut out = Vec::with_capacity(n);
+        // the first motion fixes the sign of the slip the recording starts in
+        let first = self
+            .position
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .find(|d| *d != 0.0)
+            .unwrap_or(0.0);
+        let mut state = SlidingState {
+            force: first.signum() * law.coefficient(0.0, 0.0) * self.load[0],
+            distance: 0.0,
+        };
+        out.push(state.force);
+        for i in 1..n {
+            let dx = self.position[i] - self.position[i - 1];
+            let dt = self.time[i] - self.time[i - 1];
+            out.push(law.step(&mut state, dx, dt, self.load[i], cycle));
+        }
+        out
+    }
+}
+
+/// The periodic part of the load channel: mean, drift, three stroke harmonics.
+fn periodic_load(time: &[f64], normal: &[f64], frequency: f64, w: &[f64]) -> Vec<f64> {
+    let n = time.len();
+    let mut cols = vec![vec![1.0; n], time.to_vec()];
+    for h in 1..=3 {
+        let [s, c] = hum(time, h as f64 * frequency);
+        cols.push(s);
+        cols.push(c);
+    }
+    let beta = least_squares(&cols, normal, w);
+    (0..n)
+        .map(|i| cols.iter().zip(&beta).map(|(c, b)| c[i] * b).sum())
+        .collect()
+}
+
+impl ExperimentModel for TribometerModel {
+    fn channel(&self) -> &'static str {
+        "friction_force_N"
+    }
+    fn axis(&self) -> &'static str {
+        "position_m"
+    }
+    fn observed(&self) -> &[f64] {
+        &self.friction
+    }
+    fn axis_values(&self) -> &[f64] {
+        &self.position
+    }
+    fn time(&self) -> &[f64] {
+        &self.time
+    }
+    fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+    fn regressors(&self) -> &[Vec<f64>] {
+        &self.regressors
+    }
+    fn regressor_names(&self) -> Vec<&'static str> {
+        vec![
+            "friction_offset",
+            "friction_offset_drift",
+            "load_crosstalk",
+            "hum_50hz_sin",
+            "hum_50hz_cos",
+            "hum_60hz_sin",
+            "hum_60hz_cos",
+        ]
+    }
+    fn library(&self) -> &'static [Mechanism] {
+        LIBRARY
+    }
+
+    fn params(&self, set: &[Mechanism]) -> Vec<Param> {
+        let mu = self.mu_guess.clamp(0.01, 2.0);
+        let mut p = vec![Param {
+            name: "friction_coefficient",
+            initial: mu,
+            lower: 0.0,
+            upper: 5.0,
+            log: false,
+            scale: 0.01,
+            neutral: None,
+        }];
+        if set.contains(&Mechanism::MachineCompliance) {
+            // a reversal over a tenth of the stroke
+            let load = self.load.iter().sum::<f64>() / self.load.len() as f64;
+            let k = 2.0 * mu * load / (0.1 * self.amplitude);
+            p.push(Param {
+                name: "tangential_stiffness",
+                initial: k,
+                lower: 1.0,
+                upper: 1e12,
+                log: true,
+                scale: 1.0,
+                neutral: Some(1e12),
+            });
+        }
+        if set.contains(&Mechanism::ViscousFriction) {
+            let vmax = 2.0 * PI * self.frequency * self.amplitude;
+            p.push(Param {
+                name: "viscous_coefficient",
+                initial: 0.05 * mu / vmax,
+                lower: -10.0 * mu / vmax,
+                upper: 1e4,
+                log: false,
+                scale: 0.01 * mu / vmax,
+                neutral: Some(0.0),
+            });
+        }
+        if set.contains(&Mechanism::ThirdBody) {
+            p.push(Param {
+                name: "steady_friction",
+                initial: mu,
+                lower: 0.0,
+                upper: 5.0,
+                log: false,
+                scale: 0.01,
+                neutral: None,
+            });
+            p.push(Param {
+                name: "decay_cycles",
+                initial: (self.cycles / 4.0).max(0.5),
+                lower: 0.05,
+                upper: 100.0 * self.cycles,
+                log: true,
+                scale: 1.0,
+                neutral: None,
+            });
+        }
+        p
+    }
+
+    fn starts(&self, set: &[Mechanism], params: &[Param]) -> Vec<Vec<f64>> {
+        let base: Vec<f64> = params.iter().map(|p| p.initial).collect();
+        let mut starts = vec![base.clone()];
+        if let Some(j) = params.iter().position(|p| p.name == "tangential_stiffness") {
+            for f in [0.1, 10.0] {
+                let mut s = base.clone();
+                s[j] *= f;
+                starts.push(s);
+            }
+        }
+        if set.contains(&Mechanism::ThirdBody) {
+            let j = params
+                .iter()
+                .position(|p| p.name == "decay_cycles")
+                .unwrap_or(0);
+            for f in [0.1, 1.0] {
+                let mut s = base.clone();
+                s[j] = (self.cycles * f).max(0.5);
+                starts.push(s);
+            }
+        }
+        starts
+    }
+
+    fn physics(&self, set: &[Mechanism], values: &[f64]) -> Vec<f64> {
+        self.forces(set, values)
+    }
+
+    fn phases(&self, _set: &[Mechanism], _values: &[f64]) -> Vec<&'static str> {
+        self.position
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                let next = self.position.get(i + 1).copied().unwrap_or(*x);
+                let prev = if i > 0 { self.position[i - 1] } else { *x };
+                let v = next - prev;
+                if x.abs() > 0.9 * self.amplitude {
+                    "reversal"
+                } else if v >= 0.0 {
+                    "forward stroke"
+                } else {
+                    "backward stroke"
+                }
+            })
+            .collect()
+    }
+
+    fn baseline_readings(&self, _params: &[Param], values: &[f64]) -> Readings {
+        [("friction_coefficient".to_string(), values[0])]
+            .into_iter()
+            .collect()
+    }
+
+    fn mechanism_readings(&self, _set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings) {
+        let mut values = Readings::new();
+        let mut sigmas = Readings::new();
+        for name in [
+            "tangential_stiffness",
+            "viscous_coefficient",
+            "steady_friction",
+            "decay_cycles",
+        ] {
+            if let (Some(v), Some(s)) = (fit.value(name), fit.sigma(name)) {
+                values.insert(name.to_string(), v);
+                sigmas.insert(name.to_string(), s);
+            }
+        }
+        if fit.set.contains(&Mechanism::ThirdBody) {
+            values.insert("initial_friction".into(), fit.values[0]);
+        }
+        (values, sigmas)
+    }
+}
