@@ -362,7 +362,7 @@ fn effect(model: &dyn ExperimentModel, fit: &CandidateFit, m: Mechanism, sigma: 
 }
 
 /// The smallest effect (in σ) a kept mechanism must have somewhere in the recording.
-pub const MIN_EFFECT: f64 = 4.0;
+pub const MIN_EFFECT: f64 = 2.0;
 
 fn weighted(r: &[f64], w: &[f64]) -> Vec<f64> {
     r.iter()

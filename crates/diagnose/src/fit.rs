@@ -118,7 +118,13 @@ where
     if jac.is_empty() && p > 0 {
         jac = jacobian(params, &u, &r, &values, &residual);
     }
-    let (jtj, _) = normal_equations(&jac, &r);
+    let (mut jtj, _) = normal_equations(&jac, &r);
+    // a parameter the data does not constrain leaves JᵀJ singular: a tiny ridge keeps the
+    // others' uncertainties finite (its own comes out huge, as it should)
+    let largest = (0..p).map(|j| jtj[j][j]).fold(0.0f64, f64::max);
+    for j in 0..p {
+        jtj[j][j] += 1e-12 * largest.max(1e-300);
+    }
     let n = r.len().max(p + 1);
     let s2 = rss / (n - p) as f64;
     let cov = inverse(&jtj);

@@ -33,20 +33,34 @@ pub struct IndentationModel {
 
 pub(crate) const LIBRARY: &[Mechanism] = &[Mechanism::Adhesion, Mechanism::Plasticity];
 
-/// The continuous two-segment ramp through the apex that best fits `depth(t)`.
+/// The continuous two-segment ramp (load, unload) that best fits `depth(t)`, with its apex
+/// time searched to a tenth of a sample around the sample `turn`: an apex placed a few
+/// samples late would pass for a faster unloading.
 fn commanded_motion(time: &[f64], depth: &[f64], turn: usize) -> Vec<f64> {
-    let t0 = time[turn];
     let n = time.len();
-    let up: Vec<f64> = time.iter().map(|t| (t - t0).min(0.0)).collect();
-    let down: Vec<f64> = time.iter().map(|t| (t - t0).max(0.0)).collect();
-    let beta = least_squares(
-        &[vec![1.0; n], up.clone(), down.clone()],
-        depth,
-        &vec![1.0; n],
-    );
-    (0..n)
-        .map(|i| beta[0] + beta[1] * up[i] + beta[2] * down[i])
-        .collect()
+    let ramp = |t0: f64| -> (f64, Vec<f64>) {
+        let up: Vec<f64> = time.iter().map(|t| (t - t0).min(0.0)).collect();
+        let down: Vec<f64> = time.iter().map(|t| (t - t0).max(0.0)).collect();
+        let beta = least_squares(
+            &[vec![1.0; n], up.clone(), down.clone()],
+            depth,
+            &vec![1.0; n],
+        );
+        let fit: Vec<f64> = (0..n)
+            .map(|i| beta[0] + beta[1] * up[i] + beta[2] * down[i])
+            .collect();
+        let rss = fit.iter().zip(depth).map(|(f, d)| (f - d) * (f - d)).sum();
+        (rss, fit)
+    };
+    let dt = (time[n - 1] - time[0]) / (n - 1).max(1) as f64;
+    let mut best = ramp(time[turn]);
+    for k in -300..=300 {
+        let candidate = ramp(time[turn] + k as f64 * 0.1 * dt);
+        if candidate.0 < best.0 {
+            best = candidate;
+        }
+    }
+    best.1
 }
 
 impl IndentationModel {

@@ -123,6 +123,16 @@ fn table(rows: &[Vec<String>], header: &[&str]) -> String {
 pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     plots(d, dir)?;
+    let c = &d.curves;
+    let mut csv = format!("time_s,{},{},baseline,fitted\n", d.axis, d.channel);
+    for i in 0..c.time.len() {
+        let _ = writeln!(
+            csv,
+            "{:e},{:e},{:e},{:e},{:e}",
+            c.time[i], c.axis[i], c.observed[i], c.baseline[i], c.fitted[i]
+        );
+    }
+    std::fs::write(dir.join("curves.csv"), csv)?;
     let mut html = String::new();
     let _ = write!(
         html,
@@ -232,6 +242,6 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
         &cands,
         &["mechanisms", "rms", "criterion", "parameters"],
     ));
-    html.push_str("</body></html>\n");
+    html.push_str("<p>The curves behind the plots: <a href=\"curves.csv\">curves.csv</a>.</p></body></html>\n");
     std::fs::write(dir.join("index.html"), html)
 }

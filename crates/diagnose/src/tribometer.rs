@@ -29,12 +29,14 @@ pub struct TribometerModel {
     /// First guess of μ: mean |F| / N.
     mu_guess: f64,
     cycles: f64,
+    /// Coefficient of variation of the sliding speed (0 for triangle motion).
+    speed_spread: f64,
 }
 
 pub(crate) const LIBRARY: &[Mechanism] = &[
     Mechanism::MachineCompliance,
-    Mechanism::ViscousFriction,
     Mechanism::ThirdBody,
+    Mechanism::ViscousFriction,
 ];
 
 fn hum(time: &[f64], hz: f64) -> [Vec<f64>; 2] {
@@ -77,6 +79,13 @@ impl TribometerModel {
         let mu_guess =
             friction.iter().map(|f| f.abs()).sum::<f64>() / load.iter().sum::<f64>().max(1e-300);
         let cycles = (time[n - 1] - time[0]) * frequency;
+        let speeds: Vec<f64> = (1..n)
+            .map(|i| ((position[i] - position[i - 1]) / (time[i] - time[i - 1])).abs())
+            .collect();
+        let mean = speeds.iter().sum::<f64>() / speeds.len().max(1) as f64;
+        let var =
+            speeds.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / speeds.len().max(1) as f64;
+        let speed_spread = var.sqrt() / mean.max(1e-300);
         TribometerModel {
             time,
             position,
@@ -88,6 +97,7 @@ impl TribometerModel {
             frequency,
             mu_guess,
             cycles,
+            speed_spread,
         }
     }
 
@@ -123,17 +133,8 @@ impl TribometerModel {
         let cycle = 4.0 * self.amplitude;
         let n = self.time.len();
         let mut out = Vec::with_capacity(n);
-        // the first motion fixes the sign of the slip the recording starts in
-        let first = self
-            .position
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .find(|d| *d != 0.0)
-            .unwrap_or(0.0);
-        let mut state = SlidingState {
-            force: first.signum() * law.coefficient(0.0, 0.0) * self.load[0],
-            distance: 0.0,
-        };
+        // the test starts from rest: the holder's spring unloaded
+        let mut state = SlidingState::default();
         out.push(state.force);
         for i in 1..n {
             let dx = self.position[i] - self.position[i - 1];
@@ -193,7 +194,13 @@ impl ExperimentModel for TribometerModel {
         ]
     }
     fn library(&self) -> &'static [Mechanism] {
-        LIBRARY
+        // at one sliding speed (triangle motion) a rate-dependent friction is the same as a
+        // larger Coulomb coefficient: it cannot be told apart, so it is not a candidate
+        if self.speed_spread < 0.05 {
+            &LIBRARY[..2]
+        } else {
+            LIBRARY
+        }
     }
 
     fn params(&self, set: &[Mechanism]) -> Vec<Param> {
