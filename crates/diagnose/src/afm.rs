@@ -68,7 +68,7 @@ impl AfmModel {
             }
         }
         let regressors = if approach_only {
-            vec![vec![1.0; n], z.clone()]
+            vec![vec![1.0; n]]
         } else {
             vec![vec![1.0; n], z.clone(), time.clone()]
         };
@@ -225,16 +225,7 @@ impl AfmModel {
             return None;
         }
         let pull = tribodem_contact_laws::dmt_pull_off_force(law.radius, law.work_of_adhesion);
-        let (mut lo, mut hi) = (inside, s + pull / k + 1e-15);
-        for _ in 0..48 {
-            let mid = 0.5 * (lo + hi);
-            if g(mid) > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        let delta = 0.5 * (lo + hi);
+        let delta = root_increasing(g, inside, s + pull / k + 1e-15);
         Some((s - delta, delta, true))
     }
 
@@ -260,18 +251,46 @@ impl AfmModel {
         if h(g_min) > 0.0 || far <= g_min {
             return None;
         }
-        let (mut lo, mut hi) = (g_min, far);
-        for _ in 0..48 {
-            let mid = 0.5 * (lo + hi);
-            if h(mid) > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        let gap = 0.5 * (lo + hi);
+        let gap = root_increasing(h, g_min, far);
         Some((gap + q, s - (gap + q), false))
     }
+}
+
+/// The root of an increasing function `f` with f(lo) ≤ 0 ≤ f(hi), by regula falsi with the
+/// Illinois modification (a dozen evaluations where bisection takes fifty).
+fn root_increasing(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let (mut flo, mut fhi) = (f(lo), f(hi));
+    if flo >= 0.0 {
+        return lo;
+    }
+    if fhi <= 0.0 {
+        return hi;
+    }
+    let mut side = 0;
+    for _ in 0..60 {
+        let x = (lo * fhi - hi * flo) / (fhi - flo);
+        let x = if x > lo && x < hi { x } else { 0.5 * (lo + hi) };
+        let fx = f(x);
+        if fx > 0.0 {
+            hi = x;
+            fhi = fx;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = x;
+            flo = fx;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        }
+        if hi - lo <= 1e-13 * hi.abs().max(lo.abs()).max(1e-30) {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 impl ExperimentModel for AfmModel {
@@ -482,4 +501,75 @@ impl ExperimentModel for AfmModel {
         }
         (values, sigmas)
     }
+}
+
+/// The sample's Young's modulus as AFM analysis software reads it from the approach segment
+/// (nanite's `hertz_para`, JPK's and Asylum's Hertz fits): the indentation is the measured
+/// tip–sample separation δ = (z − z_c) − (d − d₀), the force k (d − d₀) = (4/3) E* √R δ^{3/2}
+/// for δ > 0, with the contact point z_c, the force offset d₀ and E fitted. The contact
+/// point is searched over a grid of the approach travel (a local fit from a poor guess
+/// lands on the wrong branch). Returns (E, z_c, d₀).
+pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) -> (f64, f64, f64) {
+    let model = AfmModel::new(case, samples, spikes, true);
+    let turn = model.turn;
+    let z = &model.z[..=turn];
+    let d = &model.deflection[..=turn];
+    let w = &model.weights[..=turn];
+    let (k, r) = (model.stiffness, model.radius);
+    let e_star = |e: f64| model.effective_modulus(e);
+    let residual = |v: &[f64]| -> Vec<f64> {
+        let (zc, e, d0) = (v[0], v[1], v[2]);
+        let c = 4.0 / 3.0 * e_star(e) * r.sqrt();
+        (0..z.len())
+            .map(|i| {
+                let delta = ((z[i] - zc) - (d[i] - d0)).max(0.0);
+                (d0 + c * delta * delta.sqrt() / k - d[i]) * w[i].sqrt()
+            })
+            .collect()
+    };
+    let span = (z[turn] - z[0]).abs().max(1e-12);
+    let sigma = model.guess.1.max(1e-15);
+    let params = [
+        Param {
+            name: "contact_point",
+            initial: 0.0,
+            lower: z[0] - span,
+            upper: z[turn],
+            log: false,
+            scale: span * 1e-3,
+            neutral: None,
+        },
+        Param {
+            name: "sample_youngs_modulus",
+            initial: 1.0,
+            lower: 1e-3,
+            upper: 1e13,
+            log: true,
+            scale: 1.0,
+            neutral: None,
+        },
+        Param {
+            name: "deflection_offset",
+            initial: 0.0,
+            lower: -1.0,
+            upper: 1.0,
+            log: false,
+            scale: sigma,
+            neutral: None,
+        },
+    ];
+    let offset = crate::stats::median(&mut d[..(turn / 5).max(1)].to_vec());
+    let mut best: Option<crate::fit::FitResult> = None;
+    for g in 0..24 {
+        let zc = z[0] + span * (g as f64 + 0.5) / 24.0;
+        for e in [1e2, 1e4, 1e6, 1e8, 1e10] {
+            let fit = crate::fit::levenberg_marquardt(&params, &[zc, e, offset], residual, 40);
+            if best.as_ref().is_none_or(|b| fit.rss < b.rss) {
+                best = Some(fit);
+            }
+        }
+    }
+    let best = best.expect("the grid is not empty");
+    let polished = crate::fit::levenberg_marquardt(&params, &best.values, residual, 100);
+    (polished.values[1], polished.values[0], polished.values[2])
 }

@@ -150,14 +150,14 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
     let (model, spikes_excluded, approach_only): (
         Box<dyn ExperimentModel>,
         usize,
-        Option<AfmModel>,
+        Option<Vec<usize>>,
     ) = match case.experiment {
         Experiment::AfmForceCurve { .. } => {
             let s = spikes(samples.column("deflection_m").unwrap_or_default(), 8.0);
             (
                 Box::new(AfmModel::new(case, samples, &s, false)),
                 s.len(),
-                Some(AfmModel::new(case, samples, &s, true)),
+                Some(s.clone()),
             )
         }
         Experiment::Indentation { .. } => {
@@ -266,12 +266,12 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         };
     }
     let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
-    if let Some(approach) = approach_only {
+    if let Some(spikes_afm) = &approach_only {
         // the sample's modulus as AFM analysis software reads it: the approach segment after
         // the contact point, force offset and contact point fitted (Hertz, rigid probe)
-        let fit = fit_candidate(&approach, &[], &[]);
-        baseline_parameters.insert("sample_youngs_modulus".into(), fit.values[1]);
-        baseline_parameters.insert("contact_point".into(), fit.values[0]);
+        let (e, zc, _) = crate::afm::approach_hertz_modulus(case, samples, spikes_afm);
+        baseline_parameters.insert("sample_youngs_modulus".into(), e);
+        baseline_parameters.insert("contact_point_approach".into(), zc);
         baseline_parameters.insert(
             "sample_youngs_modulus_both_branches".into(),
             baseline.values[1],
