@@ -79,3 +79,76 @@ pub fn diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// Arguments of `tribodem diagnose-bench`.
+#[derive(Args, Debug)]
+pub struct DiagnoseBenchArgs {
+    /// Number of synthetic cases (AFM, indentation and tribometer in turn).
+    #[arg(long, default_value_t = 30)]
+    pub count: usize,
+    /// Seed of the suite.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Also write each case (case.ron, recording.csv, truth.json) under this folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write the scores as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// Run `tribodem diagnose-bench`: attribution and false-positive rates on generated cases.
+pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
+    use tribodem_diagnose::synth;
+    let mut scores = Vec::new();
+    for i in 0..args.count {
+        let case = synth::case(args.seed, i);
+        if let Some(dir) = &args.out {
+            synth::write(&case, &dir.join(&case.case.name))?;
+        }
+        let start = std::time::Instant::now();
+        let d = tribodem_diagnose::diagnose(&case.case, &case.samples);
+        let s = synth::score(&case, &d);
+        println!(
+            "{:<32} truth {:<40} found {:<40} {} {} ({:.1} s)",
+            s.case,
+            format!("{:?}", s.truth),
+            format!("{:?}", s.found),
+            if s.attributed { "ok" } else { "WRONG" },
+            if s.parameters_ok {
+                "params ok"
+            } else if s.attributed {
+                "params off"
+            } else {
+                ""
+            },
+            start.elapsed().as_secs_f64()
+        );
+        scores.push(s);
+    }
+    let effects: Vec<_> = scores.iter().filter(|s| !s.truth.is_empty()).collect();
+    let controls: Vec<_> = scores.iter().filter(|s| s.truth.is_empty()).collect();
+    let rate = |n: usize, d: usize| {
+        if d == 0 {
+            f64::NAN
+        } else {
+            n as f64 / d as f64
+        }
+    };
+    let attributed = effects.iter().filter(|s| s.attributed).count();
+    let params = effects.iter().filter(|s| s.parameters_ok).count();
+    let false_pos = controls.iter().filter(|s| !s.found.is_empty()).count();
+    println!(
+        "attribution rate {attributed}/{} = {:.2}; parameters within tolerance {params}/{} = {:.2}; false-positive rate on controls {false_pos}/{} = {:.2}",
+        effects.len(),
+        rate(attributed, effects.len()),
+        effects.len(),
+        rate(params, effects.len()),
+        controls.len(),
+        rate(false_pos, controls.len())
+    );
+    if let Some(path) = &args.json {
+        std::fs::write(path, serde_json::to_string_pretty(&scores)?)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -52,6 +52,9 @@ enum Command {
     /// Diagnose a lab recording against a model: calibrate the baseline with its instrument,
     /// locate the mismatch, attribute it to a mechanism, refit and report.
     Diagnose(diagnose::DiagnoseArgs),
+    /// Generate lab-like cases with known contents and score the diagnosis on them
+    /// (attribution rate, false-positive rate).
+    DiagnoseBench(diagnose::DiagnoseBenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => render::plot(args),
         Command::MaterialTest(args) => calibrate::material_test(args),
         Command::Diagnose(args) => diagnose::diagnose(args),
+        Command::DiagnoseBench(args) => diagnose::bench(args),
     };
     match result {
         Ok(code) => code,

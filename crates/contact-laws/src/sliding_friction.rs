@@ -59,6 +59,12 @@ impl SlidingFriction {
         state.distance += dx.abs();
         let speed = if dt > 0.0 { dx.abs() / dt } else { 0.0 };
         let limit = self.coefficient(speed, state.distance / cycle_length) * normal.max(0.0);
+        // a negative coefficient (a fit exploring velocity weakening) or a NaN holds no force
+        let limit = if limit.is_finite() {
+            limit.max(0.0)
+        } else {
+            0.0
+        };
         state.force = match self.tangential_stiffness {
             Some(k) => (state.force + k * dx).clamp(-limit, limit),
             None if dx > 0.0 => limit,

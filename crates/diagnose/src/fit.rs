@@ -122,8 +122,8 @@ where
     // a parameter the data does not constrain leaves JᵀJ singular: a tiny ridge keeps the
     // others' uncertainties finite (its own comes out huge, as it should)
     let largest = (0..p).map(|j| jtj[j][j]).fold(0.0f64, f64::max);
-    for j in 0..p {
-        jtj[j][j] += 1e-12 * largest.max(1e-300);
+    for (j, row) in jtj.iter_mut().enumerate() {
+        row[j] += 1e-12 * largest.max(1e-300);
     }
     let n = r.len().max(p + 1);
     let s2 = rss / (n - p) as f64;
@@ -201,7 +201,8 @@ pub fn golden_refine<F>(values: &mut [f64], j: usize, lo: f64, hi: f64, log: boo
 where
     F: Fn(&[f64]) -> f64,
 {
-    let (to, from): (fn(f64) -> f64, fn(f64) -> f64) = if log {
+    type Map = fn(f64) -> f64;
+    let (to, from): (Map, Map) = if log {
         (f64::ln, f64::exp)
     } else {
         (|x| x, |x| x)
@@ -236,53 +237,6 @@ where
     let candidate = eval(best, &mut v);
     if candidate < current {
         values[j] = from(best);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fits_an_exponential_decay() {
-        let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.05).collect();
-        let y: Vec<f64> = t.iter().map(|x| 3.0 * (-x / 2.5).exp()).collect();
-        let params = [
-            Param {
-                name: "a",
-                initial: 1.0,
-                lower: 0.0,
-                upper: 10.0,
-                log: false,
-                scale: 1.0,
-                neutral: None,
-            },
-            Param {
-                name: "tau",
-                initial: 0.5,
-                lower: 1e-3,
-                upper: 100.0,
-                log: true,
-                scale: 1.0,
-                neutral: None,
-            },
-        ];
-        let fit = levenberg_marquardt(
-            &params,
-            &[1.0, 0.5],
-            |v| {
-                t.iter()
-                    .zip(&y)
-                    .map(|(x, yy)| v[0] * (-x / v[1]).exp() - yy)
-                    .collect()
-            },
-            100,
-        );
-        assert!(
-            (fit.values[0] - 3.0).abs() < 1e-6 && (fit.values[1] - 2.5).abs() < 1e-6,
-            "{:?}",
-            fit.values
-        );
     }
 }
 
@@ -359,4 +313,51 @@ where
     }
     simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
     values(&simplex[0].0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fits_an_exponential_decay() {
+        let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.05).collect();
+        let y: Vec<f64> = t.iter().map(|x| 3.0 * (-x / 2.5).exp()).collect();
+        let params = [
+            Param {
+                name: "a",
+                initial: 1.0,
+                lower: 0.0,
+                upper: 10.0,
+                log: false,
+                scale: 1.0,
+                neutral: None,
+            },
+            Param {
+                name: "tau",
+                initial: 0.5,
+                lower: 1e-3,
+                upper: 100.0,
+                log: true,
+                scale: 1.0,
+                neutral: None,
+            },
+        ];
+        let fit = levenberg_marquardt(
+            &params,
+            &[1.0, 0.5],
+            |v| {
+                t.iter()
+                    .zip(&y)
+                    .map(|(x, yy)| v[0] * (-x / v[1]).exp() - yy)
+                    .collect()
+            },
+            100,
+        );
+        assert!(
+            (fit.values[0] - 3.0).abs() < 1e-6 && (fit.values[1] - 2.5).abs() < 1e-6,
+            "{:?}",
+            fit.values
+        );
+    }
 }

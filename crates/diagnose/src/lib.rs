@@ -20,6 +20,7 @@ pub mod model;
 pub mod report;
 pub mod samples;
 pub mod stats;
+pub mod synth;
 pub mod tribometer;
 
 pub use case::Case;

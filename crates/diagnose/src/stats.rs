@@ -88,17 +88,14 @@ pub fn least_squares(columns: &[Vec<f64>], y: &[f64], w: &[f64]) -> Vec<f64> {
         for j in 0..m {
             let aj = columns[j][i] / scale[j] * w[i];
             aty[j] += aj * y[i];
-            for k in 0..=j {
+            for k in 0..m {
                 ata[j][k] += aj * columns[k][i] / scale[k];
             }
         }
     }
     let trace: f64 = (0..m).map(|j| ata[j][j]).sum::<f64>() / m as f64;
-    for j in 0..m {
-        for k in 0..j {
-            ata[k][j] = ata[j][k];
-        }
-        ata[j][j] += 1e-10 * trace.max(1e-300);
+    for (j, row) in ata.iter_mut().enumerate() {
+        row[j] += 1e-10 * trace.max(1e-300);
     }
     let beta = solve(ata, aty).unwrap_or_else(|| vec![0.0; m]);
     beta.iter().zip(&scale).map(|(b, s)| b / s).collect()
@@ -114,10 +111,11 @@ pub fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         }
         a.swap(c, p);
         b.swap(c, p);
+        let pivot = a[c].clone();
         for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            for k in c..n {
-                a[r][k] -= f * a[c][k];
+            let f = a[r][c] / pivot[c];
+            for (x, p) in a[r].iter_mut().zip(&pivot).skip(c) {
+                *x -= f * p;
             }
             b[r] -= f * b[c];
         }

@@ -1,0 +1,496 @@
+//! A generator of lab-like recordings with known contents, to measure how often the
+//! diagnosis names the right mechanisms (and how often it invents one) on cases it was not
+//! tuned on: random experiment settings, random instrument artefacts — correlated (AR(1))
+//! noise, offsets and drifts, spikes, virtual deflection and a piezo hysteresis whose shape
+//! (a half sine) is not the diagnosis's parabola, mains hum with its 100 Hz harmonic (the
+//! diagnosis fits 50 and 60 Hz only), load runout, crosstalk — and zero, one or two effects
+//! of random strength.
+//!
+//! The effects are produced with the toolkit's own contact and friction laws, so these cases
+//! test the instrument model, the noise handling and the model selection, not a mismatch of
+//! model form; the public cases (made by someone else) are the test of that.
+
+use crate::case::Case;
+use crate::samples::Samples;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::fmt::Write;
+use tribodem_contact_laws::{SlidingFriction, SlidingState, SphereContact, SphereHistory};
+
+/// What a synthetic case holds.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Truth {
+    /// Mechanisms put in (vocabulary names).
+    pub mechanisms: Vec<String>,
+    /// Their parameters (SI).
+    pub parameters: BTreeMap<String, f64>,
+}
+
+/// A generated case: its file text, its samples and what is in it.
+pub struct SynthCase {
+    /// `case.ron` text (data: `recording.csv`).
+    pub case_ron: String,
+    /// The parsed case.
+    pub case: Case,
+    /// The samples.
+    pub samples: Samples,
+    /// The truth.
+    pub truth: Truth,
+}
+
+/// splitmix64 with Box–Muller normals: small, seedable, reproducible.
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [a, b).
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.uniform()
+    }
+    /// Log-uniform in [a, b).
+    pub fn log_range(&mut self, a: f64, b: f64) -> f64 {
+        (a.ln() + (b.ln() - a.ln()) * self.uniform()).exp()
+    }
+    /// Standard normal.
+    pub fn normal(&mut self) -> f64 {
+        let u = self.uniform().max(1e-300);
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (2.0 * PI * v).cos()
+    }
+    /// True with probability p.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.uniform() < p
+    }
+}
+
+/// AR(1) noise of standard deviation `sigma` and lag-1 correlation `rho`, plus `spikes`.
+fn noise(rng: &mut Rng, n: usize, sigma: f64, rho: f64, spikes: usize) -> Vec<f64> {
+    let innovation = sigma * (1.0 - rho * rho).sqrt();
+    let mut x = sigma * rng.normal();
+    let mut out: Vec<f64> = (0..n)
+        .map(|_| {
+            x = rho * x + innovation * rng.normal();
+            x
+        })
+        .collect();
+    for _ in 0..spikes {
+        let i = (rng.uniform() * n as f64) as usize % n;
+        out[i] += sigma * rng.range(12.0, 25.0) * if rng.chance(0.5) { 1.0 } else { -1.0 };
+    }
+    out
+}
+
+fn csv(names: &[&str], columns: &[Vec<f64>]) -> Samples {
+    Samples {
+        names: names.iter().map(|s| s.to_string()).collect(),
+        columns: columns.to_vec(),
+    }
+}
+
+fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
+    1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
+}
+
+/// An AFM force curve.
+pub fn afm(seed: u64) -> SynthCase {
+    let mut rng = Rng::new(seed);
+    let radius = rng.log_range(1e-7, 1e-6);
+    let k = rng.log_range(1.0, 10.0);
+    let nominal = 60e9;
+    let e_true = nominal * rng.range(0.7, 1.4);
+    let e_star = effective_modulus(200e9, 0.28, e_true, 0.25);
+    let trigger = k * rng.range(40e-9, 70e-9);
+    let mut truth = Truth::default();
+    let mut law = SphereContact {
+        effective_modulus: e_star,
+        radius,
+        yield_pressure: None,
+        residual_depth: None,
+        work_of_adhesion: 0.0,
+        attraction_range: 0.0,
+    };
+    if rng.chance(0.5) {
+        let w = rng.log_range(0.03, 0.3);
+        law.work_of_adhesion = w;
+        law.attraction_range = rng.range(2e-10, 1e-9);
+        truth.mechanisms.push("adhesion".into());
+        truth.parameters.insert("work_of_adhesion".into(), w);
+    }
+    // the approach: z from 0 to the trigger, retract to where it began
+    let dz = 1e-10;
+    let z_contact = rng.range(40e-9, 70e-9);
+    let z_max = z_contact + trigger / k + 2e-9;
+    let up = (z_max / dz) as usize;
+    let z: Vec<f64> = (0..=up)
+        .map(|i| i as f64 * dz)
+        .chain((1..=up).map(|i| z_max - i as f64 * dz))
+        .collect();
+    let n = z.len();
+    let dt = dz / 2e-7;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+    let hysteresis = rng.range(0.0, 5e-9);
+    let mut history = SphereHistory::default();
+    let mut deflection = Vec::with_capacity(n);
+    let mut in_contact = false;
+    for (i, &zi) in z.iter().enumerate() {
+        let retract = i > up;
+        let u = (zi / z_max).clamp(0.0, 1.0);
+        let bow = hysteresis * (PI * u).sin() * if retract { 1.0 } else { -1.0 };
+        let s = zi + bow - z_contact;
+        // quasi-static k d = F(s − d) by bisection on the depth, the contact held while it can
+        let f = |delta: f64, h: &SphereHistory| law.force_at(delta, h) - k * (s - delta);
+        let pull = 2.0 * PI * radius * law.work_of_adhesion;
+        let surface = law.residual_depth(&history);
+        let can_touch = f(surface + 1e-18, &history) < 0.0;
+        // out of contact the tip stays on the tail while a stable equilibrium exists there
+        let tail_holds = {
+            let q = s - surface;
+            let h = |g: f64| k * (g + q) - law.attraction(g);
+            q <= 0.0
+                && (0..200).any(|j| {
+                    h(-q * j as f64 / 200.0) <= 0.0
+                        && h(-q * (j as f64 + 1.0) / 200.0) > h(-q * j as f64 / 200.0)
+                })
+        };
+        in_contact = if in_contact {
+            can_touch
+        } else {
+            can_touch && !tail_holds
+        };
+        if in_contact {
+            let (mut lo, mut hi) = (surface + 1e-18, s + pull / k + 1e-15);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid, &history) > 0.0 {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            law.force(lo, &mut history);
+            deflection.push(s - lo);
+        } else {
+            // on the attraction tail: the far (stable) root of k (g + q) = A(g), q = s − surface
+            let q = s - surface;
+            let h = |g: f64| k * (g + q) - law.attraction(g);
+            let (mut lo, mut hi) = (0.0, (-q).max(0.0));
+            if h(lo) > 0.0 || hi <= 0.0 {
+                deflection.push(0.0);
+                continue;
+            }
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if h(mid) > 0.0 {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            deflection.push(hi + q);
+        }
+    }
+    let sigma = rng.range(1e-10, 3e-10);
+    let (rho, count) = (rng.range(0.0, 0.6), (rng.uniform() * 5.0) as usize);
+    let e = noise(&mut rng, n, sigma, rho, count);
+    let (offset, virtual_d, drift) = (
+        rng.range(-3e-9, 3e-9),
+        rng.range(-1e-2, 1e-2),
+        rng.range(-2e-9, 2e-9),
+    );
+    let measured: Vec<f64> = (0..n)
+        .map(|i| deflection[i] + offset + virtual_d * z[i] + drift * time[i] + e[i])
+        .collect();
+    let case_ron = format!(
+        "(\n    name: \"synthetic-afm-{seed}\",\n    experiment: AfmForceCurve(effective_radius: {radius:e}, cantilever_stiffness: {k:e}, approach_speed: 2e-7, trigger_force: {trigger:e}),\n    probe: (material: \"AISI440C\", youngs_modulus: 2e11, poisson_ratio: 0.28),\n    sample: (material: \"coating\", youngs_modulus: {nominal:e}, poisson_ratio: 0.25),\n    baseline: \"hertz\",\n    data: \"recording.csv\",\n)\n"
+    );
+    finish(
+        case_ron,
+        csv(&["time_s", "z_m", "deflection_m"], &[time, z, measured]),
+        truth,
+    )
+}
+
+/// A spherical indentation.
+pub fn indentation(seed: u64) -> SynthCase {
+    let mut rng = Rng::new(seed);
+    let radius = rng.log_range(1e-6, 5e-6);
+    let max_depth = rng.range(2e-8, 6e-8);
+    let speed = 1e-8;
+    let e_true = 60e9 * rng.range(0.5, 1.5);
+    let e_star = effective_modulus(1.14e12, 0.07, e_true, 0.25);
+    let mut truth = Truth::default();
+    let mut law = SphereContact {
+        effective_modulus: e_star,
+        radius,
+        yield_pressure: None,
+        residual_depth: None,
+        work_of_adhesion: 0.0,
+        attraction_range: 0.0,
+    };
+    if rng.chance(0.5) {
+        // yield well inside the test: below the Hertz mean pressure at the deepest point
+        let hertz_mean = 4.0 * e_star / (3.0 * PI) * (max_depth / radius).sqrt();
+        let py = hertz_mean * rng.range(0.15, 0.6);
+        law.yield_pressure = Some(py);
+        truth.mechanisms.push("plasticity".into());
+        truth.parameters.insert("yield_pressure".into(), py);
+    }
+    if rng.chance(0.5) {
+        let w = rng.log_range(0.1, 0.5);
+        law.work_of_adhesion = w;
+        law.attraction_range = rng.range(3e-10, 2e-9);
+        truth.mechanisms.push("adhesion".into());
+        truth.parameters.insert("work_of_adhesion".into(), w);
+    }
+    truth.mechanisms.sort();
+    let dt = 5e-3;
+    let start = -rng.range(5e-9, 1.5e-8);
+    let t_up = (max_depth - start) / speed;
+    let n = (2.0 * t_up / dt) as usize;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+    let depth: Vec<f64> = time
+        .iter()
+        .map(|t| {
+            if *t <= t_up {
+                start + speed * t
+            } else {
+                max_depth - speed * (t - t_up)
+            }
+        })
+        .collect();
+    let mut history = SphereHistory::default();
+    let force: Vec<f64> = depth.iter().map(|d| law.force(*d, &mut history)).collect();
+    if law.yield_pressure.is_some() {
+        truth
+            .parameters
+            .insert("residual_depth".into(), law.residual_depth(&history));
+    }
+    let sigma = rng.range(0.5e-6, 2e-6);
+    let (rho, count) = (rng.range(0.0, 0.5), (rng.uniform() * 4.0) as usize);
+    let e = noise(&mut rng, n, sigma, rho, count);
+    let (offset, drift) = (rng.range(-3e-6, 3e-6), rng.range(-5e-8, 5e-8));
+    let measured: Vec<f64> = (0..n)
+        .map(|i| force[i] + offset + drift * time[i] + e[i])
+        .collect();
+    let depth_noise = noise(&mut rng, n, 2e-10, 0.0, 0);
+    let depth_m: Vec<f64> = depth.iter().zip(&depth_noise).map(|(d, e)| d + e).collect();
+    let case_ron = format!(
+        "(\n    name: \"synthetic-indentation-{seed}\",\n    experiment: Indentation(indenter_radius: {radius:e}, max_depth: {max_depth:e}, speed: {speed:e}),\n    probe: (material: \"diamond\", youngs_modulus: 1.14e12, poisson_ratio: 0.07),\n    sample: (material: \"coating\", youngs_modulus: 6e10, poisson_ratio: 0.25),\n    baseline: \"hertz\",\n    data: \"recording.csv\",\n)\n"
+    );
+    finish(
+        case_ron,
+        csv(
+            &["time_s", "depth_m", "force_N"],
+            &[time, depth_m, measured],
+        ),
+        truth,
+    )
+}
+
+/// A reciprocating friction test.
+pub fn tribometer(seed: u64) -> SynthCase {
+    let mut rng = Rng::new(seed);
+    let amplitude = rng.range(3e-4, 1e-3);
+    let frequency = rng.range(2.0, 8.0);
+    let sine = rng.chance(0.5);
+    let load = rng.range(2.0, 20.0);
+    let mu = rng.range(0.2, 0.7);
+    let cycles = 30.0;
+    let fs = 5000.0;
+    let n = (cycles / frequency * fs) as usize;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 / fs).collect();
+    let wave = |t: f64| {
+        let p = (frequency * t).fract();
+        if sine {
+            (2.0 * PI * p).sin()
+        } else {
+            1.0 - 4.0 * (p - 0.5).abs()
+        }
+    };
+    let position: Vec<f64> = time.iter().map(|t| amplitude * wave(*t)).collect();
+    let mut truth = Truth::default();
+    let mut law = SlidingFriction {
+        friction_coefficient: mu,
+        viscous_coefficient: 0.0,
+        third_body: None,
+        tangential_stiffness: None,
+    };
+    let options: &[&str] = if sine {
+        &["machine_compliance", "viscous_friction", "third_body"]
+    } else {
+        &["machine_compliance", "third_body"]
+    };
+    for m in options {
+        if !rng.chance(0.3) {
+            continue;
+        }
+        truth.mechanisms.push(m.to_string());
+        match *m {
+            "machine_compliance" => {
+                let k = 2.0 * mu * load / (amplitude * rng.range(0.03, 0.2));
+                law.tangential_stiffness = Some(k);
+                truth.parameters.insert("tangential_stiffness".into(), k);
+            }
+            "viscous_friction" => {
+                let c = rng.range(0.05, 0.2) * mu / (2.0 * PI * frequency * amplitude);
+                law.viscous_coefficient = c;
+                truth.parameters.insert("viscous_coefficient".into(), c);
+            }
+            _ => {
+                let steady = mu * rng.range(0.6, 0.85);
+                let decay = rng.range(3.0, 12.0);
+                law.third_body = Some((steady, decay));
+                truth.parameters.insert("steady_friction".into(), steady);
+                truth.parameters.insert("decay_cycles".into(), decay);
+            }
+        }
+    }
+    truth.mechanisms.sort();
+    let runout = rng.range(0.0, 0.02);
+    let phase = rng.range(0.0, 2.0 * PI);
+    let normal_true: Vec<f64> = time
+        .iter()
+        .map(|t| load * (1.0 + runout * (2.0 * PI * frequency * t + phase).sin()))
+        .collect();
+    let mut state = SlidingState::default();
+    let mut friction = vec![0.0; n];
+    for i in 1..n {
+        friction[i] = law.step(
+            &mut state,
+            position[i] - position[i - 1],
+            1.0 / fs,
+            normal_true[i],
+            4.0 * amplitude,
+        );
+    }
+    let sigma_f = rng.range(0.01, 0.05);
+    let (rho, count) = (rng.range(0.0, 0.5), (rng.uniform() * 4.0) as usize);
+    let ef = noise(&mut rng, n, sigma_f, rho, count);
+    let sigma_n = load * rng.range(0.005, 0.03);
+    let en = noise(&mut rng, n, sigma_n, 0.0, 0);
+    let (offset, offset_drift, crosstalk, hum) = (
+        rng.range(-0.5, 0.5),
+        rng.range(-0.01, 0.01),
+        rng.range(-0.03, 0.03),
+        rng.range(0.0, 0.03),
+    );
+    let measured_f: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = time[i];
+            let mains =
+                hum * ((2.0 * PI * 50.0 * t).sin() + 0.3 * (2.0 * PI * 100.0 * t + 0.4).sin());
+            friction[i] + offset + offset_drift * t + crosstalk * normal_true[i] + mains + ef[i]
+        })
+        .collect();
+    let measured_n: Vec<f64> = (0..n).map(|i| normal_true[i] + en[i]).collect();
+    let motion = if sine { "sine" } else { "triangle" };
+    let case_ron = format!(
+        "(\n    name: \"synthetic-tribometer-{seed}\",\n    experiment: ReciprocatingFriction(ball_radius: 3e-3, amplitude: {amplitude:e}, frequency: {frequency:e}, motion: \"{motion}\", normal_load: {load:e}),\n    ball: (material: \"WC\"),\n    sample: (material: \"coating\"),\n    baseline: \"coulomb\",\n    data: \"recording.csv\",\n)\n"
+    );
+    finish(
+        case_ron,
+        csv(
+            &["time_s", "position_m", "normal_force_N", "friction_force_N"],
+            &[time, position, measured_n, measured_f],
+        ),
+        truth,
+    )
+}
+
+fn finish(case_ron: String, samples: Samples, truth: Truth) -> SynthCase {
+    let case = Case::parse(&case_ron, std::path::Path::new("synthetic/case.ron"))
+        .expect("the generator writes valid cases");
+    SynthCase {
+        case_ron,
+        case,
+        samples,
+        truth,
+    }
+}
+
+/// Case `index` of a mixed suite from `seed`: AFM, indentation and tribometer in turn.
+pub fn case(seed: u64, index: usize) -> SynthCase {
+    let s = seed.wrapping_mul(1000).wrapping_add(index as u64);
+    match index % 3 {
+        0 => afm(s),
+        1 => indentation(s),
+        _ => tribometer(s),
+    }
+}
+
+/// Write a case into `dir` as `case.ron`, `recording.csv` and `truth.json`.
+pub fn write(case: &SynthCase, dir: &std::path::Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    std::fs::write(dir.join("case.ron"), &case.case_ron)?;
+    let mut text = case.samples.names.join(",");
+    text.push('\n');
+    for i in 0..case.samples.len() {
+        let row: Vec<String> = case
+            .samples
+            .columns
+            .iter()
+            .map(|c| format!("{:.10e}", c[i]))
+            .collect();
+        let _ = writeln!(text, "{}", row.join(","));
+    }
+    std::fs::write(dir.join("recording.csv"), text)?;
+    std::fs::write(
+        dir.join("truth.json"),
+        serde_json::to_string_pretty(&case.truth).unwrap_or_default(),
+    )
+}
+
+/// How a diagnosis scored against the truth.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Score {
+    /// Case name.
+    pub case: String,
+    /// What was put in.
+    pub truth: Vec<String>,
+    /// What the diagnosis named.
+    pub found: Vec<String>,
+    /// Exact set named.
+    pub attributed: bool,
+    /// Every true parameter within tolerance (relative 25 %, `steady_friction` 0.06 absolute,
+    /// `residual_depth` 20 %), given the set is right.
+    pub parameters_ok: bool,
+}
+
+/// Score a diagnosis.
+pub fn score(case: &SynthCase, d: &crate::Diagnosis) -> Score {
+    let mut found = d.mechanisms.clone();
+    found.sort();
+    let attributed = found == case.truth.mechanisms;
+    let parameters_ok = attributed
+        && case.truth.parameters.iter().all(|(k, v)| {
+            let Some(got) = d.parameters.get(k) else {
+                return false;
+            };
+            match k.as_str() {
+                "steady_friction" => (got - v).abs() <= 0.06,
+                "residual_depth" => (got - v).abs() <= 0.2 * v.abs(),
+                _ => (got - v).abs() <= 0.25 * v.abs(),
+            }
+        });
+    Score {
+        case: case.case.name.clone(),
+        truth: case.truth.mechanisms.clone(),
+        found,
+        attributed,
+        parameters_ok,
+    }
+}
