@@ -243,7 +243,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
     let sigma = final_fit.rms(w);
     let phases = model.phases(&[], &baseline.values);
     let mismatch = locate(model, case, &baseline.residual, &phases, sigma, tau);
-    let remaining = locate(
+    let remaining_windows = locate(
         model,
         case,
         &final_fit.residual,
@@ -257,13 +257,38 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         .into_iter()
         .map(|(k, v)| (k, v * tau.sqrt()))
         .collect();
-    if let Some(worst) = remaining.iter().find(|w| w.significance > Z_UNEXPLAINED) {
+    if let Some(worst) = remaining_windows
+        .iter()
+        .find(|w| w.significance > Z_UNEXPLAINED)
+    {
         mechanisms.push("unexplained".into());
         let centre = 0.5 * (worst.start + worst.end);
         match (worst.axis.as_str(), &case.experiment) {
             ("position_m", _) => parameters.insert("position".into(), centre),
             _ => parameters.insert("time".into(), 0.5 * (worst.time.0 + worst.time.1)),
         };
+    }
+    let final_phases = model.phases(&final_fit.set, &final_fit.values);
+    let held_to_the_end = final_phases.last() == Some(&"retract");
+    if held_to_the_end && final_fit.set.contains(&Mechanism::Adhesion) {
+        // the probe never came off: the pull-off force, and W, are only lower bounds, the
+        // largest pull the recording shows
+        if let Experiment::AfmForceCurve {
+            effective_radius,
+            cantilever_stiffness,
+            ..
+        } = case.experiment
+        {
+            let deflection = model.physics(&final_fit.set, &final_fit.values);
+            let pull = -cantilever_stiffness * deflection.iter().cloned().fold(0.0f64, f64::min);
+            parameters.insert("pull_off_force".into(), pull);
+            parameters.insert(
+                "work_of_adhesion".into(),
+                tribodem_contact_laws::work_of_adhesion_dmt(pull, effective_radius),
+            );
+            parameters.remove("work_of_adhesion_jkr");
+        }
+        parameters.insert("work_of_adhesion_is_lower_bound".into(), 1.0);
     }
     let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
     if let Some(spikes_afm) = &approach_only {
@@ -297,7 +322,10 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
             parameters: model.mechanism_readings(&fits[k].set, &fits[k]).0,
         })
         .collect();
-    let verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
+    let mut verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
+    if parameters.contains_key("work_of_adhesion_is_lower_bound") {
+        verdict.push_str(" (the probe was still in contact at the end of the retract: the work of adhesion is a lower bound)");
+    }
     Diagnosis {
         case: case.name.clone(),
         experiment: experiment_name(case).into(),

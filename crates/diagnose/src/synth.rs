@@ -135,9 +135,12 @@ pub fn afm(seed: u64) -> SynthCase {
     let z_contact = rng.range(40e-9, 70e-9);
     let z_max = z_contact + trigger / k + 2e-9;
     let up = (z_max / dz) as usize;
+    // the retract goes back past the start by the pull-off travel, as an instrument's does
+    let pull_travel = 2.0 * PI * radius * law.work_of_adhesion / k;
+    let down = up + ((pull_travel + 10e-9) / dz) as usize;
     let z: Vec<f64> = (0..=up)
         .map(|i| i as f64 * dz)
-        .chain((1..=up).map(|i| z_max - i as f64 * dz))
+        .chain((1..=down).map(|i| z_max - i as f64 * dz))
         .collect();
     let n = z.len();
     let dt = dz / 2e-7;
