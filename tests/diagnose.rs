@@ -342,3 +342,33 @@ fn real_afm_modulus_agrees_with_nanite() {
         );
     }
 }
+
+/// An MCAP lab recording (one JSON channel `/lab/samples`) reads like its CSV twin, and a
+/// truncated one is read up to its last complete chunk or refused with a message.
+#[test]
+fn mcap_recordings_are_read_like_csv() {
+    let dir = scratch("diagnose-mcap");
+    let case = synth::case(1, 2);
+    std::fs::create_dir_all(&dir).unwrap();
+    synth::write_mcap(&case, &dir.join("recording.mcap")).unwrap();
+    std::fs::write(
+        dir.join("case.ron"),
+        case.case_ron.replace("recording.csv", "recording.mcap"),
+    )
+    .unwrap();
+    let (_, samples) = tribodem_diagnose::diagnosis::load(&dir.join("case.ron")).unwrap();
+    assert_eq!(samples.len(), case.samples.len());
+    for name in &case.samples.names {
+        assert_eq!(
+            samples.column(name).unwrap(),
+            case.samples.column(name).unwrap(),
+            "{name}"
+        );
+    }
+    let bytes = std::fs::read(dir.join("recording.mcap")).unwrap();
+    std::fs::write(dir.join("recording.mcap"), &bytes[..bytes.len() / 2]).unwrap();
+    match tribodem_diagnose::diagnosis::load(&dir.join("case.ron")) {
+        Ok((_, s)) => assert!(s.len() < case.samples.len() && !s.is_empty()),
+        Err(e) => assert!(e.contains("recording.mcap"), "{e}"),
+    }
+}

@@ -43,6 +43,26 @@ pub struct AfmModel {
 pub(crate) const LIBRARY: &[Mechanism] = &[Mechanism::Adhesion, Mechanism::Plasticity];
 
 impl AfmModel {
+    /// Hertz mean contact pressure at the largest force of the curve, for the nominal
+    /// modulus (Pa): where a yield pressure is first looked for.
+    fn peak_mean_pressure(&self) -> f64 {
+        let lo = self
+            .deflection
+            .iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min)
+            .min(self.deflection[0]);
+        let hi = self
+            .deflection
+            .iter()
+            .cloned()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let force = (self.stiffness * (hi - self.deflection[0].max(lo))).max(1e-15);
+        let e_star = self.effective_modulus(self.nominal_modulus);
+        let a = (3.0 * force * self.radius / (4.0 * e_star)).cbrt();
+        force / (std::f64::consts::PI * a * a)
+    }
+
     /// Build from a case and its samples; `spikes` get weight 0.
     pub fn new(case: &Case, samples: &Samples, spikes: &[usize], approach_only: bool) -> AfmModel {
         let Experiment::AfmForceCurve {
@@ -394,7 +414,7 @@ impl ExperimentModel for AfmModel {
         if set.contains(&Mechanism::Plasticity) {
             p.push(Param {
                 name: "yield_pressure",
-                initial: 1e9,
+                initial: 0.2 * self.peak_mean_pressure(),
                 lower: 1e3,
                 upper: 1e12,
                 log: true,
@@ -428,10 +448,17 @@ impl ExperimentModel for AfmModel {
                 .iter()
                 .position(|p| p.name == "residual_depth")
                 .unwrap_or(0);
+            let k = params
+                .iter()
+                .position(|p| p.name == "yield_pressure")
+                .unwrap_or(0);
             for depth in [0.5e-9f64, 2e-9, 5e-9] {
-                let mut s = base.clone();
-                s[j] = depth.min(params[j].upper);
-                starts.push(s);
+                for factor in [0.25, 1.0] {
+                    let mut s = base.clone();
+                    s[j] = depth.min(params[j].upper);
+                    s[k] *= factor;
+                    starts.push(s);
+                }
             }
         }
         starts

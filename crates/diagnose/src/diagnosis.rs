@@ -269,7 +269,9 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         };
     }
     let final_phases = model.phases(&final_fit.set, &final_fit.values);
-    let held_to_the_end = final_phases.last() == Some(&"retract");
+    // in an AFM curve "retract" is the probe still touching on the way back
+    let held_to_the_end = matches!(case.experiment, Experiment::AfmForceCurve { .. })
+        && final_phases.last() == Some(&"retract");
     if held_to_the_end && final_fit.set.contains(&Mechanism::Adhesion) {
         // the probe never came off: the pull-off force, and W, are only lower bounds, the
         // largest pull the recording shows

@@ -130,6 +130,15 @@ pub fn afm(seed: u64) -> SynthCase {
         truth.mechanisms.push("adhesion".into());
         truth.parameters.insert("work_of_adhesion".into(), w);
     }
+    if rng.chance(0.3) {
+        // yield below the Hertz mean pressure at the trigger force
+        let a = (3.0 * trigger * radius / (4.0 * e_star)).cbrt();
+        let mean = trigger / (PI * a * a);
+        let py = mean * rng.range(0.1, 0.3);
+        law.yield_pressure = Some(py);
+        truth.mechanisms.push("plasticity".into());
+        truth.parameters.insert("yield_pressure".into(), py);
+    }
     // the approach: z from 0 to the trigger, retract to where it began
     let dz = 1e-10;
     let z_contact = rng.range(40e-9, 70e-9);
@@ -205,6 +214,11 @@ pub fn afm(seed: u64) -> SynthCase {
             }
             deflection.push(hi + q);
         }
+    }
+    if law.yield_pressure.is_some() {
+        truth
+            .parameters
+            .insert("residual_depth".into(), law.residual_depth(&history));
     }
     let sigma = rng.range(1e-10, 3e-10);
     let (rho, count) = (rng.range(0.0, 0.6), (rng.uniform() * 5.0) as usize);
@@ -496,4 +510,50 @@ pub fn score(case: &SynthCase, d: &crate::Diagnosis) -> Score {
         attributed,
         parameters_ok,
     }
+}
+
+/// Write a case's samples as an MCAP lab recording: one JSON channel `/lab/samples` with a
+/// JSON Schema, one message a sample, `log_time` = `time_s` (the format of `cases/README.md`).
+pub fn write_mcap(case: &SynthCase, path: &std::path::Path) -> Result<(), String> {
+    use tribodem_io::{RecordingMetadata, RecordingWriter, WriterOptions};
+    let metadata = RecordingMetadata {
+        scenario: case.case_ron.clone(),
+        scenario_source: "tribodem diagnose-bench".into(),
+        tool_version: env!("CARGO_PKG_VERSION").into(),
+        seed: 0,
+        ..Default::default()
+    };
+    let mut writer = RecordingWriter::create(path, &metadata, WriterOptions::default())
+        .map_err(|e| e.to_string())?;
+    let properties: Vec<String> = case
+        .samples
+        .names
+        .iter()
+        .map(|n| format!("\"{n}\":{{\"type\":\"number\"}}"))
+        .collect();
+    let schema = format!(
+        "{{\"type\":\"object\",\"properties\":{{{}}}}}",
+        properties.join(",")
+    );
+    writer
+        .add_channel("/lab/samples", "lab.Sample", &schema)
+        .map_err(|e| e.to_string())?;
+    let time = case.samples.column("time_s").unwrap_or_default();
+    for i in 0..case.samples.len() {
+        let fields: Vec<String> = case
+            .samples
+            .names
+            .iter()
+            .zip(&case.samples.columns)
+            .map(|(n, c)| format!("\"{n}\":{:e}", c[i]))
+            .collect();
+        writer
+            .write(
+                "/lab/samples",
+                time[i],
+                format!("{{{}}}", fields.join(",")).as_bytes(),
+            )
+            .map_err(|e| e.to_string())?;
+    }
+    writer.finish().map_err(|e| e.to_string())
 }
