@@ -9,7 +9,7 @@
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
-use crate::model::{CandidateFit, ExperimentModel, Mechanism, Readings};
+use crate::model::{CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
 use crate::samples::Samples;
 use crate::stats::{least_squares, robust_sigma};
 use tribodem_contact_laws::{
@@ -18,11 +18,7 @@ use tribodem_contact_laws::{
 
 /// An AFM force curve ready to fit.
 pub struct AfmModel {
-    time: Vec<f64>,
-    z: Vec<f64>,
-    deflection: Vec<f64>,
-    weights: Vec<f64>,
-    regressors: Vec<Vec<f64>>,
+    data: Fitted,
     turn: usize,
     z_range: (f64, f64),
     /// Cantilever stiffness (N/m).
@@ -47,17 +43,19 @@ impl AfmModel {
     /// modulus (Pa): where a yield pressure is first looked for.
     fn peak_mean_pressure(&self) -> f64 {
         let lo = self
-            .deflection
+            .data
+            .observed
             .iter()
             .cloned()
             .fold(f64::INFINITY, f64::min)
-            .min(self.deflection[0]);
+            .min(self.data.observed[0]);
         let hi = self
-            .deflection
+            .data
+            .observed
             .iter()
             .cloned()
             .fold(f64::NEG_INFINITY, f64::max);
-        let force = (self.stiffness * (hi - self.deflection[0].max(lo))).max(1e-15);
+        let force = (self.stiffness * (hi - self.data.observed[0].max(lo))).max(1e-15);
         let e_star = self.effective_modulus(self.nominal_modulus);
         let a = (3.0 * force * self.radius / (4.0 * e_star)).cbrt();
         force / (std::f64::consts::PI * a * a)
@@ -99,11 +97,13 @@ impl AfmModel {
             .unwrap_or(f64::INFINITY);
         let nu1 = probe.and_then(|p| p.poisson_ratio).unwrap_or(0.0);
         let mut model = AfmModel {
-            time,
-            z,
-            deflection,
-            weights,
-            regressors,
+            data: Fitted {
+                time,
+                axis: z,
+                observed: deflection,
+                weights,
+                regressors,
+            },
             turn,
             z_range: (zmin, 0.0),
             stiffness: cantilever_stiffness,
@@ -115,7 +115,7 @@ impl AfmModel {
             pull_guess: 0.0,
             approach_only,
         };
-        model.z_range.1 = model.z[turn];
+        model.z_range.1 = model.data.axis[turn];
         model.guess = model.contact_guess();
         model.pull_guess = model.pull_off_guess();
         model
@@ -131,12 +131,12 @@ impl AfmModel {
     /// where the deflection first leaves it for good: (contact-point guess, noise).
     fn contact_guess(&self) -> (f64, f64) {
         let m = (self.turn * 3 / 10).max(10).min(self.turn.max(1));
-        let cols = vec![vec![1.0; m], self.z[..m].to_vec()];
-        let w: Vec<f64> = self.weights[..m].to_vec();
-        let beta = least_squares(&cols, &self.deflection[..m], &w);
-        let line = |i: usize| beta[0] + beta[1] * self.z[i];
+        let cols = vec![vec![1.0; m], self.data.axis[..m].to_vec()];
+        let w: Vec<f64> = self.data.weights[..m].to_vec();
+        let beta = least_squares(&cols, &self.data.observed[..m], &w);
+        let line = |i: usize| beta[0] + beta[1] * self.data.axis[i];
         let e: Vec<f64> = (0..=self.turn)
-            .map(|i| self.deflection[i] - line(i))
+            .map(|i| self.data.observed[i] - line(i))
             .collect();
         let sigma = robust_sigma(&e[..m]).max(1e-300);
         // the last approach sample still within 4σ of the free line, looking back from the top
@@ -144,16 +144,16 @@ impl AfmModel {
         while i > 0 && e[i].abs() > 4.0 * sigma {
             i -= 1;
         }
-        (self.z[i], sigma)
+        (self.data.axis[i], sigma)
     }
 
     fn pull_off_guess(&self) -> f64 {
         let (_, sigma) = self.guess;
         let m = (self.turn * 3 / 10).max(10).min(self.turn.max(1));
-        let cols = vec![vec![1.0; m], self.z[..m].to_vec()];
-        let beta = least_squares(&cols, &self.deflection[..m], &self.weights[..m]);
-        let lowest = (self.turn..self.z.len())
-            .map(|i| self.deflection[i] - beta[0] - beta[1] * self.z[i])
+        let cols = vec![vec![1.0; m], self.data.axis[..m].to_vec()];
+        let beta = least_squares(&cols, &self.data.observed[..m], &self.data.weights[..m]);
+        let lowest = (self.turn..self.data.axis.len())
+            .map(|i| self.data.observed[i] - beta[0] - beta[1] * self.data.axis[i])
             .fold(0.0f64, f64::min);
         (-lowest - 3.0 * sigma).max(0.0) * self.stiffness
     }
@@ -189,12 +189,12 @@ impl AfmModel {
         let (retract_loop, approach_loop) = (v[2], v[3]);
         let (zmin, zmax) = self.z_range;
         let mut history = SphereHistory::default();
-        let mut d = vec![0.0; self.z.len()];
-        let mut touching = vec![false; self.z.len()];
-        for i in 0..self.z.len() {
-            let u = ((zmax - self.z[i]) / (zmax - zmin).max(1e-300)).clamp(0.0, 1.0);
+        let mut d = vec![0.0; self.data.axis.len()];
+        let mut touching = vec![false; self.data.axis.len()];
+        for i in 0..self.data.axis.len() {
+            let u = ((zmax - self.data.axis[i]) / (zmax - zmin).max(1e-300)).clamp(0.0, 1.0);
             let bow = 4.0 * u * (1.0 - u);
-            let z = self.z[i]
+            let z = self.data.axis[i]
                 + if i > self.turn {
                     retract_loop * bow
                 } else {
@@ -320,20 +320,8 @@ impl ExperimentModel for AfmModel {
     fn axis(&self) -> &'static str {
         "z_m"
     }
-    fn observed(&self) -> &[f64] {
-        &self.deflection
-    }
-    fn axis_values(&self) -> &[f64] {
-        &self.z
-    }
-    fn time(&self) -> &[f64] {
-        &self.time
-    }
-    fn weights(&self) -> &[f64] {
-        &self.weights
-    }
-    fn regressors(&self) -> &[Vec<f64>] {
-        &self.regressors
+    fn data(&self) -> &Fitted {
+        &self.data
     }
     fn regressor_names(&self) -> Vec<&'static str> {
         if self.approach_only {
@@ -539,9 +527,9 @@ impl ExperimentModel for AfmModel {
 pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) -> (f64, f64, f64) {
     let model = AfmModel::new(case, samples, spikes, true);
     let turn = model.turn;
-    let z = &model.z[..=turn];
-    let d = &model.deflection[..=turn];
-    let w = &model.weights[..=turn];
+    let z = &model.data.axis[..=turn];
+    let d = &model.data.observed[..=turn];
+    let w = &model.data.weights[..=turn];
     let (k, r) = (model.stiffness, model.radius);
     let e_star = |e: f64| model.effective_modulus(e);
     let residual = |v: &[f64]| -> Vec<f64> {

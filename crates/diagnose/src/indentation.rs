@@ -7,19 +7,15 @@
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
-use crate::model::{CandidateFit, ExperimentModel, Mechanism, Readings};
+use crate::model::{CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
 use crate::samples::Samples;
 use crate::stats::least_squares;
 use tribodem_contact_laws::{SphereContact, SphereHistory};
 
 /// An indentation recording ready to fit.
 pub struct IndentationModel {
-    time: Vec<f64>,
-    depth: Vec<f64>,
+    data: Fitted,
     commanded: Vec<f64>,
-    force: Vec<f64>,
-    weights: Vec<f64>,
-    regressors: Vec<Vec<f64>>,
     turn: usize,
     /// Indenter radius (m).
     pub radius: f64,
@@ -103,12 +99,14 @@ impl IndentationModel {
             .find(|&i| force[i] < 0.02 * fmax)
             .map_or(0.0, |i| commanded[i]);
         IndentationModel {
-            regressors: vec![vec![1.0; n], time.clone()],
-            time,
-            depth,
+            data: Fitted {
+                regressors: vec![vec![1.0; n], time.clone()],
+                time,
+                axis: depth,
+                observed: force,
+                weights,
+            },
             commanded,
-            force,
-            weights,
             turn,
             radius: indenter_radius,
             probe_compliance: (1.0 - nu1 * nu1) / e1,
@@ -146,8 +144,8 @@ impl IndentationModel {
         let params = self.params(set);
         let law = self.law(set, &params, v);
         let mut history = SphereHistory::default();
-        let mut f = Vec::with_capacity(self.time.len());
-        let mut touching = Vec::with_capacity(self.time.len());
+        let mut f = Vec::with_capacity(self.data.time.len());
+        let mut touching = Vec::with_capacity(self.data.time.len());
         for &c in &self.commanded {
             f.push(law.force(c - v[0], &mut history));
             touching.push(history.in_contact);
@@ -163,20 +161,8 @@ impl ExperimentModel for IndentationModel {
     fn axis(&self) -> &'static str {
         "depth_m"
     }
-    fn observed(&self) -> &[f64] {
-        &self.force
-    }
-    fn axis_values(&self) -> &[f64] {
-        &self.depth
-    }
-    fn time(&self) -> &[f64] {
-        &self.time
-    }
-    fn weights(&self) -> &[f64] {
-        &self.weights
-    }
-    fn regressors(&self) -> &[Vec<f64>] {
-        &self.regressors
+    fn data(&self) -> &Fitted {
+        &self.data
     }
     fn regressor_names(&self) -> Vec<&'static str> {
         vec!["force_offset", "force_drift"]

@@ -38,22 +38,49 @@ impl Mechanism {
 /// A named parameter value with its one-sigma uncertainty.
 pub type Readings = BTreeMap<String, f64>;
 
+/// The samples a model is fitted to.
+#[derive(Clone, Debug, Default)]
+pub struct Fitted {
+    /// Sample times (s).
+    pub time: Vec<f64>,
+    /// The axis column (z, depth or position, m).
+    pub axis: Vec<f64>,
+    /// The channel the model predicts.
+    pub observed: Vec<f64>,
+    /// Weight per sample (0: a spike, kept in the data but out of the fit).
+    pub weights: Vec<f64>,
+    /// Instrument terms that enter linearly, one column each.
+    pub regressors: Vec<Vec<f64>>,
+}
+
 /// One experiment (AFM force curve, indentation, tribometer) as the diagnosis sees it.
 pub trait ExperimentModel: Sync {
     /// The column the models predict.
     fn channel(&self) -> &'static str;
     /// The column windows are measured along.
     fn axis(&self) -> &'static str;
+    /// The samples the model is fitted to.
+    fn data(&self) -> &Fitted;
     /// Observed values of the channel.
-    fn observed(&self) -> &[f64];
+    fn observed(&self) -> &[f64] {
+        &self.data().observed
+    }
     /// Values of the axis column.
-    fn axis_values(&self) -> &[f64];
+    fn axis_values(&self) -> &[f64] {
+        &self.data().axis
+    }
     /// Sample times (s).
-    fn time(&self) -> &[f64];
+    fn time(&self) -> &[f64] {
+        &self.data().time
+    }
     /// Weight per sample (0: a spike, kept in the data but out of the fit).
-    fn weights(&self) -> &[f64];
+    fn weights(&self) -> &[f64] {
+        &self.data().weights
+    }
     /// Instrument terms that enter linearly (offsets, drifts, hum, crosstalk), one column each.
-    fn regressors(&self) -> &[Vec<f64>];
+    fn regressors(&self) -> &[Vec<f64>] {
+        &self.data().regressors
+    }
     /// Names of the instrument terms.
     fn regressor_names(&self) -> Vec<&'static str>;
     /// Mechanisms that can act in this experiment.
@@ -156,6 +183,21 @@ fn scan(param: &Param, values: &mut [f64], j: usize, objective: &dyn Fn(&[f64]) 
     );
 }
 
+/// The weighted residual of `set` at `values` after projecting out the instrument terms,
+/// divided by `scale` (a noise level) so that the fit works on numbers of order one.
+fn scaled_residual(
+    model: &dyn ExperimentModel,
+    set: &[Mechanism],
+    values: &[f64],
+    scale: f64,
+) -> Vec<f64> {
+    let (_, r) = project(model, &model.physics(set, values));
+    r.iter()
+        .zip(model.weights())
+        .map(|(x, wi)| x * wi.sqrt() / scale)
+        .collect()
+}
+
 /// Project the instrument terms out of `observed − physics`.
 fn project(model: &dyn ExperimentModel, physics: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let y: Vec<f64> = model
@@ -211,13 +253,7 @@ pub fn fit_candidate(
         let (_, r) = project(model, &vec![0.0; w.len()]);
         crate::stats::robust_sigma(&r).max(1e-300)
     };
-    let residual = |v: &[f64]| -> Vec<f64> {
-        let (_, r) = project(model, &model.physics(set, v));
-        r.iter()
-            .zip(w)
-            .map(|(x, wi)| x * wi.sqrt() / scale)
-            .collect()
-    };
+    let residual = |v: &[f64]| scaled_residual(model, set, v, scale);
     let objective = |v: &[f64]| residual(v).iter().map(|x| x * x).sum::<f64>();
     let mut best: Option<crate::fit::FitResult> = None;
     let scanned = model.scanned(set, &params);
@@ -285,13 +321,7 @@ pub fn refit_from(
     let params = &fit.params;
     let w = model.weights();
     let scale = fit.rms(w).max(1e-300);
-    let residual = |v: &[f64]| -> Vec<f64> {
-        let (_, r) = project(model, &model.physics(set, v));
-        r.iter()
-            .zip(w)
-            .map(|(x, wi)| x * wi.sqrt() / scale)
-            .collect()
-    };
+    let residual = |v: &[f64]| scaled_residual(model, set, v, scale);
     let mut best = fit.clone();
     for o in others {
         let start: Vec<f64> = params

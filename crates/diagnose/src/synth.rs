@@ -16,6 +16,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::fmt::Write;
 use tribodem_contact_laws::{SlidingFriction, SlidingState, SphereContact, SphereHistory};
+use tribodem_geometry::random::SplitMix64;
 
 /// What a synthetic case holds.
 #[derive(Clone, Debug, Default, serde::Serialize)]
@@ -38,24 +39,17 @@ pub struct SynthCase {
     pub truth: Truth,
 }
 
-/// splitmix64 with Box–Muller normals: small, seedable, reproducible.
-pub struct Rng(u64);
+/// Uniform, log-uniform and normal (Box–Muller) draws from a splitmix64 stream.
+pub struct Rng(SplitMix64);
 
 impl Rng {
     /// A generator from a seed.
     pub fn new(seed: u64) -> Rng {
-        Rng(seed ^ 0x9E37_79B9_7F4A_7C15)
-    }
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        Rng(SplitMix64::new(seed ^ 0x9E37_79B9_7F4A_7C15))
     }
     /// Uniform in [0, 1).
     pub fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.uniform()
     }
     /// Uniform in [a, b).
     pub fn range(&mut self, a: f64, b: f64) -> f64 {

@@ -8,7 +8,7 @@
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
-use crate::model::{CandidateFit, ExperimentModel, Mechanism, Readings};
+use crate::model::{CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
 use crate::samples::Samples;
 use crate::stats::least_squares;
 use std::f64::consts::PI;
@@ -16,12 +16,8 @@ use tribodem_contact_laws::{SlidingFriction, SlidingState};
 
 /// A tribometer recording ready to fit.
 pub struct TribometerModel {
-    time: Vec<f64>,
-    position: Vec<f64>,
+    data: Fitted,
     load: Vec<f64>,
-    friction: Vec<f64>,
-    weights: Vec<f64>,
-    regressors: Vec<Vec<f64>>,
     /// Stroke amplitude (m).
     pub amplitude: f64,
     /// Stroke frequency (Hz).
@@ -87,12 +83,14 @@ impl TribometerModel {
             speeds.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / speeds.len().max(1) as f64;
         let speed_spread = var.sqrt() / mean.max(1e-300);
         TribometerModel {
-            time,
-            position,
+            data: Fitted {
+                time,
+                axis: position,
+                observed: friction,
+                weights,
+                regressors,
+            },
             load,
-            friction,
-            weights,
-            regressors,
             amplitude,
             frequency,
             mu_guess,
@@ -131,14 +129,14 @@ impl TribometerModel {
         let params = self.params(set);
         let law = self.law(set, &params, v);
         let cycle = 4.0 * self.amplitude;
-        let n = self.time.len();
+        let n = self.data.time.len();
         let mut out = Vec::with_capacity(n);
         // the test starts from rest: the holder's spring unloaded
         let mut state = SlidingState::default();
         out.push(state.force);
         for i in 1..n {
-            let dx = self.position[i] - self.position[i - 1];
-            let dt = self.time[i] - self.time[i - 1];
+            let dx = self.data.axis[i] - self.data.axis[i - 1];
+            let dt = self.data.time[i] - self.data.time[i - 1];
             out.push(law.step(&mut state, dx, dt, self.load[i], cycle));
         }
         out
@@ -167,20 +165,8 @@ impl ExperimentModel for TribometerModel {
     fn axis(&self) -> &'static str {
         "position_m"
     }
-    fn observed(&self) -> &[f64] {
-        &self.friction
-    }
-    fn axis_values(&self) -> &[f64] {
-        &self.position
-    }
-    fn time(&self) -> &[f64] {
-        &self.time
-    }
-    fn weights(&self) -> &[f64] {
-        &self.weights
-    }
-    fn regressors(&self) -> &[Vec<f64>] {
-        &self.regressors
+    fn data(&self) -> &Fitted {
+        &self.data
     }
     fn regressor_names(&self) -> Vec<&'static str> {
         vec![
@@ -292,12 +278,13 @@ impl ExperimentModel for TribometerModel {
     }
 
     fn phases(&self, _set: &[Mechanism], _values: &[f64]) -> Vec<&'static str> {
-        self.position
+        self.data
+            .axis
             .iter()
             .enumerate()
             .map(|(i, x)| {
-                let next = self.position.get(i + 1).copied().unwrap_or(*x);
-                let prev = if i > 0 { self.position[i - 1] } else { *x };
+                let next = self.data.axis.get(i + 1).copied().unwrap_or(*x);
+                let prev = if i > 0 { self.data.axis[i - 1] } else { *x };
                 let v = next - prev;
                 if x.abs() > 0.9 * self.amplitude {
                     "reversal"
