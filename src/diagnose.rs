@@ -147,6 +147,21 @@ pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
         controls.len(),
         rate(false_pos, controls.len())
     );
+    for kind in ["afm", "indentation", "tribometer"] {
+        let of: Vec<_> = scores.iter().filter(|s| s.case.contains(kind)).collect();
+        let eff: Vec<_> = of.iter().filter(|s| !s.truth.is_empty()).collect();
+        let ctl = of.len() - eff.len();
+        println!(
+            "  {kind:<12} attributed {}/{}, parameters {}/{}, false positives {}/{ctl}",
+            eff.iter().filter(|s| s.attributed).count(),
+            eff.len(),
+            eff.iter().filter(|s| s.parameters_ok).count(),
+            eff.len(),
+            of.iter()
+                .filter(|s| s.truth.is_empty() && !s.found.is_empty())
+                .count()
+        );
+    }
     if let Some(path) = &args.json {
         std::fs::write(path, serde_json::to_string_pretty(&scores)?)?;
     }

@@ -204,12 +204,16 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
             .collect();
         fits.extend(new);
     }
-    // a second pass seeds every candidate from every other's values: a larger set whose
-    // extra mechanism fitted to nothing may have found a better optimum of the shared ones
+    // a second pass seeds every candidate from the larger sets' values
     let seeded: Vec<CandidateFit> = fits
         .par_iter()
         .map(|f| {
-            let others: Vec<&CandidateFit> = fits.iter().filter(|o| o.set != f.set).collect();
+            // from the sets that contain this one (their extra mechanism may have fitted to
+            // nothing while the shared parameters found a better optimum)
+            let others: Vec<&CandidateFit> = fits
+                .iter()
+                .filter(|o| o.set != f.set && f.set.iter().all(|m| o.set.contains(m)))
+                .collect();
             let better = reseed(model, f, &others);
             if better.rss < f.rss {
                 better
