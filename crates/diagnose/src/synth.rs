@@ -346,7 +346,8 @@ pub fn tribometer(seed: u64) -> SynthCase {
         &["machine_compliance", "third_body"]
     };
     for m in options {
-        if !rng.chance(0.3) {
+        // at most two effects, the most the diagnosis considers at once (the draw is made anyway)
+        if !rng.chance(0.3) || truth.mechanisms.len() == 2 {
             continue;
         }
         truth.mechanisms.push(m.to_string());
