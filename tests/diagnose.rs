@@ -335,7 +335,7 @@ fn real_afm_modulus_agrees_with_nanite() {
             tribodem_diagnose::diagnosis::load(&dir.join(name).join("case.ron")).unwrap();
         let spikes =
             tribodem_diagnose::samples::spikes(samples.column("deflection_m").unwrap(), 8.0);
-        let (e, _, _) = tribodem_diagnose::afm::approach_hertz_modulus(&case, &samples, &spikes);
+        let e = tribodem_diagnose::afm::approach_hertz_modulus(&case, &samples, &spikes).modulus;
         assert!(
             ((e - nanite) / nanite).abs() < 0.10,
             "{name}: {e} Pa vs nanite {nanite} Pa"

@@ -523,8 +523,8 @@ impl ExperimentModel for AfmModel {
 /// tip–sample separation δ = (z − z_c) − (d − d₀), the force k (d − d₀) = (4/3) E* √R δ^{3/2}
 /// for δ > 0, with the contact point z_c, the force offset d₀ and E fitted. The contact
 /// point is searched over a grid of the approach travel (a local fit from a poor guess
-/// lands on the wrong branch). Returns (E, z_c, d₀).
-pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) -> (f64, f64, f64) {
+/// lands on the wrong branch).
+pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) -> ApproachFit {
     let model = AfmModel::new(case, samples, spikes, true);
     let turn = model.turn;
     let z = &model.data.axis[..=turn];
@@ -533,12 +533,13 @@ pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) 
     let (k, r) = (model.stiffness, model.radius);
     let e_star = |e: f64| model.effective_modulus(e);
     let residual = |v: &[f64]| -> Vec<f64> {
-        let (zc, e, d0) = (v[0], v[1], v[2]);
+        let (zc, e, d0, tilt) = (v[0], v[1], v[2], v[3]);
         let c = 4.0 / 3.0 * e_star(e) * r.sqrt();
         (0..z.len())
             .map(|i| {
-                let delta = ((z[i] - zc) - (d[i] - d0)).max(0.0);
-                (d0 + c * delta * delta.sqrt() / k - d[i]) * w[i].sqrt()
+                let base = d0 + tilt * (z[i] - z[0]);
+                let delta = ((z[i] - zc) - (d[i] - base)).max(0.0);
+                (base + c * delta * delta.sqrt() / k - d[i]) * w[i].sqrt()
             })
             .collect()
     };
@@ -572,13 +573,22 @@ pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) 
             scale: sigma,
             neutral: None,
         },
+        Param {
+            name: "virtual_deflection",
+            initial: 0.0,
+            lower: -1.0,
+            upper: 1.0,
+            log: false,
+            scale: 1e-3,
+            neutral: None,
+        },
     ];
     let offset = crate::stats::median(&mut d[..(turn / 5).max(1)].to_vec());
     let mut best: Option<crate::fit::FitResult> = None;
     for g in 0..24 {
         let zc = z[0] + span * (g as f64 + 0.5) / 24.0;
         for e in [1e2, 1e4, 1e6, 1e8, 1e10] {
-            let fit = crate::fit::levenberg_marquardt(&params, &[zc, e, offset], residual, 40);
+            let fit = crate::fit::levenberg_marquardt(&params, &[zc, e, offset, 0.0], residual, 40);
             if best.as_ref().is_none_or(|b| fit.rss < b.rss) {
                 best = Some(fit);
             }
@@ -586,5 +596,34 @@ pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) 
     }
     let best = best.expect("the grid is not empty");
     let polished = crate::fit::levenberg_marquardt(&params, &best.values, residual, 100);
-    (polished.values[1], polished.values[0], polished.values[2])
+    let (zc, d0, tilt) = (polished.values[0], polished.values[2], polished.values[3]);
+    let base = |i: usize| d0 + tilt * (z[i] - z[0]);
+    let depth = (0..z.len())
+        .map(|i| (z[i] - zc) - (d[i] - base(i)))
+        .fold(0.0f64, f64::max);
+    let lever = (0..z.len()).map(|i| d[i] - base(i)).fold(0.0f64, f64::max);
+    ApproachFit {
+        indentation_ratio: depth / lever.max(1e-300),
+        modulus: polished.values[1],
+        modulus_sigma: polished.sigmas[1],
+        contact_point: polished.values[0],
+        offset: polished.values[2],
+    }
+}
+
+/// The standard approach-segment Hertz fit of an AFM curve, SI units.
+#[derive(Clone, Copy, Debug)]
+pub struct ApproachFit {
+    /// Sample's Young's modulus (Pa).
+    pub modulus: f64,
+    /// Its one-sigma uncertainty for white noise (Pa); comparable to the modulus itself when
+    /// the contact is far stiffer than the cantilever and the curve cannot tell.
+    pub modulus_sigma: f64,
+    /// Contact point along z (m).
+    pub contact_point: f64,
+    /// Deflection offset (m).
+    pub offset: f64,
+    /// Deepest indentation over the largest deflection: below a few percent the contact is
+    /// far stiffer than the lever and the modulus cannot be read from the approach.
+    pub indentation_ratio: f64,
 }

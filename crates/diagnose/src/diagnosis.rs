@@ -300,13 +300,31 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
     if let Some(spikes_afm) = &approach_only {
         // the sample's modulus as AFM analysis software reads it: the approach segment after
         // the contact point, force offset and contact point fitted (Hertz, rigid probe)
-        let (e, zc, _) = crate::afm::approach_hertz_modulus(case, samples, spikes_afm);
-        baseline_parameters.insert("sample_youngs_modulus".into(), e);
-        baseline_parameters.insert("contact_point_approach".into(), zc);
+        let fit = crate::afm::approach_hertz_modulus(case, samples, spikes_afm);
+        baseline_parameters.insert("sample_youngs_modulus_approach".into(), fit.modulus);
+        baseline_parameters.insert("contact_point_approach".into(), fit.contact_point);
+        baseline_parameters.insert("indentation_ratio".into(), fit.indentation_ratio);
         baseline_parameters.insert(
             "sample_youngs_modulus_both_branches".into(),
             baseline.values[1],
         );
+        if fit.indentation_ratio >= MIN_INDENTATION_RATIO {
+            // √τ: the approach residual is as correlated as the whole curve's
+            baseline_parameters.insert("sample_youngs_modulus".into(), fit.modulus);
+            baseline_parameters.insert(
+                "sample_youngs_modulus_uncertainty".into(),
+                fit.modulus_sigma * tau.sqrt(),
+            );
+        } else {
+            // a contact far stiffer than the lever: the approach reading is an artefact of the
+            // piezo and the virtual deflection; the full instrument model's value stands, and
+            // is flagged as poorly constrained
+            let e = final_fit
+                .value("sample_youngs_modulus")
+                .unwrap_or(baseline.values[1]);
+            baseline_parameters.insert("sample_youngs_modulus".into(), e);
+            baseline_parameters.insert("sample_youngs_modulus_poorly_constrained".into(), 1.0);
+        }
     }
     let mut instrument = Readings::new();
     for (name, value) in model.regressor_names().iter().zip(&final_fit.linear) {
@@ -394,6 +412,11 @@ fn effect(model: &dyn ExperimentModel, fit: &CandidateFit, m: Mechanism, sigma: 
         .fold(0.0f64, |a, ((x, y), _)| a.max((x - y).abs()))
         / sigma.max(1e-300)
 }
+
+/// The smallest indentation / deflection ratio at which an AFM curve's approach segment
+/// gives the sample's modulus: below it the contact is far stiffer than the lever, and the
+/// piezo hysteresis and virtual deflection (a few nm) pass for an indentation.
+pub const MIN_INDENTATION_RATIO: f64 = 0.25;
 
 /// The smallest effect (in σ) a kept mechanism must have somewhere in the recording.
 pub const MIN_EFFECT: f64 = 2.0;
