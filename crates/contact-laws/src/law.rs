@@ -158,6 +158,8 @@ pub struct ComposedLaw {
     damping: Damping,
     tangential: Tangential,
     rolling_coefficient: Option<f64>,
+    /// 2π W of a DMT cohesion (N/m): the pull is this × R* while in contact; 0: none.
+    cohesion: f64,
 }
 
 fn checked(
@@ -200,9 +202,16 @@ impl ComposedLaw {
             NormalSpec::Hooke { stiffness } => Normal::Hooke {
                 stiffness: positive("stiffness", *stiffness, ctx)?,
             },
-            NormalSpec::Hertz => Normal::Hertz {
+            NormalSpec::Hertz | NormalSpec::Dmt { .. } => Normal::Hertz {
                 effective_modulus: effective_modulus(ctx.material_i, ctx.material_j),
             },
+        };
+        let cohesion = match normal {
+            NormalSpec::Dmt { work_of_adhesion } => {
+                2.0 * std::f64::consts::PI
+                    * non_negative("work_of_adhesion", *work_of_adhesion, ctx)?
+            }
+            _ => 0.0,
         };
         let damping_model = match (damping, normal_model) {
             (DampingSpec::None, _) => Damping::None,
@@ -255,6 +264,7 @@ impl ComposedLaw {
             match normal {
                 NormalSpec::Hooke { .. } => "hooke",
                 NormalSpec::Hertz => "hertz",
+                NormalSpec::Dmt { .. } => "dmt",
             },
             match damping {
                 DampingSpec::None => "none",
@@ -277,6 +287,7 @@ impl ComposedLaw {
             damping: damping_model,
             tangential: tangential_model,
             rolling_coefficient,
+            cohesion,
         })
     }
 
@@ -431,6 +442,11 @@ impl ComposedLaw {
                 m
             }
         };
+        // DMT cohesion: a constant pull while touching, after the friction and rolling limits
+        // (which take the repulsive part); its potential −F_ad δ goes to zero at separation
+        let pull = self.cohesion * s.effective_radius;
+        let normal_force = normal_force - pull;
+        stored -= pull * overlap;
         ContactResponse {
             force: n * normal_force + tangential_force,
             normal_force,
@@ -614,6 +630,62 @@ mod tests {
             (k - 4.546e6).abs() / 4.546e6 < 1e-3,
             "HZ-6 tangent stiffness {k}"
         );
+    }
+
+    /// DMT (LAMMPS `dmt`): the Hertz force less 2π R* W while touching, nothing apart; the
+    /// pull-off force of a contact is 2π R* W (Derjaguin), and its potential vanishes at
+    /// separation so the energy budget stays continuous.
+    #[test]
+    fn analytic_dmt_cohesion_pulls_two_pi_r_w() {
+        let wc = Material::new("WC", 550e9, 0.30, 15600.0);
+        let lzo = Material::new("LZO", 175e9, 0.28, 6050.0);
+        let ctx = PairContext::new("WC", &wc, "LZO", Some(&lzo));
+        let w = 0.2;
+        let law = ComposedLaw::new(
+            &NormalSpec::Dmt {
+                work_of_adhesion: w,
+            },
+            &DampingSpec::None,
+            &TangentialSpec::None,
+            &RollingSpec::None,
+            &ctx,
+        )
+        .unwrap();
+        let e_star = effective_modulus(&wc, Some(&lzo));
+        let r = 10e-6;
+        let pull = 2.0 * std::f64::consts::PI * r * w; // 1.2566e-5 N
+        for delta in [1e-12, 1e-9, 1e-8] {
+            let mut h = ContactHistory::default();
+            let s = ContactState {
+                effective_radius: r,
+                overlap: delta,
+                ..state(delta, Vector::ZERO)
+            };
+            let resp = law.response(&s, &mut h);
+            let hertz = 4.0 / 3.0 * e_star * r.sqrt() * delta.powf(1.5);
+            assert!((resp.normal_force - (hertz - pull)).abs() < 1e-12 * pull.max(hertz));
+            let elastic = 0.4 * hertz * delta;
+            assert!(
+                (resp.energy.stored - (elastic - pull * delta)).abs()
+                    < 1e-9 * (elastic + pull * delta)
+            );
+        }
+        let mut h = ContactHistory::default();
+        assert_eq!(
+            law.response(&state(-1e-9, Vector::ZERO), &mut h)
+                .normal_force,
+            0.0
+        );
+        let bad = ComposedLaw::new(
+            &NormalSpec::Dmt {
+                work_of_adhesion: -1.0,
+            },
+            &DampingSpec::None,
+            &TangentialSpec::None,
+            &RollingSpec::None,
+            &ctx,
+        );
+        assert!(bad.is_err());
     }
 
     #[test]

@@ -45,6 +45,16 @@ pub fn mix_geometric(a: &LawSpec, b: &LawSpec) -> Option<LawSpec> {
             }
         }
         (NormalSpec::Hertz, NormalSpec::Hertz) => NormalSpec::Hertz,
+        (
+            NormalSpec::Dmt {
+                work_of_adhesion: x,
+            },
+            NormalSpec::Dmt {
+                work_of_adhesion: y,
+            },
+        ) => NormalSpec::Dmt {
+            work_of_adhesion: g(*x, *y),
+        },
         _ => return None,
     };
     let damping = match (da, db) {

@@ -14,6 +14,13 @@ pub enum NormalSpec {
     /// Hertz F_n = (4/3) E* √R* δ^{3/2}, E* and R* from the materials and radii
     /// (LAMMPS `hertz/material`; Johnson 1985 eq. 4.22).
     Hertz,
+    /// Hertz with Derjaguin–Muller–Toporov cohesion (LAMMPS GRANULAR `dmt`): while the
+    /// particles touch, F_n = (4/3) E* √R* δ^{3/2} − 2π R* W, so a contact pulls apart at
+    /// F_ad = 2π R* W (Derjaguin convention, W = 2γ).
+    Dmt {
+        /// Work of adhesion W (J/m²).
+        work_of_adhesion: f64,
+    },
 }
 
 /// Normal damping model.
