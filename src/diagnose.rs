@@ -21,44 +21,52 @@ pub struct DiagnoseArgs {
 
 /// Print a diagnosis as a person reads it.
 pub fn print(d: &Diagnosis) {
-    println!("{} ({}): {}", d.case, d.experiment, d.verdict);
-    println!(
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(out, "{} ({}): {}", d.case, d.experiment, d.verdict);
+    let _ = writeln!(
+        out,
         "  noise {:.3e} ({}), correlation time {:.1} samples, {:.0} effective samples, {} spikes left out",
         d.noise, d.channel, d.noise_correlation_samples, d.effective_samples, d.spikes_excluded
     );
     for (k, v) in &d.baseline_parameters {
-        println!("  baseline {k} = {v:.4e}");
+        let _ = writeln!(out, "  baseline {k} = {v:.4e}");
     }
     for (k, v) in &d.parameters {
         let s = d
             .uncertainties
             .get(k)
             .map_or(String::new(), |s| format!(" ± {s:.2e}"));
-        println!("  {k} = {v:.4e}{s}");
+        let _ = writeln!(out, "  {k} = {v:.4e}{s}");
     }
-    println!(
+    let _ = writeln!(
+        out,
         "  rms before {:.4e}, after {:.4e}",
         d.rms_before, d.rms_after
     );
-    println!("  mismatch (calibrated baseline):");
+    let _ = writeln!(out, "  mismatch (calibrated baseline):");
     for w in d.mismatch.iter().take(6) {
-        println!(
+        let _ = writeln!(
+            out,
             "    {} along {} {:.4e}…{:.4e} [{}] z = {:.1}",
             w.channel, w.axis, w.start, w.end, w.phase, w.significance
         );
     }
-    println!("  candidates (criterion, lower is better):");
+    let _ = writeln!(out, "  candidates (criterion, lower is better):");
     for c in &d.candidates {
         let name = if c.mechanisms.is_empty() {
             "baseline".to_string()
         } else {
             c.mechanisms.join(" + ")
         };
-        println!(
+        let _ = writeln!(
+            out,
             "    {:<40} rms {:.4e}  criterion {:.1}",
             name, c.rms, c.criterion
         );
     }
+    // a closed pipe (`| head`) is not an error worth a panic
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), out.as_bytes());
 }
 
 /// Run `tribodem diagnose`.
