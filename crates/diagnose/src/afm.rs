@@ -9,7 +9,9 @@
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
-use crate::model::{CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
+use crate::model::{
+    phase_labels, readings_by_name, CandidateFit, ExperimentModel, Fitted, Mechanism, Readings,
+};
 use crate::samples::Samples;
 use crate::stats::{least_squares, robust_sigma};
 use tribodem_contact_laws::{
@@ -470,16 +472,11 @@ impl ExperimentModel for AfmModel {
 
     fn phases(&self, set: &[Mechanism], values: &[f64]) -> Vec<&'static str> {
         let (_, touching) = self.solve(set, values);
-        touching
-            .iter()
-            .enumerate()
-            .map(|(i, &c)| match (i <= self.turn, c) {
-                (true, false) => "approach",
-                (true, true) => "contact",
-                (false, true) => "retract",
-                (false, false) => "pull-off",
-            })
-            .collect()
+        phase_labels(
+            &touching,
+            self.turn,
+            ["approach", "contact", "retract", "pull-off"],
+        )
     }
 
     fn baseline_readings(&self, params: &[Param], values: &[f64]) -> Readings {
@@ -491,19 +488,15 @@ impl ExperimentModel for AfmModel {
     }
 
     fn mechanism_readings(&self, set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings) {
-        let mut values = Readings::new();
-        let mut sigmas = Readings::new();
-        for name in [
-            "work_of_adhesion",
-            "attraction_range",
-            "yield_pressure",
-            "residual_depth",
-        ] {
-            if let (Some(v), Some(s)) = (fit.value(name), fit.sigma(name)) {
-                values.insert(name.to_string(), v);
-                sigmas.insert(name.to_string(), s);
-            }
-        }
+        let (mut values, sigmas) = readings_by_name(
+            fit,
+            &[
+                "work_of_adhesion",
+                "attraction_range",
+                "yield_pressure",
+                "residual_depth",
+            ],
+        );
         if set.contains(&Mechanism::Adhesion) {
             if let Some(w) = fit.value("work_of_adhesion") {
                 let pull = tribodem_contact_laws::dmt_pull_off_force(self.radius, w);

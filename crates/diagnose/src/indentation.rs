@@ -7,7 +7,9 @@
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
-use crate::model::{CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
+use crate::model::{
+    phase_labels, readings_by_name, CandidateFit, ExperimentModel, Fitted, Mechanism, Readings,
+};
 use crate::samples::Samples;
 use crate::stats::least_squares;
 use tribodem_contact_laws::{SphereContact, SphereHistory};
@@ -256,16 +258,11 @@ impl ExperimentModel for IndentationModel {
 
     fn phases(&self, set: &[Mechanism], values: &[f64]) -> Vec<&'static str> {
         let (_, touching) = self.solve(set, values);
-        touching
-            .iter()
-            .enumerate()
-            .map(|(i, &c)| match (i <= self.turn, c) {
-                (true, false) => "approach",
-                (true, true) => "loading",
-                (false, true) => "unloading",
-                (false, false) => "retract",
-            })
-            .collect()
+        phase_labels(
+            &touching,
+            self.turn,
+            ["approach", "loading", "unloading", "retract"],
+        )
     }
 
     fn baseline_readings(&self, params: &[Param], values: &[f64]) -> Readings {
@@ -278,19 +275,14 @@ impl ExperimentModel for IndentationModel {
     }
 
     fn mechanism_readings(&self, _set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings) {
-        let mut values = Readings::new();
-        let mut sigmas = Readings::new();
-        for name in [
-            "work_of_adhesion",
-            "attraction_range",
-            "yield_pressure",
-            "residual_depth",
-        ] {
-            if let (Some(v), Some(s)) = (fit.value(name), fit.sigma(name)) {
-                values.insert(name.to_string(), v);
-                sigmas.insert(name.to_string(), s);
-            }
-        }
-        (values, sigmas)
+        readings_by_name(
+            fit,
+            &[
+                "work_of_adhesion",
+                "attraction_range",
+                "yield_pressure",
+                "residual_depth",
+            ],
+        )
     }
 }

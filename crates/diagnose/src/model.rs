@@ -103,6 +103,39 @@ pub trait ExperimentModel: Sync {
     fn mechanism_readings(&self, set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings);
 }
 
+/// The fitted values and uncertainties of the parameters `names` that `fit` has.
+pub fn readings_by_name(fit: &CandidateFit, names: &[&str]) -> (Readings, Readings) {
+    let mut values = Readings::new();
+    let mut sigmas = Readings::new();
+    for name in names {
+        if let (Some(v), Some(s)) = (fit.value(name), fit.sigma(name)) {
+            values.insert(name.to_string(), v);
+            sigmas.insert(name.to_string(), s);
+        }
+    }
+    (values, sigmas)
+}
+
+/// Phase labels of a load–unload test from the contact flags: `labels` are (before contact,
+/// in contact) on the way in (samples up to `turn`) and (in contact, after contact) on the
+/// way out.
+pub fn phase_labels(
+    touching: &[bool],
+    turn: usize,
+    labels: [&'static str; 4],
+) -> Vec<&'static str> {
+    touching
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| match (i <= turn, c) {
+            (true, false) => labels[0],
+            (true, true) => labels[1],
+            (false, true) => labels[2],
+            (false, false) => labels[3],
+        })
+        .collect()
+}
+
 /// A fitted candidate.
 #[derive(Clone, Debug)]
 pub struct CandidateFit {

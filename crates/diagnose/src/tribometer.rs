@@ -8,7 +8,7 @@
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
-use crate::model::{CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
+use crate::model::{readings_by_name, CandidateFit, ExperimentModel, Fitted, Mechanism, Readings};
 use crate::samples::Samples;
 use crate::stats::least_squares;
 use std::f64::consts::PI;
@@ -304,19 +304,15 @@ impl ExperimentModel for TribometerModel {
     }
 
     fn mechanism_readings(&self, _set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings) {
-        let mut values = Readings::new();
-        let mut sigmas = Readings::new();
-        for name in [
-            "tangential_stiffness",
-            "viscous_coefficient",
-            "steady_friction",
-            "decay_cycles",
-        ] {
-            if let (Some(v), Some(s)) = (fit.value(name), fit.sigma(name)) {
-                values.insert(name.to_string(), v);
-                sigmas.insert(name.to_string(), s);
-            }
-        }
+        let (mut values, sigmas) = readings_by_name(
+            fit,
+            &[
+                "tangential_stiffness",
+                "viscous_coefficient",
+                "steady_friction",
+                "decay_cycles",
+            ],
+        );
         if fit.set.contains(&Mechanism::ThirdBody) {
             values.insert("initial_friction".into(), fit.values[0]);
         }
