@@ -2,9 +2,11 @@
 //! contact, solved quasi-statically at each piezo position.
 //!
 //! Instrument model: measured deflection = true deflection + offset + virtual deflection ×
-//! z + drift × t (linear terms), and piezo hysteresis: the real travel is z − H_a·4u(1−u) on
-//! approach and z + H_r·4u(1−u) on retract, u = (z_max − z)/(z_max − z_min) (a loop that
-//! closes at both ends of the travel). Physics: k d = F(δ), δ = z − z_c − d, F the [`SphereContact`] law (Hertz; with
+//! z + drift × t (linear terms), and piezo hysteresis: the real travel is z − H·4u(1−u) on
+//! approach and z + H·4u(1−u) on retract, u = (z_max − z)/(z_max − z_min) (a symmetric loop
+//! about the mean line that closes at both ends of the travel). The loop is kept symmetric
+//! on purpose: a retract-only shift is what a plastic residual depth does, and a free loop
+//! on each branch would absorb it. Physics: k d = F(δ), δ = z − z_c − d, F the [`SphereContact`] law (Hertz; with
 //! DMT adhesion and plastic yield as mechanisms).
 
 use crate::case::{Case, Experiment};
@@ -188,7 +190,7 @@ impl AfmModel {
         let params = self.params(set);
         let law = self.law(set, &params, v);
         let zc = v[0];
-        let (retract_loop, approach_loop) = (v[2], v[3]);
+        let hysteresis = v[2];
         let (zmin, zmax) = self.z_range;
         let mut history = SphereHistory::default();
         let mut d = vec![0.0; self.data.axis.len()];
@@ -196,11 +198,12 @@ impl AfmModel {
         for i in 0..self.data.axis.len() {
             let u = ((zmax - self.data.axis[i]) / (zmax - zmin).max(1e-300)).clamp(0.0, 1.0);
             let bow = 4.0 * u * (1.0 - u);
+            // a symmetric loop: the retract bows one way, the approach the other
             let z = self.data.axis[i]
                 + if i > self.turn {
-                    retract_loop * bow
+                    hysteresis * bow
                 } else {
-                    -approach_loop * bow
+                    -hysteresis * bow
                 };
             let s = z - zc;
             let free = if history.in_contact {
@@ -362,16 +365,7 @@ impl ExperimentModel for AfmModel {
                 neutral: None,
             },
             Param {
-                name: "piezo_hysteresis_retract",
-                initial: 0.0,
-                lower: -0.2 * span,
-                upper: 0.2 * span,
-                log: false,
-                scale: span * 1e-2,
-                neutral: None,
-            },
-            Param {
-                name: "piezo_hysteresis_approach",
+                name: "piezo_hysteresis",
                 initial: 0.0,
                 lower: -0.2 * span,
                 upper: 0.2 * span,

@@ -330,7 +330,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
     for (name, value) in model.regressor_names().iter().zip(&final_fit.linear) {
         instrument.insert(name.to_string(), *value);
     }
-    for name in ["piezo_hysteresis_approach", "piezo_hysteresis_retract"] {
+    for name in ["piezo_hysteresis"] {
         if let Some(h) = final_fit.value(name) {
             instrument.insert(name.into(), h);
         }

@@ -314,7 +314,9 @@ pub fn fit_candidate(
         // where the snap-off moves with the parameters the Jacobian is unreliable: polish the
         // best start without derivatives, then take the uncertainties from a last LM pass
         let b = best.take().expect("a model gives at least one start");
+        // restarted once: a simplex collapsed in one direction starts afresh from its best point
         let polished = nelder_mead(&params, &b.values, objective, 150 * params.len());
+        let polished = nelder_mead(&params, &polished, objective, 150 * params.len());
         let fit = levenberg_marquardt(&params, &polished, residual, 60);
         best = Some(if fit.rss <= b.rss { fit } else { b });
     }
