@@ -36,8 +36,6 @@ pub struct AfmModel {
     guess: (f64, f64),
     /// Largest adhesive pull seen on retract, as a first guess (N).
     pull_guess: f64,
-    /// Fit only the approach branch (the standard AFM analysis of the sample's modulus).
-    approach_only: bool,
 }
 
 pub(crate) const LIBRARY: &[Mechanism] = &[Mechanism::Adhesion, Mechanism::Plasticity];
@@ -66,7 +64,7 @@ impl AfmModel {
     }
 
     /// Build from a case and its samples; `spikes` get weight 0.
-    pub fn new(case: &Case, samples: &Samples, spikes: &[usize], approach_only: bool) -> AfmModel {
+    pub fn new(case: &Case, samples: &Samples, spikes: &[usize]) -> AfmModel {
         let Experiment::AfmForceCurve {
             effective_radius,
             cantilever_stiffness,
@@ -84,16 +82,7 @@ impl AfmModel {
         for &i in spikes {
             weights[i] = 0.0;
         }
-        if approach_only {
-            for w in weights.iter_mut().skip(turn + 1) {
-                *w = 0.0;
-            }
-        }
-        let regressors = if approach_only {
-            vec![vec![1.0; n]]
-        } else {
-            vec![vec![1.0; n], z.clone(), time.clone()]
-        };
+        let regressors = vec![vec![1.0; n], z.clone(), time.clone()];
         let zmin = z.iter().cloned().fold(f64::INFINITY, f64::min);
         let probe = case.probe.as_ref();
         let e1 = probe
@@ -117,7 +106,6 @@ impl AfmModel {
             nominal_modulus: case.sample.youngs_modulus.unwrap_or(1e9),
             guess: (0.0, 0.0),
             pull_guess: 0.0,
-            approach_only,
         };
         model.z_range.1 = model.data.axis[turn];
         model.guess = model.contact_guess();
@@ -329,15 +317,11 @@ impl ExperimentModel for AfmModel {
         &self.data
     }
     fn regressor_names(&self) -> Vec<&'static str> {
-        if self.approach_only {
-            vec!["deflection_offset", "virtual_deflection"]
-        } else {
-            vec![
-                "deflection_offset",
-                "virtual_deflection",
-                "deflection_drift",
-            ]
-        }
+        vec![
+            "deflection_offset",
+            "virtual_deflection",
+            "deflection_drift",
+        ]
     }
     fn library(&self) -> &'static [Mechanism] {
         LIBRARY
@@ -512,7 +496,7 @@ impl ExperimentModel for AfmModel {
 /// point is searched over a grid of the approach travel (a local fit from a poor guess
 /// lands on the wrong branch).
 pub fn approach_hertz_modulus(case: &Case, samples: &Samples, spikes: &[usize]) -> ApproachFit {
-    let model = AfmModel::new(case, samples, spikes, true);
+    let model = AfmModel::new(case, samples, spikes);
     let turn = model.turn;
     let z = &model.data.axis[..=turn];
     let d = &model.data.observed[..=turn];

@@ -147,7 +147,7 @@ fn candidate_sets(library: &[Mechanism]) -> Vec<Vec<Mechanism>> {
 
 /// Diagnose loaded samples.
 pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
-    let (model, spikes_excluded, approach_only): (
+    let (model, spikes_excluded, afm_spikes): (
         Box<dyn ExperimentModel>,
         usize,
         Option<Vec<usize>>,
@@ -155,7 +155,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         Experiment::AfmForceCurve { .. } => {
             let s = spikes(samples.column("deflection_m").unwrap_or_default(), 8.0);
             (
-                Box::new(AfmModel::new(case, samples, &s, false)),
+                Box::new(AfmModel::new(case, samples, &s)),
                 s.len(),
                 Some(s.clone()),
             )
@@ -214,7 +214,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
                 .iter()
                 .filter(|o| o.set != f.set && f.set.iter().all(|m| o.set.contains(m)))
                 .collect();
-            let better = reseed(model, f, &others);
+            let better = crate::model::refit_from(model, f, &others);
             if better.rss < f.rss {
                 better
             } else {
@@ -247,14 +247,8 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
     let sigma = final_fit.rms(w);
     let phases = model.phases(&[], &baseline.values);
     let mismatch = locate(model, case, &baseline.residual, &phases, sigma, tau);
-    let remaining_windows = locate(
-        model,
-        case,
-        &final_fit.residual,
-        &model.phases(&final_fit.set, &final_fit.values),
-        sigma,
-        tau,
-    );
+    let final_phases = model.phases(&final_fit.set, &final_fit.values);
+    let remaining_windows = locate(model, case, &final_fit.residual, &final_phases, sigma, tau);
     let mut mechanisms: Vec<String> = final_fit.set.iter().map(|m| m.name().to_string()).collect();
     let (mut parameters, sigmas) = model.mechanism_readings(&final_fit.set, final_fit);
     let uncertainties: Readings = sigmas
@@ -272,7 +266,6 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
             _ => parameters.insert("time".into(), 0.5 * (worst.time.0 + worst.time.1)),
         };
     }
-    let final_phases = model.phases(&final_fit.set, &final_fit.values);
     // in an AFM curve "retract" is the probe still touching on the way back
     let held_to_the_end = matches!(case.experiment, Experiment::AfmForceCurve { .. })
         && final_phases.last() == Some(&"retract");
@@ -297,7 +290,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         parameters.insert("work_of_adhesion_is_lower_bound".into(), 1.0);
     }
     let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
-    if let Some(spikes_afm) = &approach_only {
+    if let Some(spikes_afm) = &afm_spikes {
         // the sample's modulus as AFM analysis software reads it: the approach segment after
         // the contact point, force offset and contact point fitted (Hertz, rigid probe)
         let fit = crate::afm::approach_hertz_modulus(case, samples, spikes_afm);
@@ -381,15 +374,6 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
             },
         },
     }
-}
-
-/// One Levenberg–Marquardt pass of `fit`'s set from each of `others`' values.
-fn reseed(
-    model: &dyn ExperimentModel,
-    fit: &CandidateFit,
-    others: &[&CandidateFit],
-) -> CandidateFit {
-    crate::model::refit_from(model, fit, others)
 }
 
 /// How far (in noise σ) the prediction moves somewhere when mechanism `m` is switched off
