@@ -116,18 +116,22 @@ pub fn shell(name: &str, spec: &SpecimenSpec, micro: &MicroParameters, seed: u64
         ],
         laws: vec![
             PairLawSpec {
+                between: Default::default(),
                 pair: (SAMPLE.into(), SAMPLE.into()),
                 law: sample_law(micro, t),
             },
             PairLawSpec {
+                between: Default::default(),
                 pair: (SAMPLE.into(), TOOL.into()),
                 law: tool_law(micro, t, TOOL_FRICTION),
             },
             PairLawSpec {
+                between: Default::default(),
                 pair: (SAMPLE.into(), PLATEN.into()),
                 law: tool_law(micro, t, 0.0),
             },
             PairLawSpec {
+                between: Default::default(),
                 pair: (TOOL.into(), TOOL.into()),
                 law: tool_law(micro, t, 0.0),
             },

@@ -121,6 +121,7 @@ pub(crate) fn stack_setup(
     ];
     for ((a, b), e, k, mu) in pairs {
         s.laws.push(PairLawSpec {
+            between: Default::default(),
             pair: (a.into(), b.into()),
             law: linear(e, k, mu, t),
         });

@@ -119,6 +119,13 @@ pub fn build_law(
             normal, damping, tangential, rolling, context,
         )?)),
         LawSpec::Custom(custom) => registry.build(custom, context),
+        LawSpec::Nscd(law) => Err(LawError::Invalid {
+            law: law.name().to_owned(),
+            message: format!(
+                "this law acts on impulses and needs solver `nscd`, but the pair ({}, {}) is run by solver `explicit`, which takes force laws (`composed(...)` or `custom(...)`)",
+                context.name_i, context.name_j
+            ),
+        }),
     }
 }
 

@@ -1,4 +1,5 @@
-//! Contact-law kernels for the explicit (soft-contact) solver.
+//! Contact-law kernels: force laws for the explicit (soft-contact) solver, and the local
+//! impulse laws of non-smooth contact dynamics ([`impulse`]).
 //!
 //! A law maps the kinematics of one contact ([`ContactState`]) and its history
 //! ([`ContactHistory`]) to a force and a rolling torque ([`ContactResponse`]), with the energy
@@ -12,6 +13,7 @@
 pub mod bond;
 pub mod damping;
 pub mod hertz;
+pub mod impulse;
 pub mod law;
 pub mod mixing;
 pub mod registry;
@@ -26,6 +28,10 @@ pub use bond::{
 pub use damping::{
     hertz_gamma_for_restitution, hertz_restitution, lsd_damping_ratio, lsd_restitution,
     thornton_gamma,
+};
+pub use impulse::{
+    cohesion_for_work_of_adhesion, cohesive_work_of_adhesion, solve_local, solve_signorini_coulomb,
+    Delassus, ImpulseLaw, ImpulseLawError, Local, LocalProblem, LocalStatus,
 };
 pub use law::{
     build_law, ComposedLaw, ContactEnergy, ContactHistory, ContactLaw, ContactResponse,

@@ -100,4 +100,18 @@ pub enum LawSpec {
     },
     /// A law registered from outside the core crates, by name, with named parameters.
     Custom(crate::registry::CustomLawSpec),
+    /// A law of non-smooth contact dynamics on impulses (solver `nscd` only), e.g.
+    /// `nscd(iqs_clb(friction: 0.3))`.
+    Nscd(crate::impulse::ImpulseLaw),
+}
+
+impl LawSpec {
+    /// A short name for messages: `composed`, `custom(NAME)` or the LMGC90 law name.
+    pub fn kind(&self) -> String {
+        match self {
+            LawSpec::Composed { .. } => "composed".into(),
+            LawSpec::Custom(c) => format!("custom({})", c.name),
+            LawSpec::Nscd(l) => format!("nscd({})", l.name()),
+        }
+    }
 }

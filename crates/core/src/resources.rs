@@ -386,3 +386,20 @@ pub struct BondBreak {
 /// Breaks of the current step, for the recorder (cleared each step).
 #[derive(Resource, Clone, Debug, Default)]
 pub struct BondBreaks(pub Vec<BondBreak>);
+
+/// The group of each particle, indexed by [`crate::ParticleId`] (e.g. the column of a columnar
+/// coating; 0 for particles outside any group). Pair laws may differ between particles of the
+/// same group and of different groups.
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct ParticleGroups(pub Vec<u32>);
+
+impl ParticleGroups {
+    /// Whether particles i and j belong to the same (non-zero) group.
+    #[inline]
+    pub fn same(&self, i: usize, j: usize) -> bool {
+        match (self.0.get(i), self.0.get(j)) {
+            (Some(&a), Some(&b)) => a != 0 && a == b,
+            _ => false,
+        }
+    }
+}

@@ -1,7 +1,7 @@
 //! Assemble a world and a step schedule from a scenario, refusing what is not physical.
 
 use crate::error::ScenarioError;
-use crate::generators::{hexagonal_lattice, jittered_lattice};
+use crate::generators::{columnar_coating, hexagonal_lattice, jittered_lattice, ColumnarCoating};
 use crate::spec::*;
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::LogLevel;
@@ -14,6 +14,7 @@ use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
 use tribodem_materials::{rayleigh_time_step, Material};
 use tribodem_solvers::explicit::{RunPlan, StageChange, StagePlan, WallRebuild};
 use tribodem_solvers::hertz_probe::{record_hertz_predictions, HertzProbe, HertzProbes};
+use tribodem_solvers::nscd::{GroupRelation, NscdConfig, NscdLawTable, NscdStats, NscdWorkspace};
 use tribodem_solvers::timestep::{pair_critical_time_step, Lightest};
 
 /// Options of a build.
@@ -114,6 +115,8 @@ struct Seed {
     velocity: Vector,
     angular_velocity: f64,
     fixed: bool,
+    /// Group (column) of the particle; 0 = none.
+    group: u32,
 }
 
 fn materials(s: &Scenario, ctx: &Ctx) -> Result<MaterialTable, ScenarioError> {
@@ -178,6 +181,7 @@ fn particle_seeds(
                     velocity: *velocity,
                     angular_velocity: *angular_velocity,
                     fixed: *fixed,
+                    group: 0,
                 });
             }
             ParticleSpec::JitteredLattice {
@@ -216,6 +220,7 @@ fn particle_seeds(
                         velocity: Vector::ZERO,
                         angular_velocity: 0.0,
                         fixed: false,
+                        group: 0,
                     });
                 }
             }
@@ -257,6 +262,69 @@ fn particle_seeds(
                     velocity: Vector::ZERO,
                     angular_velocity: 0.0,
                     fixed: false,
+                    group: 0,
+                }));
+            }
+            ParticleSpec::ColumnarCoating {
+                origin,
+                length,
+                height,
+                diameter,
+                column_width,
+                roughness,
+                material,
+                fixed_base,
+                seed,
+            } => {
+                size_range(ctx, &format!("{path}.diameter"), *diameter, "d")?;
+                size_range(ctx, &format!("{path}.column_width"), *column_width, "w")?;
+                finite_positive(
+                    ctx,
+                    &format!("{path}.length"),
+                    *length,
+                    "the coating length",
+                )?;
+                finite_positive(
+                    ctx,
+                    &format!("{path}.height"),
+                    *height,
+                    "the coating height",
+                )?;
+                if !(roughness.is_finite() && *roughness >= 0.0 && *roughness < *height) {
+                    return Err(ctx.invalid(
+                        format!("{path}.roughness"),
+                        roughness,
+                        "the roughness must be ≥ 0 and below the height (m)",
+                    ));
+                }
+                if column_width.0 < 2.0 * diameter.1 {
+                    return Err(ctx.invalid(
+                        format!("{path}.column_width"),
+                        format!("{column_width:?}"),
+                        "a column must be at least two particle diameters wide",
+                    ));
+                }
+                let m = material_index(table, material, &path, ctx)?;
+                let first_group = seeds.iter().map(|s| s.group).max().unwrap_or(0);
+                let coating = columnar_coating(&ColumnarCoating {
+                    origin: *origin,
+                    length: *length,
+                    height: *height,
+                    diameter: *diameter,
+                    column_width: *column_width,
+                    roughness: *roughness,
+                    seed: seed.unwrap_or(s.seed),
+                });
+                // the substrate: discs within a quarter of d_min of the bottom line
+                let base = origin.y + 0.25 * diameter.0;
+                seeds.extend(coating.into_iter().map(|p| Seed {
+                    position: p.position,
+                    radius: p.radius,
+                    material: m,
+                    velocity: Vector::ZERO,
+                    angular_velocity: 0.0,
+                    fixed: *fixed_base && p.position.y - p.radius < base,
+                    group: first_group + p.column,
                 }));
             }
         }
@@ -322,6 +390,126 @@ fn pair_table(
     }
     out.update_ranges();
     Ok(out)
+}
+
+/// Per-group laws are an NSCD feature so far: refuse them for the explicit solver.
+fn refuse_group_laws(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    match s.laws.iter().position(|l| l.between != PairGroups::Any) {
+        Some(k) => Err(ctx.invalid(
+            format!("laws[{k}].between"),
+            format!("{:?}", s.laws[k].between),
+            "laws per group relation (`same_group`, `different_groups`) are supported by solver `nscd` only; use `any` with solver `explicit`",
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The impulse laws of an NSCD scenario, checked: every law an impulse law with physical
+/// parameters, every pair that can touch covered for each group relation it can have.
+fn nscd_law_table(
+    s: &Scenario,
+    table: &MaterialTable,
+    used: &[(u16, u16)],
+    seeds: &[Seed],
+    ctx: &Ctx,
+) -> Result<NscdLawTable, ScenarioError> {
+    let mut out = NscdLawTable::new(table.materials.len());
+    for (k, entry) in s.laws.iter().enumerate() {
+        let LawSpec::Nscd(law) = &entry.law else {
+            return Err(ctx.invalid(
+                format!("laws[{k}].law"),
+                entry.law.kind(),
+                "a force law of solver `explicit`; solver `nscd` takes impulse laws: `nscd(iqs_clb(...))`, `nscd(iqs_ds_clb(...))`, `nscd(rst_clb(...))` or `nscd(iqs_wet_ds_clb(...))`",
+            ));
+        };
+        law.check()
+            .map_err(|e| ctx.invalid(format!("laws[{k}].law.{}", e.field), e.value, e.reason))?;
+        let a = material_index(table, &entry.pair.0, &format!("laws[{k}].pair"), ctx)?;
+        let b = material_index(table, &entry.pair.1, &format!("laws[{k}].pair"), ctx)?;
+        let relation = match entry.between {
+            PairGroups::Any => GroupRelation::Any,
+            PairGroups::SameGroup => GroupRelation::Same,
+            PairGroups::DifferentGroups => GroupRelation::Different,
+        };
+        out.set(a, b, relation, *law);
+    }
+    let grouped = |m: u16| seeds.iter().any(|sd| sd.material == m && sd.group != 0);
+    let name = |i: u16| table.materials[i as usize].name.as_str();
+    for &(a, b) in used {
+        if out.law(a, b, false).is_none() {
+            return Err(missing_pair(s, name(a), name(b), ctx));
+        }
+        if a == b && grouped(a) && out.law(a, b, true).is_none() {
+            return Err(ctx.inconsistent(format!(
+                "no law for two `{}` particles of the same group (column); add `(pair: (\"{0}\", \"{0}\"), between: same_group, law: ...)` or one with `between: any`",
+                name(a)
+            )));
+        }
+    }
+    Ok(out)
+}
+
+/// The NSCD settings of the scenario, checked.
+fn nscd_config(s: &Scenario, ctx: &Ctx) -> Result<NscdConfig, ScenarioError> {
+    let SolverSpec::Nscd {
+        theta,
+        tolerance,
+        norm,
+        relaxation,
+        check_every,
+        max_checks,
+        order,
+        alert_distance,
+    } = s.solver
+    else {
+        return Err(ctx.inconsistent("internal: nscd_config called for another solver"));
+    };
+    if !(0.5..=1.0).contains(&theta) {
+        return Err(ctx.invalid(
+            "solver.theta",
+            theta,
+            "the Moreau–Jean θ must lie in [0.5, 1]",
+        ));
+    }
+    finite_positive(ctx, "solver.tolerance", tolerance, "the NLGS tolerance")?;
+    if !(relaxation > 0.0 && relaxation <= 1.0) {
+        return Err(ctx.invalid(
+            "solver.relaxation",
+            relaxation,
+            "the relaxation must lie in (0, 1]",
+        ));
+    }
+    if check_every == 0 || max_checks == 0 {
+        return Err(ctx.invalid(
+            "solver.check_every",
+            format!("{check_every} × {max_checks}"),
+            "both `check_every` and `max_checks` must be at least 1",
+        ));
+    }
+    let alert = alert_distance.unwrap_or(0.5 * s.skin);
+    if !(alert.is_finite() && alert >= 0.0 && alert <= s.skin) {
+        return Err(ctx.invalid(
+            "solver.alert_distance",
+            alert,
+            format!(
+                "must lie in [0, skin = {}] (m): the Verlet list holds the pairs within the skin",
+                s.skin
+            ),
+        ));
+    }
+    Ok(NscdConfig {
+        theta,
+        nlgs: tribodem_solvers::nscd::NlgsSettings {
+            tolerance,
+            norm,
+            relaxation,
+            check_every,
+            max_checks,
+            order,
+        },
+        alert_distance: alert,
+        seed: s.seed,
+    })
 }
 
 fn missing_pair(s: &Scenario, a: &str, b: &str, ctx: &Ctx) -> ScenarioError {
@@ -683,6 +871,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             velocity: Vector::ZERO,
             angular_velocity: 0.0,
             fixed: false,
+            group: 0,
         });
     }
     if seeds.is_empty() {
@@ -729,7 +918,20 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             used.push((a, w));
         }
     }
-    let pairs = pair_table(s, &table, &used, registry, &ctx)?;
+    let nscd = match s.solver {
+        SolverSpec::Explicit => {
+            refuse_group_laws(s, &ctx)?;
+            None
+        }
+        SolverSpec::Nscd { .. } => Some(nscd_law_table(s, &table, &used, &seeds, &ctx)?),
+    };
+    let pairs = match &nscd {
+        None => pair_table(s, &table, &used, registry, &ctx)?,
+        Some(_) => PairTable {
+            count: table.materials.len(),
+            ..Default::default()
+        },
+    };
 
     // masses
     let masses: Vec<f64> = seeds
@@ -748,7 +950,8 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     let mut critical = f64::INFINITY;
     let mut critical_mode = String::from("none");
     let mut rayleigh: Option<f64> = None;
-    for &(a, b) in &used {
+    let explicit_pairs: &[(u16, u16)] = if nscd.is_none() { &used } else { &[] };
+    for &(a, b) in explicit_pairs {
         let la = lightest(&seeds, &masses, &inertias, a);
         let is_wall_pair = wall_materials.contains(&b) && !particle_materials.contains(&b);
         let lb = if is_wall_pair {
@@ -774,6 +977,15 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             let r = rayleigh_time_step(&table.materials[a as usize], la.radius);
             rayleigh = Some(rayleigh.map_or(r, |x: f64| x.min(r)));
         }
+    }
+    if nscd.is_some() && !s.bonds.is_empty() {
+        return Err(ctx.inconsistent(
+            "`bonds` need solver `explicit`: solver `nscd` treats particles as rigid and has no bond model; use a cohesive law (`nscd(iqs_wet_ds_clb(...))`) instead",
+        ));
+    }
+    if nscd.is_some() {
+        critical_mode =
+            "none: Moreau–Jean NSCD is implicit in velocity, without a stability limit".into();
     }
     let bonds = install_bonds(s, &table, &pairs, &seeds, &masses, &inertias, shape, &ctx)?;
     if let Some((h, i)) = bonds.critical {
@@ -878,7 +1090,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         first += st.steps;
     }
     let total_steps = options.steps.unwrap_or(first);
-    let skin_total = s.skin + pairs.max_range();
+    let skin_total = s.skin + pairs.max_range() + nscd.as_ref().map_or(0.0, |t| t.max_range());
     let (domain_min, domain_max) = domain(s, &seeds);
     world.insert_resource(IntegratorConfig {
         dt: s.time_step,
@@ -983,8 +1195,18 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         world.insert_resource(w);
     }
     world.insert_resource(probes);
+    world.insert_resource(ParticleGroups(seeds.iter().map(|sd| sd.group).collect()));
     let mut schedule = new_step_schedule(LogLevel::Ignore);
-    tribodem_solvers::add_explicit_solver(&mut schedule);
+    match (s.solver, nscd) {
+        (SolverSpec::Nscd { .. }, Some(laws)) => {
+            world.insert_resource(nscd_config(s, &ctx)?);
+            world.insert_resource(laws);
+            world.insert_resource(NscdStats::default());
+            world.insert_resource(NscdWorkspace::default());
+            tribodem_solvers::add_nscd_solver(&mut schedule);
+        }
+        _ => tribodem_solvers::add_explicit_solver(&mut schedule),
+    }
     if has_probes {
         schedule.add_systems(record_hertz_predictions.in_set(StepSystems::Measure));
     }

@@ -117,12 +117,63 @@ fn one() -> f64 {
 }
 
 /// Solver selection.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum SolverSpec {
-    /// Explicit soft-contact DEM (velocity Verlet).
+    /// Explicit soft-contact DEM (velocity Verlet), with force laws (`composed`, `custom`).
     #[default]
     Explicit,
+    /// Non-smooth contact dynamics of rigid particles (Moreau–Jean θ scheme, NLGS; LMGC90),
+    /// with impulse laws (`nscd(...)`). LMGC90's `ExSolver` names in brackets.
+    Nscd {
+        /// θ of the scheme, ½ ≤ θ ≤ 1.
+        #[serde(default = "half")]
+        theta: f64,
+        /// Tolerance of the convergence norm [`tol`].
+        #[serde(default = "nscd_tolerance")]
+        tolerance: f64,
+        /// Convergence norm: `quad`, `maxm` or `quad_maxm16` [`norm`: Quad, Maxm, QM/16].
+        #[serde(default)]
+        norm: tribodem_solvers::nscd::ConvergenceNorm,
+        /// Relaxation ω, 0 < ω ≤ 1 [`relax`].
+        #[serde(default = "one")]
+        relaxation: f64,
+        /// Sweeps between convergence checks [`gs_it1`].
+        #[serde(default = "fifty")]
+        check_every: u32,
+        /// Checks at most [`gs_it2`]; a step that reaches the cap is counted and reported.
+        #[serde(default = "thousand")]
+        max_checks: u32,
+        /// Contact order in a sweep: `detection` or `random`.
+        #[serde(default)]
+        order: tribodem_solvers::nscd::ContactOrder,
+        /// Alert distance (m): pairs closer than this at the predicted configuration enter the
+        /// contact problem (besides each law's attraction distance); default skin/2.
+        #[serde(default)]
+        alert_distance: Option<f64>,
+    },
+}
+
+fn nscd_tolerance() -> f64 {
+    1.666e-4
+}
+
+fn fifty() -> u32 {
+    50
+}
+
+fn thousand() -> u32 {
+    1000
+}
+
+impl SolverSpec {
+    /// The solver's name in messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SolverSpec::Explicit => "explicit",
+            SolverSpec::Nscd { .. } => "nscd",
+        }
+    }
 }
 
 /// Particle shape.
@@ -173,8 +224,26 @@ pub struct MaterialSpec {
 pub struct PairLawSpec {
     /// The two material names.
     pub pair: (String, String),
+    /// Which particle pairs of the two materials it governs: `any` (default), `same_group`
+    /// (e.g. two particles of one column) or `different_groups`; a pair left without a law
+    /// for one of the two relations is refused at load.
+    #[serde(default)]
+    pub between: PairGroups,
     /// The law.
     pub law: LawSpec,
+}
+
+/// The group relation a pair law applies to.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PairGroups {
+    /// Every pair of the two materials.
+    #[default]
+    Any,
+    /// Pairs of particles of the same group (the same column of a columnar coating).
+    SameGroup,
+    /// Pairs of particles of different groups.
+    DifferentGroups,
 }
 
 /// Particles.
@@ -244,6 +313,38 @@ pub enum ParticleSpec {
         #[serde(default)]
         cutouts: Vec<(Vector, Vector)>,
     },
+    /// A columnar coating (the sputtered MoS2 of the MoS2 study, Fig. 7): columns of random
+    /// width side by side on a substrate line, each filled with a dense random packing of
+    /// discs, with a rough top. Every particle's group is its column (numbered from 1 in x).
+    /// The bottom row can be held fixed (the substrate).
+    ColumnarCoating {
+        /// Lower-left corner (m).
+        origin: Vector,
+        /// Length along x (m).
+        length: f64,
+        /// Mean height (m).
+        height: f64,
+        /// Particle diameter range (d_min, d_max) (m).
+        diameter: (f64, f64),
+        /// Column width range (w_min, w_max) (m).
+        column_width: (f64, f64),
+        /// Amplitude of the column heads' height variation (m): each column's top is
+        /// height ± roughness/2, with a rounded head.
+        #[serde(default)]
+        roughness: f64,
+        /// Material name.
+        material: String,
+        /// Hold the particles touching the bottom fixed.
+        #[serde(default = "yes")]
+        fixed_base: bool,
+        /// Seed of the stream; the scenario seed when absent.
+        #[serde(default)]
+        seed: Option<u64>,
+    },
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// Bonds installed at the start between particles closer than `gap` (PFC `contact method

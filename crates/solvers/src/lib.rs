@@ -2,6 +2,8 @@
 //!
 //! * [`explicit`]: soft-contact DEM, velocity Verlet (LAMMPS `fix nve/sphere`, PFC cycle),
 //!   contact laws from `tribodem-contact-laws`.
+//! * [`nscd`]: non-smooth contact dynamics of rigid discs (Moreau–Jean, NLGS), LMGC90's
+//!   local laws from `tribodem-contact-laws::impulse`.
 //! * [`timestep`]: critical time-step estimates (SPEC.md EX-2, EX-5).
 
 #![allow(
@@ -11,7 +13,9 @@
 
 pub mod explicit;
 pub mod hertz_probe;
+pub mod nscd;
 pub mod timestep;
 pub mod wear;
 
 pub use explicit::add_explicit_solver;
+pub use nscd::add_nscd_solver;

@@ -196,18 +196,24 @@ pub fn all() -> Vec<Case> {
             run,
         });
     }
-    for (id, name) in [
-        ("NS-1", "block on incline"),
-        ("NS-2", "disc rolling on incline"),
-        ("NS-3", "column of discs"),
-        ("NS-4", "binary collision"),
-        ("NS-5", "Newton's cradle"),
-        ("NS-6", "cohesive pull-off"),
-        ("NS-7", "cohesive incline"),
-        ("NS-8", "free rolling"),
-        ("NS-9", "local 2×2 solver"),
-    ] {
-        v.push(unsupported(id, name, "NSCD solver not built yet (issue 6)"));
+    let nscd: [(&'static str, &'static str, CaseFn); 9] = [
+        ("NS-1", "block on incline", crate::nscd::ns1),
+        ("NS-2", "disc rolling on incline", crate::nscd::ns2),
+        ("NS-3", "column of discs", crate::nscd::ns3),
+        ("NS-4", "binary collision", crate::nscd::ns4),
+        ("NS-5", "Newton's cradle", crate::nscd::ns5),
+        ("NS-6", "cohesive pull-off", crate::nscd::ns6),
+        ("NS-7", "cohesive incline", crate::nscd::ns7),
+        ("NS-8", "free rolling", crate::nscd::ns8),
+        ("NS-9", "local 2×2 solver", crate::nscd::ns9),
+    ];
+    for (id, name, run) in nscd {
+        v.push(Case {
+            id,
+            name,
+            unsupported: None,
+            run,
+        });
     }
     for (id, name) in [
         ("AD-1", "DMT pull-off"),

@@ -8,6 +8,7 @@ pub mod bpm;
 pub mod cases;
 pub mod explicit;
 pub mod hertz;
+pub mod nscd;
 pub mod probe;
 
 use serde::Serialize;

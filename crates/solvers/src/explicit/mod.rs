@@ -28,6 +28,20 @@ pub use record::{particle_frame, record_initial_state, RunPlan};
 use bevy_ecs::prelude::*;
 use tribodem_core::StepSystems;
 
+/// The systems other solvers share with the explicit one: stage changes, drives, the
+/// neighbour list, the write-back to components, the clock, health checks and recording.
+pub mod systems {
+    pub use super::contacts::{
+        clear_forces, gather_walls, incoming_contact_force, update_neighbours,
+    };
+    pub use super::drives::apply_stage_changes;
+    pub use super::integrate::{
+        move_kinematic_bodies, move_walls, sync_into_store, write_back_components,
+    };
+    pub use super::record::record_step;
+    pub use super::step_end::{advance_clock, check_health};
+}
+
 /// Add the explicit solver's systems to a step schedule.
 pub fn add_explicit_solver(schedule: &mut Schedule) {
     schedule.add_systems(

@@ -1,0 +1,352 @@
+//! The non-linear Gauss–Seidel solve of the contact impulses of one Moreau–Jean step, on plain
+//! arrays (SPEC.md §3.6 steps 3–6; LMGC90 `nlgs`).
+//!
+//! The Delassus operator is never assembled: each body keeps the velocity change that the
+//! current impulses give it, Δv = M⁻¹ Σ H r, so the local velocity of contact α with every
+//! reaction in place is U_α = U_free,α + H_αᵀ Δv, and U_loc (without α's own reaction) is
+//! U_α − W_αα r_α. After the local solve Δv is updated with α's change of impulse.
+
+use serde::{Deserialize, Serialize};
+use tribodem_contact_laws::{solve_local, Delassus, Local, LocalProblem, LocalStatus};
+use tribodem_geometry::random::SplitMix64;
+use tribodem_geometry::{cross, cross_scalar, Vector};
+
+/// No antagonist body (a wall, or a prescribed body whose velocity is in U_free).
+pub const NO_BODY: u32 = u32::MAX;
+
+/// One contact of the step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contact {
+    /// Candidate body (the normal points towards it).
+    pub a: u32,
+    /// Antagonist body, or [`NO_BODY`].
+    pub b: u32,
+    /// Unit normal, from antagonist to candidate.
+    pub normal: Vector,
+    /// Contact point relative to a's centre (m).
+    pub arm_a: Vector,
+    /// Contact point relative to b's centre (m).
+    pub arm_b: Vector,
+    /// Delassus block W_αα (1/kg).
+    pub w: Delassus,
+    /// Local velocity of the free motion, U_free = Hᵀ v_free (m/s).
+    pub u_free: Local,
+    /// The law's problem for this step.
+    pub problem: LocalProblem,
+    /// Impulse (N·s), warm-started from the last step.
+    pub r: Local,
+    /// Status after the last local solve.
+    pub status: LocalStatus,
+}
+
+impl Contact {
+    /// Tangent t = n turned by +90°.
+    pub fn tangent(&self) -> Vector {
+        Vector::new(-self.normal.y, self.normal.x)
+    }
+
+    /// The global impulse on a for a local impulse r (N·s).
+    pub fn global(&self, r: Local) -> Vector {
+        self.tangent() * r[0] + self.normal * r[1]
+    }
+}
+
+/// Inverse masses and inertias of the bodies (0 for bodies that do not move under impulses).
+#[derive(Clone, Copy, Debug)]
+pub struct Inverse<'a> {
+    /// 1/m (1/kg).
+    pub mass: &'a [f64],
+    /// 1/I (1/(kg·m²)).
+    pub inertia: &'a [f64],
+}
+
+/// Local velocity (t, n) of a point at `arm` on a body moving with (v, ω), along (t, n).
+#[inline]
+pub fn local_velocity(v: Vector, omega: f64, arm: Vector, t: Vector, n: Vector) -> Local {
+    let u = v + cross_scalar(omega, arm);
+    [u.dot(t), u.dot(n)]
+}
+
+/// The part of W = Hᵀ M⁻¹ H from one body with inverse mass and inertia (im, ii) and arm b.
+#[inline]
+fn body_delassus(im: f64, ii: f64, arm: Vector, t: Vector, n: Vector) -> Delassus {
+    let (bt, bn) = (cross(arm, t), cross(arm, n));
+    [
+        [im + ii * bt * bt, im * t.dot(n) + ii * bt * bn],
+        [im * n.dot(t) + ii * bn * bt, im + ii * bn * bn],
+    ]
+}
+
+/// Fill the Delassus block of a contact from the bodies' inverse masses.
+pub fn assemble_delassus(c: &mut Contact, inv: &Inverse) {
+    let (t, n) = (c.tangent(), c.normal);
+    let a = c.a as usize;
+    let mut w = body_delassus(inv.mass[a], inv.inertia[a], c.arm_a, t, n);
+    if c.b != NO_BODY {
+        let b = c.b as usize;
+        let wb = body_delassus(inv.mass[b], inv.inertia[b], c.arm_b, t, n);
+        for (row, row_b) in w.iter_mut().zip(wb) {
+            for (x, y) in row.iter_mut().zip(row_b) {
+                *x += y;
+            }
+        }
+    }
+    c.w = w;
+}
+
+/// The convergence check of LMGC90's `nlgs` (SPEC.md §3.6 step 6).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConvergenceNorm {
+    /// `Quad`: quadratic means, QuadDV < 1, QuadDVR < 1 and |MeanDVoR| < 1.
+    #[default]
+    Quad,
+    /// `Maxm`: maxima instead of quadratic means.
+    Maxm,
+    /// `QM/16`: `Quad`, plus the maxima below 16.666.
+    QuadMaxm16,
+}
+
+/// Order of the contacts in a sweep.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactOrder {
+    /// Detection order (particle pairs by owner, then walls).
+    #[default]
+    Detection,
+    /// A random permutation, drawn once per step from the scenario seed and the step number
+    /// (deterministic), as LMGC90's `random` storage.
+    Random,
+}
+
+/// NLGS settings (LMGC90 `ExSolver(type, norm, tol, relax, gs_it1, gs_it2)`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NlgsSettings {
+    /// Tolerance of the norm (LMGC90 `tol`, e.g. 1.666e-4).
+    pub tolerance: f64,
+    /// Norm.
+    pub norm: ConvergenceNorm,
+    /// Relaxation ω (0 < ω ≤ 1): r ← ω r_new + (1 − ω) r_old.
+    pub relaxation: f64,
+    /// Sweeps between convergence checks (`gs_it1`).
+    pub check_every: u32,
+    /// Checks at most (`gs_it2`); the solve stops after check_every × max_checks sweeps.
+    pub max_checks: u32,
+    /// Contact order.
+    pub order: ContactOrder,
+}
+
+/// What a solve reached.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NlgsReport {
+    /// Sweeps done.
+    pub iterations: u32,
+    /// Whether the norm fell below 1 (tolerance reached).
+    pub converged: bool,
+    /// Contacts with a non-zero impulse at the last check.
+    pub active: usize,
+    /// QuadDV (or MaxmDV) at the last check, relative to the tolerance.
+    pub dv: f64,
+    /// QuadDVR (or MaxmDVR) at the last check, relative to the tolerance.
+    pub dvr: f64,
+    /// MeanDVoR at the last check, relative to the tolerance.
+    pub dvor: f64,
+    /// Local solves done (contact-iterations).
+    pub local_solves: u64,
+}
+
+#[derive(Default)]
+struct CheckSums {
+    active: usize,
+    dv2: f64,
+    wr2: f64,
+    dvr2: f64,
+    wrr: f64,
+    dvor: f64,
+    max_dv: f64,
+    max_wr: f64,
+    max_dvr: f64,
+}
+
+/// Velocity changes of the bodies from the impulses: Δv, Δω per body.
+#[derive(Clone, Debug, Default)]
+pub struct Increments {
+    /// Δv (m/s).
+    pub velocity: Vec<Vector>,
+    /// Δω (rad/s).
+    pub angular: Vec<f64>,
+}
+
+impl Increments {
+    /// Zeroed for n bodies.
+    pub fn reset(&mut self, n: usize) {
+        self.velocity.clear();
+        self.velocity.resize(n, Vector::ZERO);
+        self.angular.clear();
+        self.angular.resize(n, 0.0);
+    }
+
+    /// Add the effect of a change of impulse `dr` of contact c.
+    #[inline]
+    pub fn apply(&mut self, c: &Contact, dr: Local, inv: &Inverse) {
+        let p = c.global(dr);
+        let a = c.a as usize;
+        self.velocity[a] += p * inv.mass[a];
+        self.angular[a] += cross(c.arm_a, p) * inv.inertia[a];
+        if c.b != NO_BODY {
+            let b = c.b as usize;
+            self.velocity[b] -= p * inv.mass[b];
+            self.angular[b] -= cross(c.arm_b, p) * inv.inertia[b];
+        }
+    }
+
+    /// Local velocity change at contact c.
+    #[inline]
+    fn local(&self, c: &Contact) -> Local {
+        let (t, n) = (c.tangent(), c.normal);
+        let a = c.a as usize;
+        let ua = local_velocity(self.velocity[a], self.angular[a], c.arm_a, t, n);
+        if c.b == NO_BODY {
+            return ua;
+        }
+        let b = c.b as usize;
+        let ub = local_velocity(self.velocity[b], self.angular[b], c.arm_b, t, n);
+        [ua[0] - ub[0], ua[1] - ub[1]]
+    }
+}
+
+#[inline]
+fn mat_vec(w: &Delassus, r: Local) -> Local {
+    [
+        w[0][0] * r[0] + w[0][1] * r[1],
+        w[1][0] * r[0] + w[1][1] * r[1],
+    ]
+}
+
+#[inline]
+fn dot(a: Local, b: Local) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// Local velocity with every reaction in place, U_α = U_free,α + H_αᵀ Δv (m/s).
+pub fn local_velocity_now(c: &Contact, dv: &Increments) -> Local {
+    let du = dv.local(c);
+    [c.u_free[0] + du[0], c.u_free[1] + du[1]]
+}
+
+/// Solve the impulses of all contacts by NLGS. `dv` must hold M⁻¹ Σ H r of the warm start
+/// (see [`Increments::apply`]). `seed` draws the random order.
+pub fn solve(
+    contacts: &mut [Contact],
+    inv: &Inverse,
+    dv: &mut Increments,
+    settings: &NlgsSettings,
+    seed: u64,
+) -> NlgsReport {
+    let mut report = NlgsReport::default();
+    if contacts.is_empty() {
+        report.converged = true;
+        return report;
+    }
+    let mut order: Vec<u32> = (0..contacts.len() as u32).collect();
+    if settings.order == ContactOrder::Random {
+        let mut rng = SplitMix64::new(seed);
+        for i in (1..order.len()).rev() {
+            let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+            order.swap(i, j);
+        }
+    }
+    let omega = settings.relaxation;
+    for _check in 0..settings.max_checks.max(1) {
+        for sweep in 0..settings.check_every.max(1) {
+            let checking = sweep + 1 == settings.check_every.max(1);
+            let mut sums = CheckSums::default();
+            for &k in &order {
+                let c = &mut contacts[k as usize];
+                let u_now = local_velocity_now(c, dv);
+                let wr = mat_vec(&c.w, c.r);
+                let u_loc = [u_now[0] - wr[0], u_now[1] - wr[1]];
+                let (solved, status) = solve_local(&c.w, u_loc, &c.problem);
+                let r_new = [
+                    omega * solved[0] + (1.0 - omega) * c.r[0],
+                    omega * solved[1] + (1.0 - omega) * c.r[1],
+                ];
+                let dr = [r_new[0] - c.r[0], r_new[1] - c.r[1]];
+                if checking && (r_new != [0.0, 0.0] || c.r != [0.0, 0.0]) {
+                    add_check(&mut sums, c, c.r, r_new, dr);
+                }
+                if dr != [0.0, 0.0] {
+                    dv.apply(c, dr, inv);
+                }
+                c.r = r_new;
+                c.status = status;
+                report.local_solves += 1;
+            }
+            report.iterations += 1;
+            if checking {
+                finish_check(&mut report, &sums, settings);
+                if report.converged {
+                    return report;
+                }
+            }
+        }
+    }
+    report
+}
+
+fn add_check(sums: &mut CheckSums, c: &Contact, r_old: Local, r_new: Local, dr: Local) {
+    let du = mat_vec(&c.w, dr);
+    let w_new = mat_vec(&c.w, r_new);
+    let r_mean = [0.5 * (r_old[0] + r_new[0]), 0.5 * (r_old[1] + r_new[1])];
+    let wrr = 0.5 * (dot(r_old, mat_vec(&c.w, r_old)) + dot(r_new, w_new));
+    let du2 = dot(du, du);
+    sums.active += 1;
+    sums.dv2 += du2;
+    sums.wr2 += dot(w_new, w_new);
+    sums.dvr2 += du2 * dot(r_mean, r_mean);
+    sums.wrr += wrr;
+    sums.dvor += dot(r_mean, du);
+    sums.max_dv = sums.max_dv.max(du2.sqrt());
+    sums.max_wr = sums.max_wr.max(dot(w_new, w_new).sqrt());
+    sums.max_dvr = sums.max_dvr.max((du2 * dot(r_mean, r_mean)).sqrt());
+}
+
+fn finish_check(report: &mut NlgsReport, s: &CheckSums, settings: &NlgsSettings) {
+    report.active = s.active;
+    if s.active == 0 {
+        // no impulse anywhere: nothing changes any more
+        report.converged = true;
+        report.dv = 0.0;
+        report.dvr = 0.0;
+        report.dvor = 0.0;
+        return;
+    }
+    let n = s.active as f64;
+    let tol = settings.tolerance;
+    let ratio = |num: f64, den: f64| {
+        if num == 0.0 {
+            0.0
+        } else {
+            num / (den * tol)
+        }
+    };
+    let quad_wr = (s.wr2 / n).sqrt();
+    let mean_wrr = s.wrr / n;
+    let quad_dv = ratio((s.dv2 / n).sqrt(), quad_wr);
+    let quad_dvr = ratio((s.dvr2 / n).sqrt(), mean_wrr);
+    let mean_dvor = ratio(s.dvor, s.wrr);
+    let max_dv = ratio(s.max_dv, s.max_wr);
+    let max_dvr = ratio(s.max_dvr, mean_wrr);
+    let (dv, dvr) = match settings.norm {
+        ConvergenceNorm::Maxm => (max_dv, max_dvr),
+        _ => (quad_dv, quad_dvr),
+    };
+    report.dv = dv;
+    report.dvr = dvr;
+    report.dvor = mean_dvor;
+    let quad_ok = dv < 1.0 && dvr < 1.0 && mean_dvor.abs() < 1.0;
+    report.converged = match settings.norm {
+        ConvergenceNorm::QuadMaxm16 => quad_ok && max_dv < 16.666 && max_dvr < 16.666,
+        _ => quad_ok,
+    };
+}
