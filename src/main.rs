@@ -4,6 +4,7 @@ mod analytics;
 mod calibrate;
 mod diagnose;
 mod inspect;
+mod parametric;
 mod render;
 mod report;
 mod restart;
@@ -42,6 +43,9 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Run a wear scenario over loads × sliding speeds in parallel: mean COF table and plot.
     Sweep(sweep::SweepArgs),
+    /// Run a bead-on-coating scenario for several values of one law parameter and plot the
+    /// force–displacement curves together (the MoS2 study's Fig. 10).
+    Parametric(parametric::ParametricArgs),
     /// Render particle frames of a recording as PNG (and a GIF animation).
     Render(render::RenderArgs),
     /// Plot recorded channels (TOPIC:FIELD) as an SVG line plot.
@@ -68,6 +72,7 @@ fn main() -> ExitCode {
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Render(args) => render::render(args),
         Command::Sweep(args) => sweep::sweep(args),
+        Command::Parametric(args) => parametric::parametric(args),
         Command::Plot(args) => render::plot(args),
         Command::MaterialTest(args) => calibrate::material_test(args),
         Command::Diagnose(args) => diagnose::diagnose(args),

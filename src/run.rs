@@ -89,6 +89,28 @@ pub struct Summary {
     /// Per-cycle wear numbers of a `wear` measurement.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cycles: Option<Vec<tribodem_solvers::wear::CycleRecord>>,
+    /// Bead force–displacement numbers of an `indentation` measurement (`max_force`,
+    /// `adhesive_force`, `transferred_particles`, ...).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub indentation: Option<tribodem_solvers::indentation::IndentationSummary>,
+    /// NLGS statistics of an `nscd` run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nscd: Option<NscdSummary>,
+}
+
+/// NLGS statistics of an NSCD run.
+#[derive(Serialize, Debug)]
+pub struct NscdSummary {
+    /// NLGS sweeps over the run.
+    pub sweeps: u64,
+    /// Local solves (contact-iterations).
+    pub contact_iterations: u64,
+    /// Contact-iterations per second of wall time.
+    pub contact_iterations_per_second: f64,
+    /// Steps that reached the iteration cap without the tolerance.
+    pub unconverged_steps: u64,
+    /// The first of them.
+    pub first_unconverged_step: Option<u64>,
 }
 
 #[derive(Serialize, Debug)]
@@ -233,9 +255,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         });
     }
     let scale = (ledger.kinetic
-        + ledger.stored
-        + ledger.friction
-        + ledger.damping
+        + ledger.stored.abs()
+        + ledger.friction.abs()
+        + ledger.damping.abs()
         + ledger.local_damping
         + ledger.bond_failure
         + ledger.external_work.abs())
@@ -276,6 +298,22 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             .world
             .get_resource::<tribodem_solvers::wear::WearProbe>()
             .map(|w| w.cycles.clone()),
+        indentation: experiment
+            .simulation
+            .world
+            .get_resource::<tribodem_solvers::indentation::IndentationProbe>()
+            .map(|p| p.summary.clone()),
+        nscd: experiment
+            .simulation
+            .world
+            .get_resource::<tribodem_solvers::nscd::NscdStats>()
+            .map(|s| NscdSummary {
+                sweeps: s.sweeps,
+                contact_iterations: s.local_solves,
+                contact_iterations_per_second: s.local_solves as f64 / wall.max(1e-9),
+                unconverged_steps: s.unconverged_steps,
+                first_unconverged_step: s.first_unconverged_step,
+            }),
     };
     if let Some(path) = &args.json {
         std::fs::write(path, serde_json::to_string_pretty(&summary)?)
@@ -290,6 +328,24 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             eprintln!(
                 "  body {}: position ({:.6e}, {:.6e}) m, reaction ({:.4e}, {:.4e}) N, inertial number {:.2e}",
                 b.name, b.x, b.y, b.reaction_x, b.reaction_y, b.inertial_number
+            );
+        }
+        if let Some(n) = &summary.nscd {
+            eprintln!(
+                "  NLGS: {} sweeps, {:.3e} contact-iterations ({:.3e}/s)",
+                n.sweeps, n.contact_iterations as f64, n.contact_iterations_per_second
+            );
+            if let Some(first) = n.first_unconverged_step {
+                eprintln!(
+                    "  warning: {} step(s) stopped at the NLGS iteration cap without reaching the tolerance (first at step {first}); see /nscd",
+                    n.unconverged_steps
+                );
+            }
+        }
+        if let Some(b) = &summary.indentation {
+            eprintln!(
+                "  indentation: max force {:.4e} N, adhesive force {:.4e} N, max displacement {:.4e} m, {} particles transferred to the bead",
+                b.max_force, b.adhesive_force, b.max_displacement, b.transferred_particles
             );
         }
         if let Some(p) = &summary.recording {

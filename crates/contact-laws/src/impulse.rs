@@ -187,6 +187,83 @@ impl ImpulseLaw {
         }
     }
 
+    /// Set a parameter by its scenario name (e.g. `cohesion`, `static_friction`); the error
+    /// lists the law's parameters.
+    /// `friction` on a law with static and dynamic coefficients sets both (the tangential
+    /// threshold of the MoS2 study).
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        if name == "friction"
+            && matches!(
+                self,
+                ImpulseLaw::IqsDsClb { .. } | ImpulseLaw::IqsWetDsClb { .. }
+            )
+        {
+            self.set_parameter("static_friction", value)?;
+            return self.set_parameter("dynamic_friction", value);
+        }
+        let slot = match (self, name) {
+            (ImpulseLaw::IqsClb { friction }, "friction") => friction,
+            (
+                ImpulseLaw::IqsDsClb {
+                    static_friction, ..
+                }
+                | ImpulseLaw::IqsWetDsClb {
+                    static_friction, ..
+                },
+                "static_friction",
+            ) => static_friction,
+            (
+                ImpulseLaw::IqsDsClb {
+                    dynamic_friction, ..
+                }
+                | ImpulseLaw::IqsWetDsClb {
+                    dynamic_friction, ..
+                },
+                "dynamic_friction",
+            ) => dynamic_friction,
+            (
+                ImpulseLaw::RstClb {
+                    normal_restitution, ..
+                },
+                "normal_restitution",
+            ) => normal_restitution,
+            (
+                ImpulseLaw::RstClb {
+                    tangential_restitution,
+                    ..
+                },
+                "tangential_restitution",
+            ) => tangential_restitution,
+            (ImpulseLaw::RstClb { friction, .. }, "friction") => friction,
+            (ImpulseLaw::IqsWetDsClb { cohesion, .. }, "cohesion") => cohesion,
+            (
+                ImpulseLaw::IqsWetDsClb {
+                    attraction_distance,
+                    ..
+                },
+                "attraction_distance",
+            ) => attraction_distance,
+            (law, _) => {
+                let names = match law {
+                    ImpulseLaw::IqsClb { .. } => "friction",
+                    ImpulseLaw::IqsDsClb { .. } => "static_friction, dynamic_friction (friction: both)",
+                    ImpulseLaw::RstClb { .. } => {
+                        "normal_restitution, tangential_restitution, friction"
+                    }
+                    ImpulseLaw::IqsWetDsClb { .. } => {
+                        "cohesion, attraction_distance, static_friction, dynamic_friction (friction: both)"
+                    }
+                };
+                return Err(format!(
+                    "law `{}` has no parameter `{name}`; its parameters: {names}",
+                    law.name()
+                ));
+            }
+        };
+        *slot = value;
+        Ok(())
+    }
+
     /// Largest gap (m) across which the law can act this step without the contact closing:
     /// the attraction distance of a cohesive law, 0 otherwise.
     pub fn range(&self) -> f64 {
@@ -390,6 +467,38 @@ mod tests {
         let f = cohesion_for_work_of_adhesion(0.1, 1e-9, 10e-9, 10e-9);
         assert!(close(f / 1e-9, 0.1 * 10e-9 * 10e-9 / 1e-9 / 1e-9));
         assert!(close(cohesive_work_of_adhesion(f, 1e-9, 10e-9, 10e-9), 0.1));
+    }
+
+    #[test]
+    fn parameters_are_set_by_name() {
+        let mut law = ImpulseLaw::IqsWetDsClb {
+            cohesion: 5.0,
+            attraction_distance: 1e-4,
+            static_friction: 0.3,
+            dynamic_friction: 0.3,
+        };
+        law.set_parameter("cohesion", 7.0).unwrap();
+        law.set_parameter("static_friction", 0.5).unwrap();
+        assert_eq!(
+            law,
+            ImpulseLaw::IqsWetDsClb {
+                cohesion: 7.0,
+                attraction_distance: 1e-4,
+                static_friction: 0.5,
+                dynamic_friction: 0.3
+            }
+        );
+        law.set_parameter("friction", 0.9).unwrap();
+        assert!(matches!(
+            law,
+            ImpulseLaw::IqsWetDsClb {
+                static_friction: 0.9,
+                dynamic_friction: 0.9,
+                ..
+            }
+        ));
+        let e = law.set_parameter("stiffness", 1.0).unwrap_err();
+        assert!(e.contains("cohesion, attraction_distance"), "{e}");
     }
 
     #[test]

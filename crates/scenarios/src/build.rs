@@ -14,6 +14,7 @@ use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
 use tribodem_materials::{rayleigh_time_step, Material};
 use tribodem_solvers::explicit::{RunPlan, StageChange, StagePlan, WallRebuild};
 use tribodem_solvers::hertz_probe::{record_hertz_predictions, HertzProbe, HertzProbes};
+use tribodem_solvers::indentation::{measure_indentation, IndentationProbe};
 use tribodem_solvers::nscd::{GroupRelation, NscdConfig, NscdLawTable, NscdStats, NscdWorkspace};
 use tribodem_solvers::timestep::{pair_critical_time_step, Lightest};
 
@@ -1168,8 +1169,23 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     }
     let has_probes = !probes.0.is_empty();
     let mut wear = None;
+    let mut indentation = None;
     for (k, m) in s.measurements.iter().enumerate() {
-        let MeasurementSpec::Wear { body, coating } = m;
+        let (body, coating) = match m {
+            MeasurementSpec::Indentation { body, coating } => {
+                if !s.bodies.iter().any(|b| &b.name == body) {
+                    return Err(ctx
+                        .inconsistent(format!("measurements[{k}]: no rigid body named `{body}`")));
+                }
+                let table = world.resource::<MaterialTable>();
+                let coating =
+                    material_index(table, coating, &format!("measurements[{k}].coating"), &ctx)?;
+                let reach = skin_total - s.skin + 1e-3 * mean_diameter;
+                indentation = Some(IndentationProbe::new(body, coating, reach));
+                continue;
+            }
+            MeasurementSpec::Wear { body, coating } => (body, coating),
+        };
         let Some(spec) = s.bodies.iter().find(|b| &b.name == body) else {
             return Err(
                 ctx.inconsistent(format!("measurements[{k}]: no rigid body named `{body}`"))
@@ -1191,6 +1207,10 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         wear = Some(tribodem_solvers::wear::WearProbe::new(body, coating));
     }
     let has_wear = wear.is_some();
+    let has_indentation = indentation.is_some();
+    if let Some(p) = indentation {
+        world.insert_resource(p);
+    }
     if let Some(w) = wear {
         world.insert_resource(w);
     }
@@ -1212,6 +1232,9 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     }
     if has_wear {
         schedule.add_systems(tribodem_solvers::wear::measure_wear.in_set(StepSystems::Measure));
+    }
+    if has_indentation {
+        schedule.add_systems(measure_indentation.in_set(StepSystems::Measure));
     }
     let simulation = Simulation::new(world, schedule, options.threads, total_steps)
         .map_err(|e| ctx.inconsistent(e))?;

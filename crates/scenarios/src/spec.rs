@@ -84,6 +84,14 @@ pub enum MeasurementSpec {
         /// The coating's material (its surface is the one that wears).
         coating: String,
     },
+    /// Force–displacement of a rigid bead on a coating (`/indentation/BODY`; the run
+    /// summary's `max_force`, `adhesive_force`, `transferred_particles`).
+    Indentation {
+        /// The bead: a rigid body.
+        body: String,
+        /// The coating's material.
+        coating: String,
+    },
 }
 
 /// An analytic solution run beside the solver.

@@ -13,6 +13,7 @@
 
 pub mod explicit;
 pub mod hertz_probe;
+pub mod indentation;
 pub mod nscd;
 pub mod timestep;
 pub mod wear;

@@ -50,10 +50,11 @@ pub fn check_health(
         ));
         return;
     }
+    // magnitudes: a cohesive law releases energy, so a dissipation term can be negative
     let size = ledger.kinetic
-        + ledger.stored
-        + ledger.friction
-        + ledger.damping
+        + ledger.stored.abs()
+        + ledger.friction.abs()
+        + ledger.damping.abs()
         + ledger.local_damping
         + ledger.bond_failure
         + ledger.external_work.abs();

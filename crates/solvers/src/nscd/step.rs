@@ -176,6 +176,9 @@ fn detect(
     let velocity = |i: usize, arm: Vector| (s.velocity[i], s.angular_velocity[i], arm);
     for k in 0..nl.len() {
         let (a, b) = (nl.owners[k] as usize, nl.partners[k] as usize);
+        if !(s.motion[a].is_free() || s.motion[b].is_free()) {
+            continue; // neither moves under impulses (W = 0): nothing to solve
+        }
         let Some(law) = laws.law(s.material[a], s.material[b], groups.same(a, b)) else {
             continue;
         };
@@ -217,6 +220,9 @@ fn detect(
     }
     for (k, cand) in walls.candidates.iter().enumerate() {
         let (i, wall) = (cand.particle as usize, cand.wall as usize);
+        if !s.motion[i].is_free() {
+            continue; // a driven body against a wall: W = 0, nothing to solve
+        }
         let Some(law) = laws.law(s.material[i], walls.materials[wall], false) else {
             continue;
         };
@@ -306,14 +312,15 @@ fn book_contacts(
         ];
         out.friction -= c.r[0] * mean[0];
         out.normal -= c.r[1] * mean[1];
-        // the part of the impulse's work done at a driven body's (constant) velocity
+        // the work of a driven body on the free ones: with U = U_a − U_b, the free body's
+        // kinetic energy changes by r·Ū − r·U_a when a is driven, r·Ū + r·U_b when b is
         let (t, n) = (c.tangent(), c.normal);
         let point =
             |i: usize, arm| nlgs::local_velocity(s.velocity[i], s.angular_velocity[i], arm, t, n);
         let a = c.a as usize;
         if !s.motion[a].is_free() {
             let u = point(a, c.arm_a);
-            out.driven += c.r[0] * u[0] + c.r[1] * u[1];
+            out.driven -= c.r[0] * u[0] + c.r[1] * u[1];
         }
         let force = c.global(c.r) / h;
         let stuck = if c.status == LocalStatus::Stick && c.r[1] > 0.0 {
@@ -333,7 +340,7 @@ fn book_contacts(
                 let b = c.b as usize;
                 if !s.motion[b].is_free() {
                     let u = point(b, c.arm_b);
-                    out.driven -= c.r[0] * u[0] + c.r[1] * u[1];
+                    out.driven += c.r[0] * u[0] + c.r[1] * u[1];
                 }
                 pairs.force[k] = force;
                 pairs.partner_torque[k] = cross(c.arm_b, -force);
@@ -342,7 +349,7 @@ fn book_contacts(
             Source::Wall(k) => {
                 let wall = walls.candidates[k].wall as usize;
                 let u = relative(c, (walls.velocities[wall], 0.0, Vector::ZERO), None);
-                out.driven -= c.r[0] * u[0] + c.r[1] * u[1];
+                out.driven += c.r[0] * u[0] + c.r[1] * u[1];
                 walls.force[k] = force;
                 walls.reaction[wall] -= force;
                 walls.history[k] = history;

@@ -1,0 +1,154 @@
+//! The force–displacement of a rigid bead pressed into, pulled off and slid on a coating
+//! (the MoS2 study's AFM-bead experiment, section 4), as a system in the `Measure` set.
+//!
+//! Every step, on `/indentation/BODY`: the bead's displacement into the coating
+//! d = y₀ − y (m, positive down), the normal force F = R_y (N, the coating pushing the bead
+//! up is positive, an adhesive pull negative), the tangential force R_x (N), the bead's
+//! velocity. At the end ([`IndentationProbe::finish`], also `/indentation/BODY/summary`): the
+//! largest force, the adhesive force (the most negative F while the bead moves away from the
+//! coating), and the particles transferred to the bead: coating particles whose centre ends
+//! above the highest point of the initial coating and that hang on the bead through a chain
+//! of pairs closer than the attraction distance.
+
+use bevy_ecs::prelude::*;
+use serde::Serialize;
+use tribodem_core::*;
+use tribodem_geometry::cluster_labels;
+
+/// What the probe reports at the end of a run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct IndentationSummary {
+    /// Largest normal force on the bead (N).
+    pub max_force: f64,
+    /// Most negative normal force while the bead moved away from the coating (N); 0 when it
+    /// never pulled.
+    pub adhesive_force: f64,
+    /// Largest displacement into the coating (m).
+    pub max_displacement: f64,
+    /// Coating particles carried by the bead at the end.
+    pub transferred_particles: usize,
+    /// Their ids.
+    pub transferred_ids: Vec<u32>,
+}
+
+/// The probe's state.
+#[derive(Resource, Clone, Debug)]
+pub struct IndentationProbe {
+    /// Name of the bead (a rigid body).
+    pub body: String,
+    /// Material index of the coating.
+    pub coating: u16,
+    /// Pairs closer than this (m) hold together when counting transferred particles.
+    pub attraction_distance: f64,
+    /// Bead height at the start (m).
+    start_y: Option<f64>,
+    /// Highest point of the coating at the start (m).
+    initial_top: Option<f64>,
+    /// Running summary.
+    pub summary: IndentationSummary,
+    /// (displacement (m), force (N)) at every step, for plots of several runs.
+    pub curve: Vec<(f64, f64)>,
+}
+
+impl IndentationProbe {
+    /// A probe of the bead `body` on the coating material `coating`.
+    pub fn new(body: &str, coating: u16, attraction_distance: f64) -> Self {
+        Self {
+            body: body.to_owned(),
+            coating,
+            attraction_distance,
+            start_y: None,
+            initial_top: None,
+            summary: IndentationSummary::default(),
+            curve: Vec::new(),
+        }
+    }
+}
+
+/// Record the bead's force and displacement and keep the summary's extremes.
+pub fn measure_indentation(
+    clock: Res<SimulationClock>,
+    store: Res<ParticleStore>,
+    contacts: Res<ContactStore>,
+    plan: Res<crate::explicit::RunPlan>,
+    mut probe: ResMut<IndentationProbe>,
+    mut recorder: ResMut<Recorder>,
+    bodies: Query<(&RigidBody, &ParticleId, &Position, &Velocity, &Reaction)>,
+) {
+    let Some((_, id, x, v, reaction)) = bodies.iter().find(|b| b.0.name == probe.body) else {
+        return;
+    };
+    if probe.initial_top.is_none() {
+        let top = (0..store.len())
+            .filter(|&i| store.material[i] == probe.coating)
+            .map(|i| store.position[i].y + store.radius[i])
+            .fold(f64::NEG_INFINITY, f64::max);
+        probe.initial_top = Some(top);
+    }
+    let y0 = *probe.start_y.get_or_insert(x.0.y);
+    let d = y0 - x.0.y;
+    let force = reaction.0.y;
+    probe.curve.push((d, force));
+    let s = &mut probe.summary;
+    s.max_force = s.max_force.max(force);
+    s.max_displacement = s.max_displacement.max(d);
+    if v.0.y > 0.0 {
+        s.adhesive_force = s.adhesive_force.min(force);
+    }
+    let topic = format!("/indentation/{}", probe.body);
+    recorder.scalars(
+        &topic,
+        "tribodem.Indentation",
+        clock.time,
+        &[
+            ("time", clock.time),
+            ("displacement", d),
+            ("force", force),
+            ("tangential_force", reaction.0.x),
+            ("x", x.0.x),
+            ("vx", v.0.x),
+            ("vy", v.0.y),
+        ],
+    );
+    if clock.step == plan.total_steps {
+        let ids = transferred(&store, &contacts, &probe, id.0 as usize);
+        probe.summary.transferred_particles = ids.len();
+        probe.summary.transferred_ids = ids;
+        let value = serde_json::to_value(&probe.summary).unwrap_or_default();
+        recorder.json(
+            &format!("{topic}/summary"),
+            "tribodem.IndentationSummary",
+            clock.time,
+            &value,
+        );
+    }
+}
+
+/// Coating particles above the initial top that hang on the bead (see the module docs).
+fn transferred(
+    store: &ParticleStore,
+    contacts: &ContactStore,
+    probe: &IndentationProbe,
+    bead: usize,
+) -> Vec<u32> {
+    let n = store.len();
+    let nl = &contacts.neighbours;
+    let reach = probe.attraction_distance;
+    let close = (0..nl.len()).filter_map(|k| {
+        let (a, b) = (nl.owners[k] as usize, nl.partners[k] as usize);
+        let gap =
+            (store.position[a] - store.position[b]).length() - store.radius[a] - store.radius[b];
+        (gap <= reach).then_some((a, b))
+    });
+    let labels = cluster_labels(n, close);
+    let top = probe.initial_top.unwrap_or(f64::INFINITY);
+    (0..n)
+        .filter(|&i| {
+            i != bead
+                && labels[i] == labels[bead]
+                && store.material[i] == probe.coating
+                && store.position[i].y > top
+        })
+        .map(|i| i as u32)
+        .collect()
+}

@@ -1,0 +1,189 @@
+//! The NSCD solver end to end: a small columnar coating under a rigid bead (the MoS2 study's
+//! experiment, section 4, at a size a test can run), the adhesive force against the
+//! bead–coating cohesion, solver/law mismatches refused at load, determinism across threads.
+//! The SPEC.md NS cases are in tests/validation.rs.
+
+mod common;
+use common::*;
+use tribodem_scenarios::{build, parse, BuildOptions};
+
+/// A 300 nm × 100 nm coating of 10 ± 2 nm discs in columns of 60–90 nm (about 300 discs)
+/// under a bead of R = 300 nm that approaches, indents 8 nm and retracts 30 nm.
+fn coating(bead_cohesion: f64, solver: &str) -> String {
+    format!(
+        r#"Scenario(
+    name: "small-coating",
+    seed: 5,
+    solver: {solver},
+    shape: disc(thickness: 10.0e-9),
+    time_step: 1.0e-9,
+    skin: 2.0e-9,
+    mass_scaling: 1.0e5,
+    materials: [
+        (name: "mos2", youngs_modulus: 100.0e9, poisson_ratio: 0.25, density: 5060.0),
+        (name: "steel", youngs_modulus: 200.0e9, poisson_ratio: 0.28, density: 7650.0),
+        (name: "frame", youngs_modulus: 200.0e9, poisson_ratio: 0.28, density: 7650.0, rigid: true),
+    ],
+    laws: [
+        (pair: ("mos2", "mos2"), between: same_group, law: nscd(iqs_wet_ds_clb(
+            cohesion: 50.0e-9, attraction_distance: 1.0e-9, static_friction: 0.5, dynamic_friction: 0.5))),
+        (pair: ("mos2", "mos2"), between: different_groups, law: nscd(iqs_wet_ds_clb(
+            cohesion: 20.0e-9, attraction_distance: 1.0e-9, static_friction: 0.3, dynamic_friction: 0.3))),
+        (pair: ("mos2", "steel"), law: nscd(iqs_wet_ds_clb(
+            cohesion: {bead_cohesion:e}, attraction_distance: 1.0e-9, static_friction: 0.2, dynamic_friction: 0.2))),
+        (pair: ("mos2", "frame"), law: nscd(iqs_clb(friction: 0.0))),
+        (pair: ("steel", "steel"), law: nscd(iqs_clb(friction: 0.0))),
+        (pair: ("steel", "frame"), law: nscd(iqs_clb(friction: 0.0))),
+    ],
+    particles: [
+        columnar_coating(origin: (0.0, 0.0), length: 0.3e-6, height: 0.1e-6, diameter: (8.0e-9, 12.0e-9),
+                         column_width: (60.0e-9, 90.0e-9), roughness: 6.0e-9, material: "mos2"),
+    ],
+    walls: [
+        (name: "left",  shape: half_plane(point: (0.0, 0.0), normal: (1.0, 0.0)), material: "frame"),
+        (name: "right", shape: half_plane(point: (0.3e-6, 0.0), normal: (-1.0, 0.0)), material: "frame"),
+    ],
+    bodies: [(name: "bead", position: (0.15e-6, 0.405e-6), radius: 0.3e-6, material: "steel")],
+    stages: [
+        (name: "settle", steps: 30),
+        (name: "indent", steps: 100, drives: [(target: "bead", drive: velocity(velocity: (0.0, -0.1)))]),
+        (name: "retract", steps: 300, drives: [(target: "bead", drive: velocity(velocity: (0.0, 0.1)))]),
+    ],
+    recording: (state_interval: 50),
+    measurements: [indentation(body: "bead", coating: "mos2")],
+)"#
+    )
+}
+
+const NSCD: &str = "nscd(tolerance: 1e-3, check_every: 10, max_checks: 30, order: random)";
+
+fn run_json(name: &str, text: &str, threads: &str) -> (serde_json::Value, std::path::PathBuf) {
+    let dir = scratch(name);
+    let file = dir.join("s.ron");
+    std::fs::write(&file, text).unwrap();
+    let (out, json) = (dir.join("out.mcap"), dir.join("out.json"));
+    let o = tribodem(&[
+        "run",
+        file.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        threads,
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    (v, out)
+}
+
+/// The MoS2 study, section 4.2: the force–displacement curve has a negative (adhesive)
+/// part from the bead–coating cohesion. Without that cohesion the bead cannot pull
+/// (adhesive force 0 up to solver noise); doubling it makes the pull-off larger.
+#[test]
+fn adhesive_force_grows_with_bead_cohesion_and_vanishes_without_it() {
+    let adhesive = |c: f64| {
+        let (v, _) = run_json(&format!("adhesion-{c:e}"), &coating(c, NSCD), "1");
+        assert_eq!(v["completed"], true, "{v}");
+        assert!(v["max_force"].as_f64().unwrap() > 0.0, "{v}");
+        v["adhesive_force"].as_f64().unwrap()
+    };
+    let (none, weak, strong) = (adhesive(0.0), adhesive(10e-9), adhesive(20e-9));
+    // one cohesive contact pulls 10 nN; without cohesion nothing can hold the bead
+    assert!(none.abs() < 1e-12, "no cohesion: {none:e} N");
+    assert!(weak < -5e-9, "10 nN per contact: {weak:e} N");
+    assert!(
+        strong < 1.2 * weak,
+        "20 nN per contact ({strong:e} N) vs 10 nN ({weak:e} N)"
+    );
+}
+
+/// Runs are deterministic: the same scenario and seed give the same recording bytes'
+/// worth of state on one and two threads (NLGS sweeps in a fixed or seeded order).
+#[test]
+fn nscd_is_bit_identical_on_one_and_two_threads() {
+    let text = coating(10e-9, NSCD);
+    let (a, _) = run_json("threads-1", &text, "1");
+    let (b, _) = run_json("threads-2", &text, "2");
+    for key in ["max_force", "adhesive_force", "transferred_particles"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    assert_eq!(a["bodies"], b["bodies"]);
+}
+
+/// A law a solver cannot use is refused at load, naming the law and the solver.
+#[test]
+fn law_solver_mismatches_are_refused_with_both_names() {
+    let explicit = coating(10e-9, "explicit").replace("between: same_group, ", "").replace(
+        "(pair: (\"mos2\", \"mos2\"), between: different_groups, law: nscd(iqs_wet_ds_clb(\n            cohesion: 20.0e-9, attraction_distance: 1.0e-9, static_friction: 0.3, dynamic_friction: 0.3))),",
+        "",
+    );
+    let e = build(&parse(&explicit, "e.ron").unwrap(), BuildOptions::default())
+        .err()
+        .expect("an impulse law under the explicit solver")
+        .to_string();
+    assert!(
+        e.contains("iqs_wet_ds_clb") && e.contains("nscd") && e.contains("explicit"),
+        "{e}"
+    );
+
+    let force_law = coating(10e-9, NSCD).replace(
+        "nscd(iqs_clb(friction: 0.0))),\n        (pair: (\"steel\", \"steel\")",
+        "composed(normal: hooke(stiffness: 1e3), damping: none, tangential: none, rolling: none)),\n        (pair: (\"steel\", \"steel\")",
+    );
+    let e = build(
+        &parse(&force_law, "f.ron").unwrap(),
+        BuildOptions::default(),
+    )
+    .err()
+    .expect("a force law under the nscd solver")
+    .to_string();
+    assert!(
+        e.contains("composed")
+            && e.contains("nscd")
+            && e.contains("explicit")
+            && e.contains("laws[3]"),
+        "{e}"
+    );
+
+    let grouped = coating(10e-9, "explicit");
+    let e = build(&parse(&grouped, "g.ron").unwrap(), BuildOptions::default())
+        .err()
+        .expect("per-group laws need nscd")
+        .to_string();
+    assert!(e.contains("laws[0].between"), "{e}");
+}
+
+/// Non-physical solver and law settings are refused with the field and what is valid.
+#[test]
+fn bad_nscd_settings_are_refused_with_the_field() {
+    for (from, to, field) in [
+        (NSCD, "nscd(theta: 0.3)", "solver.theta"),
+        (NSCD, "nscd(relaxation: 1.5)", "solver.relaxation"),
+        (
+            "cohesion: 50.0e-9",
+            "cohesion: -50.0e-9",
+            "laws[0].law.cohesion",
+        ),
+        (
+            "static_friction: 0.5",
+            "static_friction: -0.5",
+            "laws[0].law.static_friction",
+        ),
+    ] {
+        let text = coating(10e-9, NSCD).replacen(from, to, 1);
+        let e = build(&parse(&text, "bad.ron").unwrap(), BuildOptions::default())
+            .err()
+            .unwrap_or_else(|| panic!("{to} accepted"))
+            .to_string();
+        assert!(e.contains(field), "{to}: {e}");
+    }
+    // a same-group pair without a law is named
+    let text = coating(10e-9, NSCD).replacen("between: same_group", "between: different_groups", 1);
+    let e = build(&parse(&text, "m.ron").unwrap(), BuildOptions::default())
+        .err()
+        .expect("missing same-group law")
+        .to_string();
+    assert!(e.contains("same group"), "{e}");
+}
