@@ -256,3 +256,52 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
         ExitCode::from(1)
     })
 }
+
+/// Arguments of `tribodem cohesion`.
+#[derive(Args, Debug)]
+pub struct CohesionArgs {
+    /// Work of adhesion W (J/m²) to turn into a cohesive force F_c.
+    #[arg(long, conflicts_with = "force")]
+    pub work_of_adhesion: Option<f64>,
+    /// Cohesive force F_c (N) to turn into a work of adhesion W.
+    #[arg(long)]
+    pub force: Option<f64>,
+    /// Attraction distance d_w (m).
+    #[arg(long)]
+    pub attraction_distance: f64,
+    /// Particle diameter d (m).
+    #[arg(long)]
+    pub diameter: f64,
+    /// Out-of-plane disc thickness t (m).
+    #[arg(long)]
+    pub thickness: f64,
+}
+
+/// Convert between the unilateral cohesive law (F_c, d_w) and a work of adhesion W, in the
+/// convention W = F_c d_w / (d t): the work to separate one contact spread over the area a
+/// particle occupies on the counter-face.
+pub fn cohesion(args: CohesionArgs) -> Result<ExitCode> {
+    use tribodem_contact_laws::{cohesion_for_work_of_adhesion, cohesive_work_of_adhesion};
+    for (name, v) in [
+        ("--attraction-distance", args.attraction_distance),
+        ("--diameter", args.diameter),
+        ("--thickness", args.thickness),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            anyhow::bail!("{name} = {v}: must be a positive length (m)");
+        }
+    }
+    let (dw, d, t) = (args.attraction_distance, args.diameter, args.thickness);
+    match (args.work_of_adhesion, args.force) {
+        (Some(w), None) if w.is_finite() && w >= 0.0 => {
+            let f = cohesion_for_work_of_adhesion(w, dw, d, t);
+            println!("W = {w:.4e} J/m² → cohesion F_c = W d t / d_w = {f:.4e} N (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
+        }
+        (None, Some(f)) if f.is_finite() && f >= 0.0 => {
+            let w = cohesive_work_of_adhesion(f, dw, d, t);
+            println!("cohesion F_c = {f:.4e} N → W = F_c d_w / (d t) = {w:.4e} J/m² (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
+        }
+        _ => anyhow::bail!("give one of --work-of-adhesion W (J/m², ≥ 0) or --force F_c (N, ≥ 0)"),
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -36,6 +36,9 @@ enum Command {
     },
     /// Hertz contact analytics: contact size, pressures, stresses, indentation, cone crack.
     Hertz(analytics::HertzArgs),
+    /// Convert between a cohesive law (force F_c, attraction distance d_w) and a work of
+    /// adhesion W (J/m²), W = F_c d_w / (d t).
+    Cohesion(analytics::CohesionArgs),
     /// Run the validation suite (SPEC.md cases) and print expected vs obtained.
     Validate(analytics::ValidateArgs),
     /// Calibrate a bonded material's micro-parameters by virtual tests (L27 design,
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
         Command::Replay(args) => inspect::replay(args),
         Command::Inspect { file } => inspect::inspect(&file),
         Command::Hertz(args) => analytics::hertz(args),
+        Command::Cohesion(args) => analytics::cohesion(args),
         Command::Validate(args) => analytics::validate(args),
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Render(args) => render::render(args),

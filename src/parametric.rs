@@ -18,7 +18,7 @@ pub struct ParametricArgs {
     /// A scenario with an `indentation` measurement and NSCD laws.
     pub scenario: String,
     /// The material pair of the law to vary, e.g. `mos2,mos2`.
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',', required = true)]
     pub pair: Vec<String>,
     /// Which of the pair's laws: `any`, `same_group` or `different_groups`.
     #[arg(long, default_value = "any")]
@@ -128,6 +128,9 @@ fn run_one(s: &Scenario, source: &str, value: f64) -> Result<ParametricRun> {
 }
 
 pub fn parametric(args: ParametricArgs) -> Result<ExitCode> {
+    if args.pair.len() != 2 {
+        bail!("--pair takes two material names, e.g. `--pair mos2,mos2`");
+    }
     let (text, source) = crate::run::load_scenario(Some(&args.scenario))?;
     let base = tribodem_scenarios::parse(&text, &source)?;
     let variants: Vec<Scenario> = args

@@ -23,6 +23,8 @@ pub enum ColourBy {
     Force,
     /// Angular velocity ω (rad/s).
     Spin,
+    /// Group (the column of a columnar coating; categories).
+    Group,
 }
 
 /// Arguments of `tribodem render`.
@@ -48,6 +50,9 @@ pub struct RenderArgs {
     /// Outline the debris: bonded particles no longer in the largest bonded cluster.
     #[arg(long)]
     pub debris: bool,
+    /// Outline the particles an `indentation` measurement found transferred to the bead.
+    #[arg(long)]
+    pub transferred: bool,
     /// Draw the pair forces (contacts and bonds) as lines between centres, width ∝ force.
     #[arg(long)]
     pub force_chains: bool,
@@ -278,8 +283,44 @@ fn body_rows(rec: &Recording, frame: &ParticleFrame) -> Vec<usize> {
     out
 }
 
-fn value(row: &[f64; 13], first: Option<&[f64; 13]>, by: ColourBy) -> f64 {
+/// Group of each particle (`/groups`), empty when not recorded.
+fn groups(rec: &Recording) -> Vec<f64> {
+    rec.topic("/groups")
+        .find_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
+        .and_then(|v| {
+            v["groups"]
+                .as_array()
+                .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
+        })
+        .unwrap_or_default()
+}
+
+/// Particles listed as transferred by an indentation summary (`/indentation/*/summary`).
+fn transferred(rec: &Recording, n: usize) -> Vec<bool> {
+    let mut out = vec![false; n];
+    let topics: Vec<&String> = rec
+        .channels
+        .keys()
+        .filter(|t| t.starts_with("/indentation/") && t.ends_with("/summary"))
+        .collect();
+    for topic in topics {
+        for m in rec.topic(topic) {
+            let Ok(v) = serde_json::from_slice::<serde_json::Value>(&m.data) else {
+                continue;
+            };
+            for id in v["transferred_ids"].as_array().into_iter().flatten() {
+                if let Some(x) = id.as_u64().and_then(|i| out.get_mut(i as usize)) {
+                    *x = true;
+                }
+            }
+        }
+    }
+    out
+}
+
+fn value(row: &[f64; 13], first: Option<&[f64; 13]>, by: ColourBy, group: Option<f64>) -> f64 {
     match by {
+        ColourBy::Group => group.unwrap_or(0.0),
         ColourBy::Material => row[12],
         ColourBy::Velocity => row[5].hypot(row[6]),
         ColourBy::Force => row[9].hypot(row[10]),
@@ -297,11 +338,17 @@ fn scene(
     range: (f64, f64),
 ) -> Scene {
     let bodies = body_rows(rec, frame);
-    let detached = if args.debris {
+    let mut detached = if args.debris {
         debris(rec, frame.time, frame.rows.len())
     } else {
         vec![false; frame.rows.len()]
     };
+    if args.transferred {
+        for (d, t) in detached.iter_mut().zip(transferred(rec, frame.rows.len())) {
+            *d |= t;
+        }
+    }
+    let group = groups(rec);
     let discs = frame
         .rows
         .iter()
@@ -310,7 +357,7 @@ fn scene(
             x: r[1],
             y: r[2],
             radius: r[4],
-            value: value(r, first.rows.get(k), args.color),
+            value: value(r, first.rows.get(k), args.color, group.get(k).copied()),
             highlight: bodies.contains(&k) || detached[k],
         })
         .collect();
@@ -324,7 +371,7 @@ fn scene(
         segments.extend(cracks(rec, frame.time, mean_d));
     }
     let colouring = match args.color {
-        ColourBy::Material => Colouring::Categories,
+        ColourBy::Material | ColourBy::Group => Colouring::Categories,
         by => Colouring::Field {
             low: range.0,
             high: range.1,
@@ -333,7 +380,7 @@ fn scene(
                 ColourBy::Displacement => "|u| (m)",
                 ColourBy::Force => "|F| (N)",
                 ColourBy::Spin => "omega (rad/s)",
-                ColourBy::Material => "",
+                ColourBy::Material | ColourBy::Group => "",
             }
             .into(),
         },
@@ -395,11 +442,12 @@ pub fn render(args: RenderArgs) -> Result<ExitCode> {
     };
     let view = view_of(first);
     // one colour scale for every picture, so an animation does not flicker
+    let group = groups(&rec);
     let values = chosen.iter().flat_map(|f| {
         f.rows
             .iter()
             .enumerate()
-            .map(|(k, r)| value(r, first.rows.get(k), args.color))
+            .map(|(k, r)| value(r, first.rows.get(k), args.color, group.get(k).copied()))
     });
     let range = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
@@ -556,6 +604,7 @@ pub(crate) fn report_frames(rec: &Recording, dir: &Path) -> Result<Vec<(String, 
         color: ColourBy::Material,
         cracks: bonded,
         debris: bonded,
+        transferred: false,
         force_chains: false,
         gif: false,
         width: 900,

@@ -347,6 +347,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 "  indentation: max force {:.4e} N, adhesive force {:.4e} N, max displacement {:.4e} m, {} particles transferred to the bead",
                 b.max_force, b.adhesive_force, b.max_displacement, b.transferred_particles
             );
+            if let Some(w) = b.work_of_adhesion {
+                eprintln!(
+                    "  the bead–coating cohesive law implies a work of adhesion W = F_c d_w / (d t) = {w:.4e} J/m²"
+                );
+            }
         }
         if let Some(p) = &summary.recording {
             eprintln!("recording: {p}");

@@ -450,6 +450,38 @@ fn nscd_law_table(
     Ok(out)
 }
 
+/// The work of adhesion (J/m²) the cohesive law between a bead and a coating implies, in
+/// the convention of `cohesive_work_of_adhesion` (mean coating diameter, disc thickness).
+fn implied_work_of_adhesion(
+    laws: &NscdLawTable,
+    seeds: &[Seed],
+    shape: ParticleShape,
+    bead: u16,
+    coating: u16,
+) -> Option<f64> {
+    let tribodem_contact_laws::ImpulseLaw::IqsWetDsClb {
+        cohesion,
+        attraction_distance,
+        ..
+    } = laws.law(bead, coating, false)?
+    else {
+        return None;
+    };
+    let grains: Vec<f64> = seeds
+        .iter()
+        .filter(|sd| sd.material == coating)
+        .map(|sd| 2.0 * sd.radius)
+        .collect();
+    let d = grains.iter().sum::<f64>() / grains.len().max(1) as f64;
+    let t = shape.thickness().unwrap_or(d);
+    Some(tribodem_contact_laws::cohesive_work_of_adhesion(
+        *cohesion,
+        *attraction_distance,
+        d,
+        t,
+    ))
+}
+
 /// The NSCD settings of the scenario, checked.
 fn nscd_config(s: &Scenario, ctx: &Ctx) -> Result<NscdConfig, ScenarioError> {
     let SolverSpec::Nscd {
@@ -1181,7 +1213,17 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
                 let coating =
                     material_index(table, coating, &format!("measurements[{k}].coating"), &ctx)?;
                 let reach = skin_total - s.skin + 1e-3 * mean_diameter;
-                indentation = Some(IndentationProbe::new(body, coating, reach));
+                let mut probe = IndentationProbe::new(body, coating, reach);
+                let bead = s
+                    .bodies
+                    .iter()
+                    .find(|b| &b.name == body)
+                    .map(|b| &b.material);
+                let bead = bead.and_then(|m| table.index_of(m));
+                probe.summary.work_of_adhesion = bead.and_then(|b| {
+                    implied_work_of_adhesion(nscd.as_ref()?, &seeds, shape, b, coating)
+                });
+                indentation = Some(probe);
                 continue;
             }
             MeasurementSpec::Wear { body, coating } => (body, coating),

@@ -29,6 +29,11 @@ pub struct IndentationSummary {
     pub transferred_particles: usize,
     /// Their ids.
     pub transferred_ids: Vec<u32>,
+    /// Work of adhesion W (J/m²) that the bead–coating cohesive law implies,
+    /// W = F_c d_w / (d t) (d: mean coating particle diameter, t: disc thickness; see
+    /// `tribodem_contact_laws::cohesive_work_of_adhesion`); absent without a cohesive law.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub work_of_adhesion: Option<f64>,
 }
 
 /// The probe's state.

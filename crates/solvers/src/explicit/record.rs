@@ -311,6 +311,11 @@ pub fn record_initial_state(world: &mut World) {
             serde_json::json!({ "a": a, "b": c })
         })
     });
+    // the group (column) of each particle, when any has one (`tribodem render --color group`)
+    let groups = world
+        .get_resource::<ParticleGroups>()
+        .filter(|g| g.0.iter().any(|&x| x != 0))
+        .map(|g| serde_json::json!({ "groups": g.0 }));
     let mut state: bevy_ecs::system::SystemState<(
         Res<SimulationClock>,
         ResMut<Recorder>,
@@ -331,5 +336,8 @@ pub fn record_initial_state(world: &mut World) {
     // the bonds as installed: with `/bonds/breaks`, any later bond network follows
     if let Some(bonds) = bond_list {
         recorder.json("/bonds/list", "tribodem.BondList", clock.time, &bonds);
+    }
+    if let Some(groups) = groups {
+        recorder.json("/groups", "tribodem.Groups", clock.time, &groups);
     }
 }

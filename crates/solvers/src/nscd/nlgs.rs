@@ -5,7 +5,14 @@
 //! current impulses give it, Δv = M⁻¹ Σ H r, so the local velocity of contact α with every
 //! reaction in place is U_α = U_free,α + H_αᵀ Δv, and U_loc (without α's own reaction) is
 //! U_α − W_αα r_α. After the local solve Δv is updated with α's change of impulse.
+//!
+//! A sweep visits the contacts by colour groups (multi-colour Gauss–Seidel): within a group
+//! no two contacts share a moving body, so the group's local solves read nothing another
+//! one writes and run in parallel; the impulses are then applied in order. The groups come
+//! from a greedy colouring of the (detection or seeded random) order, so the result is the
+//! same on any number of threads.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use tribodem_contact_laws::{solve_local, Delassus, Local, LocalProblem, LocalStatus};
 use tribodem_geometry::random::SplitMix64;
@@ -234,8 +241,126 @@ pub fn local_velocity_now(c: &Contact, dv: &Increments) -> Local {
     [c.u_free[0] + du[0], c.u_free[1] + du[1]]
 }
 
+/// Colour groups with at least this many contacts are solved in parallel.
+const PARALLEL_GROUP: usize = 512;
+
+/// Colours of the greedy colouring; contacts that need more go to a last group solved one
+/// after another.
+const COLOURS: u32 = 63;
+
+/// Split the sweep order into colour groups: no two contacts of a group share a body that
+/// impulses move, so a group's local solves are independent (multi-colour Gauss–Seidel).
+/// Greedy in `order`, so the groups, and the results, do not depend on the thread count.
+fn colour_groups(contacts: &[Contact], order: &[u32], inv: &Inverse) -> Vec<Vec<u32>> {
+    let moves =
+        |b: u32| b != NO_BODY && (inv.mass[b as usize] > 0.0 || inv.inertia[b as usize] > 0.0);
+    let mut used = vec![0u64; inv.mass.len()];
+    let mut groups: Vec<Vec<u32>> = Vec::new();
+    for &k in order {
+        let c = &contacts[k as usize];
+        let mask = [c.a, c.b]
+            .iter()
+            .filter(|&&b| moves(b))
+            .fold(0u64, |m, &b| m | used[b as usize]);
+        let colour = (!mask).trailing_zeros().min(COLOURS);
+        if colour < COLOURS {
+            for b in [c.a, c.b] {
+                if moves(b) {
+                    used[b as usize] |= 1 << colour;
+                }
+            }
+        }
+        if groups.len() <= colour as usize {
+            groups.resize(colour as usize + 1, Vec::new());
+        }
+        groups[colour as usize].push(k);
+    }
+    groups
+}
+
+/// The relaxed local solution of contact c given the others' impulses (in `dv`).
+#[inline]
+fn relaxed_solve(c: &Contact, dv: &Increments, omega: f64) -> (Local, LocalStatus) {
+    let u_now = local_velocity_now(c, dv);
+    let wr = mat_vec(&c.w, c.r);
+    let u_loc = [u_now[0] - wr[0], u_now[1] - wr[1]];
+    let (solved, status) = solve_local(&c.w, u_loc, &c.problem);
+    let r_new = [
+        omega * solved[0] + (1.0 - omega) * c.r[0],
+        omega * solved[1] + (1.0 - omega) * c.r[1],
+    ];
+    (r_new, status)
+}
+
+/// Store a contact's new impulse and pass its change to the bodies.
+#[inline]
+fn update(
+    c: &mut Contact,
+    (r_new, status): (Local, LocalStatus),
+    dv: &mut Increments,
+    inv: &Inverse,
+    sums: Option<&mut CheckSums>,
+) {
+    let dr = [r_new[0] - c.r[0], r_new[1] - c.r[1]];
+    if let Some(sums) = sums {
+        if r_new != [0.0, 0.0] || c.r != [0.0, 0.0] {
+            add_check(sums, c, c.r, r_new, dr);
+        }
+    }
+    if dr != [0.0, 0.0] {
+        dv.apply(c, dr, inv);
+    }
+    c.r = r_new;
+    c.status = status;
+}
+
+/// One sweep over the colour groups; check sums when `sums` is given.
+fn sweep(
+    contacts: &mut [Contact],
+    groups: &[Vec<u32>],
+    inv: &Inverse,
+    dv: &mut Increments,
+    omega: f64,
+    mut sums: Option<&mut CheckSums>,
+) {
+    for (colour, group) in groups.iter().enumerate() {
+        let independent = colour < COLOURS as usize;
+        if independent && group.len() >= PARALLEL_GROUP {
+            let solved: Vec<(Local, LocalStatus)> = {
+                let (cs, d) = (&*contacts, &*dv);
+                group
+                    .par_iter()
+                    .map(|&k| relaxed_solve(&cs[k as usize], d, omega))
+                    .collect()
+            };
+            for (&k, result) in group.iter().zip(solved) {
+                update(
+                    &mut contacts[k as usize],
+                    result,
+                    dv,
+                    inv,
+                    sums.as_deref_mut(),
+                );
+            }
+        } else {
+            for &k in group {
+                let result = relaxed_solve(&contacts[k as usize], dv, omega);
+                update(
+                    &mut contacts[k as usize],
+                    result,
+                    dv,
+                    inv,
+                    sums.as_deref_mut(),
+                );
+            }
+        }
+    }
+}
+
 /// Solve the impulses of all contacts by NLGS. `dv` must hold M⁻¹ Σ H r of the warm start
-/// (see [`Increments::apply`]). `seed` draws the random order.
+/// (see [`Increments::apply`]). `seed` draws the random order. The sweep visits the
+/// contacts colour group by colour group ([`colour_groups`]); large groups are solved in
+/// parallel, with results independent of the thread count.
 pub fn solve(
     contacts: &mut [Contact],
     inv: &Inverse,
@@ -256,33 +381,22 @@ pub fn solve(
             order.swap(i, j);
         }
     }
-    let omega = settings.relaxation;
+    let groups = colour_groups(contacts, &order, inv);
+    let every = settings.check_every.max(1);
     for _check in 0..settings.max_checks.max(1) {
-        for sweep in 0..settings.check_every.max(1) {
-            let checking = sweep + 1 == settings.check_every.max(1);
+        for k in 0..every {
+            let checking = k + 1 == every;
             let mut sums = CheckSums::default();
-            for &k in &order {
-                let c = &mut contacts[k as usize];
-                let u_now = local_velocity_now(c, dv);
-                let wr = mat_vec(&c.w, c.r);
-                let u_loc = [u_now[0] - wr[0], u_now[1] - wr[1]];
-                let (solved, status) = solve_local(&c.w, u_loc, &c.problem);
-                let r_new = [
-                    omega * solved[0] + (1.0 - omega) * c.r[0],
-                    omega * solved[1] + (1.0 - omega) * c.r[1],
-                ];
-                let dr = [r_new[0] - c.r[0], r_new[1] - c.r[1]];
-                if checking && (r_new != [0.0, 0.0] || c.r != [0.0, 0.0]) {
-                    add_check(&mut sums, c, c.r, r_new, dr);
-                }
-                if dr != [0.0, 0.0] {
-                    dv.apply(c, dr, inv);
-                }
-                c.r = r_new;
-                c.status = status;
-                report.local_solves += 1;
-            }
+            sweep(
+                contacts,
+                &groups,
+                inv,
+                dv,
+                settings.relaxation,
+                checking.then_some(&mut sums),
+            );
             report.iterations += 1;
+            report.local_solves += contacts.len() as u64;
             if checking {
                 finish_check(&mut report, &sums, settings);
                 if report.converged {
