@@ -99,6 +99,49 @@ fn adhesive_force_grows_with_bead_cohesion_and_vanishes_without_it() {
     );
 }
 
+/// The explicit counterpart of the small coating: the same particles, groups and stages,
+/// solver `explicit`, each impulse law replaced by the unilateral cohesive force law
+/// (spring 500 N/m, the same F_c and d_w, Coulomb on F_n + F_c, restitution damping), the
+/// time step cut to 1e-10 s (below the critical step of the stiffest pair).
+fn explicit_coating(bead_cohesion: f64) -> String {
+    let law = |fc: f64, mu: f64| {
+        format!(
+            "composed(normal: cohesive(stiffness: 500.0, cohesion: {fc:e}, attraction_distance: 1.0e-9), \
+             damping: restitution(coefficient: 0.2), \
+             tangential: linear_history(stiffness: 400.0, gamma_t: 0.0, friction: {mu}), rolling: none)"
+        )
+    };
+    let mut text = coating(bead_cohesion, "explicit")
+        .replace("time_step: 1.0e-9", "time_step: 1.0e-10")
+        .replace("steps: 30)", "steps: 300)")
+        .replace("steps: 100,", "steps: 1000,")
+        .replace("steps: 300, drives", "steps: 3000, drives");
+    let impulse = [
+        ("cohesion: 50.0e-9, attraction_distance: 1.0e-9, static_friction: 0.5, dynamic_friction: 0.5", law(50e-9, 0.5)),
+        ("cohesion: 20.0e-9, attraction_distance: 1.0e-9, static_friction: 0.3, dynamic_friction: 0.3", law(20e-9, 0.3)),
+        (&format!("cohesion: {bead_cohesion:e}, attraction_distance: 1.0e-9, static_friction: 0.2, dynamic_friction: 0.2"), law(bead_cohesion, 0.2)),
+    ];
+    for (from, to) in impulse {
+        text = text.replace(&format!("nscd(iqs_wet_ds_clb(\n            {from}))"), &to);
+    }
+    text.replace(
+        "nscd(iqs_clb(friction: 0.0))",
+        "composed(normal: hooke(stiffness: 500.0), damping: restitution(coefficient: 0.2), tangential: none, rolling: none)",
+    )
+}
+
+/// Mixing solvers: the same experiment runs with the explicit solver and the cohesive force
+/// law (per-group laws included), and also shows an adhesive pull-off.
+#[test]
+fn the_coating_runs_with_the_explicit_solver_and_a_cohesive_force_law() {
+    let text = explicit_coating(10e-9);
+    assert!(!text.contains("nscd("), "{text}");
+    let (v, _) = run_json("explicit-coating", &text, "2");
+    assert_eq!(v["completed"], true, "{v}");
+    assert!(v["max_force"].as_f64().unwrap() > 0.0, "{v}");
+    assert!(v["adhesive_force"].as_f64().unwrap() < -5e-9, "{v}");
+}
+
 /// Runs are deterministic: the same scenario and seed give the same recording bytes'
 /// worth of state on one and two threads (NLGS sweeps in a fixed or seeded order).
 #[test]

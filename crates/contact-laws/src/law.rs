@@ -167,6 +167,10 @@ pub struct ComposedLaw {
     rolling_coefficient: Option<f64>,
     /// 2π W of a DMT cohesion (N/m): the pull is this × R* while in contact; 0: none.
     cohesion: f64,
+    /// Constant pull F_c (N) of the unilateral cohesive law; 0: none.
+    constant_pull: f64,
+    /// Gap (m) up to which `constant_pull` acts.
+    attraction_distance: f64,
 }
 
 fn checked(
@@ -209,6 +213,9 @@ impl ComposedLaw {
             NormalSpec::Hooke { stiffness } => Normal::Hooke {
                 stiffness: positive("stiffness", *stiffness, ctx)?,
             },
+            NormalSpec::Cohesive { stiffness, .. } => Normal::Hooke {
+                stiffness: positive("stiffness", *stiffness, ctx)?,
+            },
             NormalSpec::Hertz | NormalSpec::Dmt { .. } => Normal::Hertz {
                 effective_modulus: effective_modulus(ctx.material_i, ctx.material_j),
             },
@@ -219,6 +226,17 @@ impl ComposedLaw {
                     * non_negative("work_of_adhesion", *work_of_adhesion, ctx)?
             }
             _ => 0.0,
+        };
+        let (constant_pull, attraction_distance) = match normal {
+            NormalSpec::Cohesive {
+                cohesion,
+                attraction_distance,
+                ..
+            } => (
+                non_negative("cohesion", *cohesion, ctx)?,
+                non_negative("attraction_distance", *attraction_distance, ctx)?,
+            ),
+            _ => (0.0, 0.0),
         };
         let damping_model = match (damping, normal_model) {
             (DampingSpec::None, _) => Damping::None,
@@ -272,6 +290,7 @@ impl ComposedLaw {
                 NormalSpec::Hooke { .. } => "hooke",
                 NormalSpec::Hertz => "hertz",
                 NormalSpec::Dmt { .. } => "dmt",
+                NormalSpec::Cohesive { .. } => "cohesive",
             },
             match damping {
                 DampingSpec::None => "none",
@@ -295,6 +314,8 @@ impl ComposedLaw {
             tangential: tangential_model,
             rolling_coefficient,
             cohesion,
+            constant_pull,
+            attraction_distance,
         })
     }
 
@@ -317,6 +338,14 @@ impl ComposedLaw {
 }
 
 impl ContactLaw for ComposedLaw {
+    fn range(&self) -> f64 {
+        if self.constant_pull > 0.0 {
+            self.attraction_distance
+        } else {
+            0.0
+        }
+    }
+
     fn name(&self) -> &str {
         &self.name
     }
@@ -353,6 +382,20 @@ impl ComposedLaw {
         let overlap = s.overlap;
         if overlap <= 0.0 {
             *h = ContactHistory::default();
+            if self.constant_pull > 0.0 && overlap > -self.attraction_distance {
+                // inside the attraction distance: the pull alone; its potential
+                // −F_c (d_w + δ) is zero at the edge of the range
+                let pull = self.constant_pull;
+                return ContactResponse {
+                    force: n * -pull,
+                    normal_force: -pull,
+                    rolling_torque: 0.0,
+                    energy: ContactEnergy {
+                        stored: -pull * (self.attraction_distance + overlap),
+                        ..Default::default()
+                    },
+                };
+            }
             return ContactResponse::default();
         }
         let vn = s.relative_velocity.dot(n);
@@ -379,7 +422,7 @@ impl ComposedLaw {
         // Keep the tangential history in the current tangent plane by removing its normal
         // component, as LAMMPS `gran/hooke/history` does ("rotate shear displacements").
         let project = |v: Vector| -> Vector { v - n * v.dot(n) };
-        let limit = |mu: f64| mu * normal_force.abs();
+        let limit = |mu: f64| mu * (normal_force.abs() + self.constant_pull);
         let mut kt_current = 0.0;
         let tangential_force = match self.tangential {
             Tangential::None => {
@@ -452,8 +495,8 @@ impl ComposedLaw {
         // DMT cohesion: a constant pull while touching, after the friction and rolling limits
         // (which take the repulsive part); its potential −F_ad δ goes to zero at separation
         let pull = self.cohesion * s.effective_radius;
-        let normal_force = normal_force - pull;
-        stored -= pull * overlap;
+        stored -= pull * overlap + self.constant_pull * (self.attraction_distance + overlap);
+        let normal_force = normal_force - pull - self.constant_pull;
         ContactResponse {
             force: n * normal_force + tangential_force,
             normal_force,
@@ -642,6 +685,48 @@ mod tests {
     /// DMT (LAMMPS `dmt`): the Hertz force less 2π R* W while touching, nothing apart; the
     /// pull-off force of a contact is 2π R* W (Derjaguin), and its potential vanishes at
     /// separation so the energy budget stays continuous.
+    #[test]
+    /// The unilateral cohesive force law: F_c inside d_w (NS-6's law as a force), the spring
+    /// in contact, Coulomb on F_n + F_c (NS-7's convention).
+    fn cohesive_law_pulls_inside_the_attraction_distance() {
+        let m = Material::new("m", 1e9, 0.3, 1000.0);
+        let ctx = PairContext::new("m", &m, "m", Some(&m));
+        let (k, fc, dw) = (1e4, 5.0, 1e-4);
+        let law = ComposedLaw::new(
+            &NormalSpec::Cohesive {
+                stiffness: k,
+                cohesion: fc,
+                attraction_distance: dw,
+            },
+            &DampingSpec::None,
+            &TangentialSpec::LinearHistory {
+                stiffness: 1e4,
+                gamma_t: 0.0,
+                friction: 0.3,
+            },
+            &RollingSpec::None,
+            &ctx,
+        )
+        .unwrap();
+        assert_eq!(law.range(), dw);
+        let mut h = ContactHistory::default();
+        let gap = law.response(&state(-0.5e-4, Vector::ZERO), &mut h);
+        assert_eq!(gap.normal_force, -fc);
+        assert!((gap.energy.stored + fc * 0.5e-4).abs() < 1e-15);
+        assert_eq!(
+            law.response(&state(-2e-4, Vector::ZERO), &mut h)
+                .normal_force,
+            0.0
+        );
+        let touch = law.response(&state(1e-4, Vector::ZERO), &mut h);
+        assert!((touch.normal_force - (k * 1e-4 - fc)).abs() < 1e-12);
+        // a large slide: the tangential force is capped at μ (k δ + F_c) = 0.3 × 6 N
+        let mut h = ContactHistory::default();
+        let slide = law.response(&state(1e-4, Vector::new(100.0, 0.0)), &mut h);
+        let ft = (slide.force - slide.normal_force * Vector::new(0.0, 1.0)).length();
+        assert!((ft - 0.3 * (k * 1e-4 + fc)).abs() < 1e-9, "{ft}");
+    }
+
     #[test]
     fn analytic_dmt_cohesion_pulls_two_pi_r_w() {
         let wc = Material::new("WC", 550e9, 0.30, 15600.0);

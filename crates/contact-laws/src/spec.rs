@@ -21,6 +21,18 @@ pub enum NormalSpec {
         /// Work of adhesion W (J/m²).
         work_of_adhesion: f64,
     },
+    /// The unilateral cohesive law of the MoS2 study as a force law (the explicit
+    /// counterpart of `nscd(iqs_wet_ds_clb(...))`): a linear spring F_n = k_n δ in contact,
+    /// and a constant pull F_c while the gap is below d_w, in contact too; the Coulomb limit
+    /// of the tangential model acts on F_n + F_c, as LMGC90 applies it to r_n + F_c h.
+    Cohesive {
+        /// Normal stiffness k_n (N/m).
+        stiffness: f64,
+        /// Cohesive force F_c (N).
+        cohesion: f64,
+        /// Attraction distance d_w (m).
+        attraction_distance: f64,
+    },
 }
 
 /// Normal damping model.

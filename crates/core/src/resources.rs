@@ -94,40 +94,62 @@ impl MaterialTable {
     }
 }
 
-/// Which law acts between each pair of materials.
+/// Which law acts between each pair of materials, and, where the scenario gives laws per
+/// group relation, between two particles of the same group.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct PairTable {
     /// Number of materials M.
     pub count: usize,
-    /// M×M indices into `laws` (symmetric).
+    /// M×M indices into `laws` (symmetric): particles of different groups, and walls.
     pub table: Vec<u16>,
+    /// M×M indices into `laws` for two particles of the same group; empty when the scenario
+    /// has no per-group laws (then `table` serves every pair).
+    pub same_group: Vec<u16>,
     /// The laws.
     pub laws: Vec<Arc<dyn ContactLaw>>,
     /// Copies of the built-in laws (None for user laws), indexed like `laws`.
     pub composed: Vec<Option<tribodem_contact_laws::ComposedLaw>>,
-    /// M×M distances (m) at which each pair's law acts across a gap (its `range()`), so the
-    /// hot loop needs no virtual call to reject a far candidate.
+    /// Distance (m) at which each law acts across a gap (its `range()`), indexed like `laws`,
+    /// so the hot loop needs no virtual call to reject a far candidate.
     pub ranges: Vec<f64>,
 }
 
 impl PairTable {
-    /// The law between materials a and b.
+    /// Whether some pair has a law of its own for particles of the same group.
     #[inline]
-    pub fn law(&self, a: u16, b: u16) -> &dyn ContactLaw {
-        &*self.laws[self.table[a as usize * self.count + b as usize] as usize]
+    pub fn has_groups(&self) -> bool {
+        !self.same_group.is_empty()
     }
 
-    /// Response of the law between materials a and b: built-in laws are called statically
-    /// (inlined into the solver loop), user laws through their trait object.
+    #[inline]
+    fn slot(&self, a: u16, b: u16, same_group: bool) -> usize {
+        let i = a as usize * self.count + b as usize;
+        if same_group && self.has_groups() {
+            self.same_group[i] as usize
+        } else {
+            self.table[i] as usize
+        }
+    }
+
+    /// The law between materials a and b (particles of different groups, or a wall).
+    #[inline]
+    pub fn law(&self, a: u16, b: u16) -> &dyn ContactLaw {
+        &*self.laws[self.slot(a, b, false)]
+    }
+
+    /// Response of the law between materials a and b (for particles of the same group when
+    /// `same_group`): built-in laws are called statically (inlined into the solver loop),
+    /// user laws through their trait object.
     #[inline]
     pub fn respond(
         &self,
         a: u16,
         b: u16,
+        same_group: bool,
         state: &ContactState,
         history: &mut ContactHistory,
     ) -> ContactResponse {
-        let k = self.table[a as usize * self.count + b as usize] as usize;
+        let k = self.slot(a, b, same_group);
         match &self.composed[k] {
             Some(law) => law.respond(state, history),
             None => self.laws[k].response(state, history),
@@ -136,18 +158,14 @@ impl PairTable {
 
     /// Range (m) of the law between materials a and b.
     #[inline]
-    pub fn range(&self, a: u16, b: u16) -> f64 {
-        self.ranges[a as usize * self.count + b as usize]
+    pub fn range(&self, a: u16, b: u16, same_group: bool) -> f64 {
+        self.ranges[self.slot(a, b, same_group)]
     }
 
-    /// Fill `ranges` and `composed` from the laws (call after changing `table` or `laws`).
+    /// Fill `ranges` and `composed` from the laws (call after changing `laws`).
     pub fn update_ranges(&mut self) {
         self.composed = self.laws.iter().map(|l| l.as_composed().cloned()).collect();
-        self.ranges = self
-            .table
-            .iter()
-            .map(|&k| self.laws.get(k as usize).map_or(0.0, |l| l.range()))
-            .collect();
+        self.ranges = self.laws.iter().map(|l| l.range()).collect();
     }
 
     /// Largest distance at which any law acts across a gap (m).

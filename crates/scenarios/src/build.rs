@@ -333,6 +333,24 @@ fn particle_seeds(
     Ok(seeds)
 }
 
+/// The law entry of a material pair for a group relation: the last entry of the pair whose
+/// `between` is that relation or `any` (so a later, narrower entry overrides an `any`).
+fn pair_law<'s>(s: &'s Scenario, a: &str, b: &str, same_group: bool) -> Option<&'s LawSpec> {
+    let wanted = if same_group {
+        PairGroups::SameGroup
+    } else {
+        PairGroups::DifferentGroups
+    };
+    s.laws
+        .iter()
+        .rev()
+        .find(|l| {
+            ((l.pair.0 == a && l.pair.1 == b) || (l.pair.0 == b && l.pair.1 == a))
+                && (l.between == PairGroups::Any || l.between == wanted)
+        })
+        .map(|l| &l.law)
+}
+
 fn pair_table(
     s: &Scenario,
     table: &MaterialTable,
@@ -341,67 +359,87 @@ fn pair_table(
     ctx: &Ctx,
 ) -> Result<PairTable, ScenarioError> {
     let n = table.materials.len();
-    let name = |i: u16| table.materials[i as usize].name.as_str();
-    let find = |a: &str, b: &str| -> Option<&LawSpec> {
-        s.laws
-            .iter()
-            .find(|l| (l.pair.0 == a && l.pair.1 == b) || (l.pair.0 == b && l.pair.1 == a))
-            .map(|l| &l.law)
-    };
     for (k, l) in s.laws.iter().enumerate() {
         for m in [&l.pair.0, &l.pair.1] {
             material_index(table, m, &format!("laws[{k}].pair"), ctx)?;
         }
     }
+    let grouped = s.laws.iter().any(|l| l.between != PairGroups::Any);
     let mut out = PairTable {
         count: n,
         table: vec![u16::MAX; n * n],
-        laws: Vec::new(),
-        composed: Vec::new(),
-        ranges: Vec::new(),
+        same_group: if grouped {
+            vec![u16::MAX; n * n]
+        } else {
+            Vec::new()
+        },
+        ..Default::default()
     };
     for &(a, b) in used {
-        if out.table[a as usize * n + b as usize] != u16::MAX {
-            continue;
+        for same in [false, true] {
+            let slots = if same { &out.same_group } else { &out.table };
+            if slots.is_empty() || slots[a as usize * n + b as usize] != u16::MAX {
+                continue;
+            }
+            let (na, nb) = (
+                table.materials[a as usize].name.as_str(),
+                table.materials[b as usize].name.as_str(),
+            );
+            if same && a != b && pair_law(s, na, nb, true).is_none() {
+                continue; // particles of two materials share a group rarely: the pair's law
+            }
+            let spec = pair_spec(s, table, a, b, same, ctx)?;
+            let (ma, mb) = (&table.materials[a as usize], &table.materials[b as usize]);
+            let rigid_b = table.rigid[b as usize];
+            let context = PairContext::new(na, ma, nb, (!rigid_b).then_some(mb));
+            let law = build_law(&spec, &context, registry)
+                .map_err(|e| ctx.inconsistent(e.to_string()))?;
+            let index = out.laws.len() as u16;
+            out.laws.push(law);
+            let slots = if same {
+                &mut out.same_group
+            } else {
+                &mut out.table
+            };
+            slots[a as usize * n + b as usize] = index;
+            slots[b as usize * n + a as usize] = index;
         }
-        let (na, nb) = (name(a), name(b));
-        let spec = match find(na, nb) {
-            Some(spec) => spec.clone(),
-            None => match s.mixing {
-                MixingRule::Geometric => match (find(na, na), find(nb, nb)) {
-                    (Some(x), Some(y)) => mix_geometric(x, y).ok_or_else(|| {
-                        ctx.inconsistent(format!(
-                            "pair ({na}, {nb}) has no law and the laws of ({na}, {na}) and ({nb}, {nb}) use different models, so `geometric` mixing cannot combine them; add a `laws` entry for the pair"
-                        ))
-                    })?,
-                    _ => return Err(missing_pair(s, na, nb, ctx)),
-                },
-                MixingRule::None => return Err(missing_pair(s, na, nb, ctx)),
-            },
-        };
-        let (ma, mb) = (&table.materials[a as usize], &table.materials[b as usize]);
-        let rigid_b = table.rigid[b as usize];
-        let context = PairContext::new(na, ma, nb, (!rigid_b).then_some(mb));
-        let law =
-            build_law(&spec, &context, registry).map_err(|e| ctx.inconsistent(e.to_string()))?;
-        let index = out.laws.len() as u16;
-        out.laws.push(law);
-        out.table[a as usize * n + b as usize] = index;
-        out.table[b as usize * n + a as usize] = index;
+    }
+    for (same, any) in out.same_group.iter_mut().zip(&out.table) {
+        if *same == u16::MAX {
+            *same = *any;
+        }
     }
     out.update_ranges();
     Ok(out)
 }
 
-/// Per-group laws are an NSCD feature so far: refuse them for the explicit solver.
-fn refuse_group_laws(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
-    match s.laws.iter().position(|l| l.between != PairGroups::Any) {
-        Some(k) => Err(ctx.invalid(
-            format!("laws[{k}].between"),
-            format!("{:?}", s.laws[k].between),
-            "laws per group relation (`same_group`, `different_groups`) are supported by solver `nscd` only; use `any` with solver `explicit`",
-        )),
-        None => Ok(()),
+/// The law of a material pair for a group relation, from the table or by mixing.
+fn pair_spec(
+    s: &Scenario,
+    table: &MaterialTable,
+    a: u16,
+    b: u16,
+    same: bool,
+    ctx: &Ctx,
+) -> Result<LawSpec, ScenarioError> {
+    let (na, nb) = (
+        table.materials[a as usize].name.as_str(),
+        table.materials[b as usize].name.as_str(),
+    );
+    if let Some(spec) = pair_law(s, na, nb, same) {
+        return Ok(spec.clone());
+    }
+    match (s.mixing, pair_law(s, na, na, same), pair_law(s, nb, nb, same)) {
+        (MixingRule::Geometric, Some(x), Some(y)) => mix_geometric(x, y).ok_or_else(|| {
+            ctx.inconsistent(format!(
+                "pair ({na}, {nb}) has no law and the laws of ({na}, {na}) and ({nb}, {nb}) use different models, so `geometric` mixing cannot combine them; add a `laws` entry for the pair"
+            ))
+        }),
+        _ if same => Err(ctx.inconsistent(format!(
+            "no law for two `{na}`/`{nb}` particles of the same group (column); add `(pair: (\"{na}\", \"{nb}\"), between: same_group, law: ...)` or one with `between: any`"
+        ))),
+        _ => Err(missing_pair(s, na, nb, ctx)),
     }
 }
 
@@ -952,10 +990,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         }
     }
     let nscd = match s.solver {
-        SolverSpec::Explicit => {
-            refuse_group_laws(s, &ctx)?;
-            None
-        }
+        SolverSpec::Explicit => None,
         SolverSpec::Nscd { .. } => Some(nscd_law_table(s, &table, &used, &seeds, &ctx)?),
     };
     let pairs = match &nscd {

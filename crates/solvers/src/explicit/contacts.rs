@@ -166,12 +166,15 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
 pub fn particle_contact_forces(
     config: Res<IntegratorConfig>,
     table: Res<PairTable>,
+    groups: Res<ParticleGroups>,
     mut store: ResMut<ParticleStore>,
     mut contacts: ResMut<ContactStore>,
     mut ledger: ResMut<EnergyLedger>,
 ) {
     let dt = config.dt;
     let n = store.len();
+    let grouped = table.has_groups();
+    let groups = &*groups;
     let ParticleStore {
         position,
         velocity,
@@ -230,7 +233,8 @@ pub fn particle_contact_forces(
                     let rj = radius[j];
                     let d = xi - position[j];
                     let dist2 = d.length_squared();
-                    let reach = ri + rj + table.range(mat_i, material[j]);
+                    let same = grouped && groups.same(i, j);
+                    let reach = ri + rj + table.range(mat_i, material[j], same);
                     if dist2 >= reach * reach || dist2 == 0.0 {
                         hist[lk] = ContactHistory::default();
                         pf[lk] = Vector::ZERO;
@@ -256,7 +260,7 @@ pub fn particle_contact_forces(
                         effective_mass: 1.0 / (inv_i + inverse_mass[j]),
                         dt,
                     };
-                    let r = table.respond(mat_i, material[j], &state, &mut hist[lk]);
+                    let r = table.respond(mat_i, material[j], same, &state, &mut hist[lk]);
                     fi += r.force;
                     ti += cross(bi, r.force) + r.rolling_torque;
                     pf[lk] = r.force;
@@ -335,7 +339,10 @@ pub fn wall_contact_forces(
                 WallShape::Segment { start, end } => disc_segment(x, r, start, end),
             };
             let law = table.law(s.material[i], materials[w]);
-            let Some(g) = geometry.filter(|g| g.overlap > -law.range()) else {
+            // a fixed or driven body against a wall: neither moves under the force (and an
+            // infinite contact mass would turn damping into NaN)
+            let movable = s.motion[i].is_free();
+            let Some(g) = geometry.filter(|g| movable && g.overlap > -law.range()) else {
                 *hist = ContactHistory::default();
                 return (Vector::ZERO, 0.0, Sums::default());
             };
@@ -350,7 +357,7 @@ pub fn wall_contact_forces(
                 effective_mass: s.contact_mass[i],
                 dt,
             };
-            let resp = table.respond(s.material[i], materials[w], &state, hist);
+            let resp = table.respond(s.material[i], materials[w], false, &state, hist);
             let torque = cross(arm, resp.force) + resp.rolling_torque;
             let sums = Sums {
                 stored: resp.energy.stored,
