@@ -199,16 +199,21 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let sim = &mut experiment.simulation;
     let threads = sim.pool.current_num_threads();
     if !args.quiet {
+        let limit = if info.critical_time_step.is_finite() {
+            format!(
+                "{:.3} of the critical {:.3e} s, {}",
+                info.time_step_ratio, info.critical_time_step, info.critical_mode
+            )
+        } else {
+            info.critical_mode.clone()
+        };
         eprintln!(
-            "{}: {} particles, {} walls, {} steps of {:.3e} s ({:.3} of the critical {:.3e} s, {}), {} thread(s)",
+            "{}: {} particles, {} walls, {} steps of {:.3e} s ({limit}), {} thread(s)",
             scenario.name,
             info.particles,
             info.walls,
             info.total_steps,
             scenario.time_step,
-            info.time_step_ratio,
-            info.critical_time_step,
-            info.critical_mode,
             threads
         );
     }

@@ -94,10 +94,10 @@ fn validate_command_writes_the_table_and_json() {
         assert!(c["expected"].is_number() && c["got"].is_number() && c["tolerance"].is_object());
     }
     // unsupported cases are listed as such, not as passed
-    let o = tribodem(&["validate", "--only", "NS"]);
+    let o = tribodem(&["validate", "--only", "AD"]);
     assert!(o.status.success());
     assert!(
-        text(&o).contains("unsupported: NSCD solver not built yet"),
+        text(&o).contains("unsupported: adhesive laws not built yet"),
         "{}",
         text(&o)
     );

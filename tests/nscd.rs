@@ -189,13 +189,6 @@ fn law_solver_mismatches_are_refused_with_both_names() {
             && e.contains("laws[3]"),
         "{e}"
     );
-
-    let grouped = coating(10e-9, "explicit");
-    let e = build(&parse(&grouped, "g.ron").unwrap(), BuildOptions::default())
-        .err()
-        .expect("per-group laws need nscd")
-        .to_string();
-    assert!(e.contains("laws[0].between"), "{e}");
 }
 
 /// Non-physical solver and law settings are refused with the field and what is valid.

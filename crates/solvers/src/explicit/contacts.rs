@@ -339,10 +339,7 @@ pub fn wall_contact_forces(
                 WallShape::Segment { start, end } => disc_segment(x, r, start, end),
             };
             let law = table.law(s.material[i], materials[w]);
-            // a fixed or driven body against a wall: neither moves under the force (and an
-            // infinite contact mass would turn damping into NaN)
-            let movable = s.motion[i].is_free();
-            let Some(g) = geometry.filter(|g| movable && g.overlap > -law.range()) else {
+            let Some(g) = geometry.filter(|g| g.overlap > -law.range()) else {
                 *hist = ContactHistory::default();
                 return (Vector::ZERO, 0.0, Sums::default());
             };
@@ -354,7 +351,13 @@ pub fn wall_contact_forces(
                 relative_velocity: vrel,
                 relative_angular_velocity: s.angular_velocity[i],
                 effective_radius: r,
-                effective_mass: s.contact_mass[i],
+                // a fixed or driven body against a wall: its own mass for the damping (its
+                // infinite contact mass would make a dashpot NaN)
+                effective_mass: if s.motion[i].is_free() {
+                    s.contact_mass[i]
+                } else {
+                    s.mass[i]
+                },
                 dt,
             };
             let resp = table.respond(s.material[i], materials[w], false, &state, hist);
