@@ -93,16 +93,11 @@ fn validate_command_writes_the_table_and_json() {
         assert!(c["passed"].as_bool().unwrap());
         assert!(c["expected"].is_number() && c["got"].is_number() && c["tolerance"].is_object());
     }
-    // unsupported cases are listed as such, not as passed
+    // every SPEC.md case is supported now: none is listed as unsupported
     let o = tribodem(&["validate", "--only", "AD"]);
     assert!(o.status.success());
     assert!(
-        text(&o).contains("unsupported: adhesive laws not built yet"),
-        "{}",
-        text(&o)
-    );
-    assert!(
-        text(&o).contains("0 checks in 0 supported cases"),
+        text(&o).contains("14 passed, 0 failed; 0 cases unsupported"),
         "{}",
         text(&o)
     );

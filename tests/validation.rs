@@ -70,3 +70,8 @@ case!(nscd_ns_6_cohesive_pull_off, "NS-6");
 case!(nscd_ns_7_cohesive_incline, "NS-7");
 case!(nscd_ns_8_free_rolling, "NS-8");
 case!(nscd_ns_9_local_solver, "NS-9");
+case!(adhesion_ad_1_dmt_pull_off, "AD-1");
+case!(adhesion_ad_2_jkr_load_control, "AD-2");
+case!(adhesion_ad_3_jkr_fixed_grip, "AD-3");
+case!(adhesion_ad_4_afm_inversion, "AD-4");
+case!(adhesion_ad_5_tabor_regime, "AD-5");

@@ -10,6 +10,7 @@
 //! a [`TangentialSpec`] (linear history spring, Mindlin) and a [`RollingSpec`]. A user law
 //! implements [`ContactLaw`] and is registered by name in a [`LawRegistry`].
 
+pub mod adhesion;
 pub mod bond;
 pub mod damping;
 pub mod hertz;

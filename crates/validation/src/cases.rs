@@ -6,15 +6,6 @@ use crate::Case;
 /// The function that runs a case.
 type CaseFn = fn() -> Vec<crate::Check>;
 
-fn unsupported(id: &'static str, name: &'static str, why: &'static str) -> Case {
-    Case {
-        id,
-        name,
-        unsupported: Some(why),
-        run: Vec::new,
-    }
-}
-
 /// All cases.
 pub fn all() -> Vec<Case> {
     let mut v = vec![
@@ -215,18 +206,20 @@ pub fn all() -> Vec<Case> {
             run,
         });
     }
-    for (id, name) in [
-        ("AD-1", "DMT pull-off"),
-        ("AD-2", "JKR load control"),
-        ("AD-3", "JKR displacement control"),
-        ("AD-4", "AFM adhesion inversion"),
-        ("AD-5", "Tabor regime"),
-    ] {
-        v.push(unsupported(
+    let adhesion: [(&'static str, &'static str, CaseFn); 5] = [
+        ("AD-1", "DMT pull-off", crate::adhesion::ad1),
+        ("AD-2", "JKR load control", crate::adhesion::ad2),
+        ("AD-3", "JKR displacement control", crate::adhesion::ad3),
+        ("AD-4", "AFM adhesion inversion", crate::adhesion::ad4),
+        ("AD-5", "Tabor regime", crate::adhesion::ad5),
+    ];
+    for (id, name, run) in adhesion {
+        v.push(Case {
             id,
             name,
-            "adhesive laws not built yet (issues 6, 8)",
-        ));
+            unsupported: None,
+            run,
+        });
     }
     v
 }

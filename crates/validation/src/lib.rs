@@ -4,6 +4,7 @@
 //! expected value with its source, what tribodem got, and the tolerance. `cargo test` runs
 //! every case (tests/validation.rs); `tribodem validate` prints the same table.
 
+pub mod adhesion;
 pub mod bpm;
 pub mod cases;
 pub mod explicit;
