@@ -5,7 +5,7 @@ use super::{NscdConfig, NscdLawTable};
 use crate::explicit::systems::incoming_contact_force;
 use crate::explicit::StepFlags;
 use bevy_ecs::prelude::*;
-use tribodem_contact_laws::{ContactHistory, Local, LocalStatus};
+use tribodem_contact_laws::{ContactHistory, ImpulseLaw, Local, LocalStatus};
 use tribodem_core::*;
 use tribodem_geometry::{cross, disc_disc, disc_half_plane, disc_segment, Vector};
 
@@ -208,15 +208,8 @@ fn detect(
             (w.free_velocity[a], s.angular_velocity[a], arm_a),
             Some((w.free_velocity[b], s.angular_velocity[b], arm_b)),
         );
-        let history = pairs.history[k];
-        let Some(problem) = law.problem(gap, before, h, theta, history.extra[0] == 1.0) else {
-            continue;
-        };
         c.u_free = free;
-        c.problem = problem;
-        c.r = [history.tangential.x, history.tangential.y];
-        w.contacts.push(c);
-        w.sources.push(Source::Pair(k));
+        enrol(w, c, law, gap, before, &pairs.history[k], (h, theta), Source::Pair(k));
     }
     for (k, cand) in walls.candidates.iter().enumerate() {
         let (i, wall) = (cand.particle as usize, cand.wall as usize);
@@ -250,16 +243,32 @@ fn detect(
             (w.free_velocity[i], s.angular_velocity[i], arm),
             Some(wall_motion),
         );
-        let history = walls.history[k];
-        let Some(problem) = law.problem(gap, before, h, theta, history.extra[0] == 1.0) else {
-            continue;
-        };
         c.u_free = free;
-        c.problem = problem;
-        c.r = [history.tangential.x, history.tangential.y];
-        w.contacts.push(c);
-        w.sources.push(Source::Wall(k));
+        enrol(w, c, law, gap, before, &walls.history[k], (h, theta), Source::Wall(k));
     }
+}
+
+/// Add a detected contact to the step's problem with its law's local problem and the warm
+/// start from its history (impulse in `tangential`, stick flag in `extra[0]`); a law with no
+/// reaction this step leaves it out.
+#[allow(clippy::too_many_arguments)]
+fn enrol(
+    w: &mut NscdWorkspace,
+    mut c: Contact,
+    law: &ImpulseLaw,
+    gap: f64,
+    before: Local,
+    history: &ContactHistory,
+    (h, theta): (f64, f64),
+    source: Source,
+) {
+    let Some(problem) = law.problem(gap, before, h, theta, history.extra[0] == 1.0) else {
+        return;
+    };
+    c.problem = problem;
+    c.r = [history.tangential.x, history.tangential.y];
+    w.contacts.push(c);
+    w.sources.push(source);
 }
 
 /// Local relative velocity of a over b, each given as (v, ω, arm).
