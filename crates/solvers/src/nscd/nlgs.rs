@@ -464,3 +464,127 @@ fn finish_check(report: &mut NlgsReport, s: &CheckSums, settings: &NlgsSettings)
         _ => quad_ok,
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tribodem_contact_laws::ImpulseLaw;
+
+    /// A row of n unit discs (m = 1, I = ½) touching along x, the first moving at 1 m/s,
+    /// plus `pairs` separate head-on pairs: enough contacts for parallel colour groups.
+    fn system(pairs: usize) -> (Vec<Contact>, Vec<f64>, Vec<f64>, Vec<Vector>) {
+        let law = ImpulseLaw::RstClb {
+            normal_restitution: 1.0,
+            tangential_restitution: 0.0,
+            friction: 0.3,
+        };
+        let n = 2 * pairs + 3;
+        let inv_m = vec![1.0; n];
+        let inv_i = vec![2.0; n];
+        let mut v = vec![Vector::ZERO; n];
+        let mut contacts = Vec::new();
+        let mut add = |a: usize, b: usize, v: &[Vector]| {
+            let normal = Vector::new(-1.0, 0.0); // from b (right) to a (left)
+            let mut c = Contact {
+                a: a as u32,
+                b: b as u32,
+                normal,
+                arm_a: -normal,
+                arm_b: normal,
+                ..Default::default()
+            };
+            let u = [(v[a] - v[b]).dot(c.tangent()), (v[a] - v[b]).dot(normal)];
+            c.u_free = u;
+            c.problem = law.problem(0.0, u, 1e-3, 0.5, false).unwrap();
+            contacts.push(c);
+        };
+        for k in 0..pairs {
+            v[2 * k] = Vector::new(1.0, 0.2);
+            add(2 * k, 2 * k + 1, &v);
+        }
+        // Newton's cradle of three at the end
+        let c0 = 2 * pairs;
+        v[c0] = Vector::new(1.0, 0.0);
+        add(c0, c0 + 1, &v);
+        add(c0 + 1, c0 + 2, &v);
+        let inv = Inverse {
+            mass: &inv_m,
+            inertia: &inv_i,
+        };
+        contacts.iter_mut().for_each(|c| assemble_delassus(c, &inv));
+        (contacts, inv_m, inv_i, v)
+    }
+
+    fn settings() -> NlgsSettings {
+        NlgsSettings {
+            tolerance: 1e-12,
+            norm: ConvergenceNorm::Quad,
+            relaxation: 1.0,
+            check_every: 1,
+            max_checks: 10_000,
+            order: ContactOrder::Random,
+        }
+    }
+
+    fn run(threads: usize) -> (Vec<Contact>, NlgsReport) {
+        let (mut contacts, inv_m, inv_i, _) = system(2000);
+        let inv = Inverse {
+            mass: &inv_m,
+            inertia: &inv_i,
+        };
+        let mut dv = Increments::default();
+        dv.reset(inv_m.len());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let report = pool.install(|| solve(&mut contacts, &inv, &mut dv, &settings(), 7));
+        (contacts, report)
+    }
+
+    #[test]
+    fn colour_groups_share_no_moving_body() {
+        let (contacts, inv_m, inv_i, _) = system(50);
+        let inv = Inverse {
+            mass: &inv_m,
+            inertia: &inv_i,
+        };
+        let order: Vec<u32> = (0..contacts.len() as u32).collect();
+        for group in colour_groups(&contacts, &order, &inv) {
+            let mut seen = std::collections::HashSet::new();
+            for k in group {
+                let c = &contacts[k as usize];
+                assert!(
+                    seen.insert(c.a) && seen.insert(c.b),
+                    "body shared in a group"
+                );
+            }
+        }
+    }
+
+    /// Parallel colour groups give the same impulses on 1 and 2 threads, and the exact
+    /// answers: a head-on pair with e = 1 swaps velocities (r_n = 1 N·s for m = 1), the
+    /// cradle's simultaneous impact gives (−1/3, 2/3, 2/3) (SPEC.md NS-4, NS-5).
+    #[test]
+    fn parallel_sweeps_are_thread_count_independent_and_exact() {
+        let (one, report) = run(1);
+        let (two, _) = run(2);
+        assert!(report.converged, "{report:?}");
+        for (a, b) in one.iter().zip(&two) {
+            assert_eq!(a.r, b.r);
+        }
+        assert!((one[0].r[1] - 1.0).abs() < 1e-9, "{:?}", one[0].r);
+        // the cradle: impulses 4/3 and 2/3 give v = (1 − 4/3, 4/3 − 2/3, 2/3)
+        let n = one.len();
+        assert!(
+            (one[n - 2].r[1] - 4.0 / 3.0).abs() < 1e-6,
+            "{:?}",
+            one[n - 2].r
+        );
+        assert!(
+            (one[n - 1].r[1] - 2.0 / 3.0).abs() < 1e-6,
+            "{:?}",
+            one[n - 1].r
+        );
+    }
+}

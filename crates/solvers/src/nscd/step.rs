@@ -209,7 +209,16 @@ fn detect(
             Some((w.free_velocity[b], s.angular_velocity[b], arm_b)),
         );
         c.u_free = free;
-        enrol(w, c, law, gap, before, &pairs.history[k], (h, theta), Source::Pair(k));
+        enrol(
+            w,
+            c,
+            law,
+            gap,
+            before,
+            &pairs.history[k],
+            (h, theta),
+            Source::Pair(k),
+        );
     }
     for (k, cand) in walls.candidates.iter().enumerate() {
         let (i, wall) = (cand.particle as usize, cand.wall as usize);
@@ -244,7 +253,16 @@ fn detect(
             Some(wall_motion),
         );
         c.u_free = free;
-        enrol(w, c, law, gap, before, &walls.history[k], (h, theta), Source::Wall(k));
+        enrol(
+            w,
+            c,
+            law,
+            gap,
+            before,
+            &walls.history[k],
+            (h, theta),
+            Source::Wall(k),
+        );
     }
 }
 
