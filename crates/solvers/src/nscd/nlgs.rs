@@ -242,7 +242,7 @@ pub fn local_velocity_now(c: &Contact, dv: &Increments) -> Local {
 }
 
 /// Colour groups with at least this many contacts are solved in parallel.
-const PARALLEL_GROUP: usize = 512;
+const PARALLEL_GROUP: usize = 4096;
 
 /// Colours of the greedy colouring; contacts that need more go to a last group solved one
 /// after another.
@@ -274,6 +274,11 @@ fn colour_groups(contacts: &[Contact], order: &[u32], inv: &Inverse) -> Vec<Vec<
             groups.resize(colour as usize + 1, Vec::new());
         }
         groups[colour as usize].push(k);
+    }
+    // within a group the solves are independent, so their order changes nothing but the
+    // memory access pattern: detection order keeps neighbouring bodies together
+    for g in groups.iter_mut().take(COLOURS as usize) {
+        g.sort_unstable();
     }
     groups
 }
@@ -527,7 +532,7 @@ mod tests {
     }
 
     fn run(threads: usize) -> (Vec<Contact>, NlgsReport) {
-        let (mut contacts, inv_m, inv_i, _) = system(2000);
+        let (mut contacts, inv_m, inv_i, _) = system(5000);
         let inv = Inverse {
             mass: &inv_m,
             inertia: &inv_i,
