@@ -86,7 +86,10 @@ fn issue_mutated_scenarios_never_panic() {
     let mut refused = 0;
     let mut ran = 0;
     for (name, text) in BUNDLED {
-        let rounds = if *name == "settle2d" { 10 } else { 60 };
+        let rounds = match *name {
+            "settle2d" | "mos2-indent-reduced" => 10,
+            _ => 60,
+        };
         for _ in 0..rounds {
             let mutated = mutate(text, &mut rng);
             let result = catch_unwind(AssertUnwindSafe(|| {

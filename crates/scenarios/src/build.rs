@@ -305,6 +305,17 @@ fn particle_seeds(
                         "a column must be at least two particle diameters wide",
                     ));
                 }
+                // a coating of more discs than this is a typo (a length in µm read as m)
+                const MAX_DISCS: f64 = 2e7;
+                let estimate =
+                    length * height / (0.25 * std::f64::consts::PI * diameter.0 * diameter.0);
+                if !(estimate <= MAX_DISCS) {
+                    return Err(ctx.invalid(
+                        format!("{path}.length"),
+                        format!("{length:e} × {height:e} m with d_min = {:e} m", diameter.0),
+                        format!("that is about {estimate:.3e} discs; at most {MAX_DISCS:e} are generated (check the units: m)"),
+                    ));
+                }
                 let m = material_index(table, material, &path, ctx)?;
                 let first_group = seeds.iter().map(|s| s.group).max().unwrap_or(0);
                 let coating = columnar_coating(&ColumnarCoating {

@@ -48,6 +48,10 @@ pub const BUNDLED: &[(&str, &str)] = &[
         "settle2d",
         include_str!("../../../scenarios/bench/settle2d.ron"),
     ),
+    (
+        "mos2-indent-reduced",
+        include_str!("../../../scenarios/mos2/indent-reduced.ron"),
+    ),
 ];
 
 /// The text of a bundled scenario.
