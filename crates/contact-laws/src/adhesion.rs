@@ -31,28 +31,28 @@ pub struct PullOff {
     pub approach: f64,
 }
 
-/// The minimum of f on (0, hi] by golden sections (f unimodal there).
-fn golden_minimum(f: impl Fn(f64) -> f64, hi: f64) -> f64 {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (0.0, hi);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    for _ in 0..200 {
-        if f(c) < f(d) {
-            b = d;
+/// The root of an increasing function on (0, hi] by bisection, to the last bit.
+fn increasing_root(f: impl Fn(f64) -> f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, hi);
+    while hi - lo > f64::EPSILON * hi {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
         } else {
-            a = c;
+            hi = mid;
         }
-        c = b - g * (b - a);
-        d = a + g * (b - a);
     }
-    0.5 * (a + b)
+    0.5 * (lo + hi)
 }
 
 /// Pull-off under load control: the most tensile load on the JKR curve (the contact
-/// jumps apart there). Closed form: −(3/2)πW R at a₀/4^{1/3}.
+/// jumps apart there), where dP/da = 0. Closed form: −(3/2)πW R at a₀/4^{1/3}.
 pub fn jkr_pull_off_load_control(radius: f64, modulus: f64, work: f64) -> PullOff {
     let a0 = jkr_zero_load_radius(radius, modulus, work);
-    let a = golden_minimum(|a| jkr_load(a, radius, modulus, work), a0);
+    // dP/da = 4E*a²/R − (3/2)√(8πW E* a): negative, then positive, on (0, a₀]
+    let slope =
+        |a: f64| 4.0 * modulus * a * a / radius - 1.5 * (8.0 * PI * work * modulus * a).sqrt();
+    let a = increasing_root(slope, a0);
     PullOff {
         force: jkr_load(a, radius, modulus, work),
         contact_radius: a,
@@ -61,10 +61,12 @@ pub fn jkr_pull_off_load_control(radius: f64, modulus: f64, work: f64) -> PullOf
 }
 
 /// Pull-off under displacement (fixed-grip) control: the most negative approach on the JKR
-/// curve (dδ/da = 0). Closed form: −(5/6)πW R at δ = −(3/4)(π²W²R/E*²)^{1/3}.
+/// curve, where dδ/da = 0. Closed form: −(5/6)πW R at δ = −(3/4)(π²W²R/E*²)^{1/3}.
 pub fn jkr_pull_off_fixed_grip(radius: f64, modulus: f64, work: f64) -> PullOff {
     let a0 = jkr_zero_load_radius(radius, modulus, work);
-    let a = golden_minimum(|a| jkr_approach(a, radius, modulus, work), a0);
+    // dδ/da = 2a/R − ½√(2πW/(E* a)): negative, then positive, on (0, a₀]
+    let slope = |a: f64| 2.0 * a / radius - 0.5 * (2.0 * PI * work / (modulus * a)).sqrt();
+    let a = increasing_root(slope, a0);
     PullOff {
         force: jkr_load(a, radius, modulus, work),
         contact_radius: a,
