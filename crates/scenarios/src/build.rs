@@ -309,7 +309,7 @@ fn particle_seeds(
                 const MAX_DISCS: f64 = 2e7;
                 let estimate =
                     length * height / (0.25 * std::f64::consts::PI * diameter.0 * diameter.0);
-                if !(estimate <= MAX_DISCS) {
+                if estimate.is_nan() || estimate > MAX_DISCS {
                     return Err(ctx.invalid(
                         format!("{path}.length"),
                         format!("{length:e} × {height:e} m with d_min = {:e} m", diameter.0),
