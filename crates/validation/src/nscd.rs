@@ -99,10 +99,20 @@ fn lock_rotation(sim: &mut Simulation) {
     }
 }
 
-/// Acceleration along the incline of particle 0 over `steps` steps from rest, and the floor
-/// reaction (normal, |tangential|) at the end.
-fn slide(s: &Scenario, steps: u64, locked: bool) -> (f64, f64, f64, f64) {
-    let mut sim = probe::build(s);
+/// A disc (rotation locked: a block) released at rest on an incline of α degrees under
+/// `law`, run 100 steps: its acceleration along the incline, the floor reaction (normal,
+/// |tangential|) at the end and its angular acceleration.
+fn slide(alpha: f64, law: &str, locked: bool) -> (f64, f64, f64, f64) {
+    let steps = 100;
+    let s = scenario(
+        incline(alpha),
+        law,
+        &single(R, Vector::ZERO, 0.0),
+        FLOOR,
+        "",
+        steps,
+    );
+    let mut sim = probe::build(&s);
     if locked {
         lock_rotation(&mut sim);
     }
@@ -124,15 +134,7 @@ pub fn ns1() -> Vec<Check> {
     let src = "SPEC.md NS-1 (classical; a = g(sin α − μ cos α) when sliding)";
     let law = r#"(pair: ("disc", "ground"), law: nscd(iqs_clb(friction: 0.5)))"#;
     for (alpha, expected) in [(20.0, 0.0), (27.0, 0.08326), (35.0, 1.60884)] {
-        let s = scenario(
-            incline(alpha),
-            law,
-            &single(R, Vector::ZERO, 0.0),
-            FLOOR,
-            "",
-            100,
-        );
-        let (a, rn, rt, _) = slide(&s, 100, true);
+        let (a, rn, rt, _) = slide(alpha, law, true);
         let rad = f64::to_radians(alpha);
         let tol = if expected == 0.0 {
             Tolerance::Absolute(1e-9)
@@ -179,15 +181,7 @@ pub fn ns2() -> Vec<Check> {
         (32.0, 3.53464, false),
         (45.0, 5.54937, false),
     ] {
-        let s = scenario(
-            incline(alpha),
-            law,
-            &single(R, Vector::ZERO, 0.0),
-            FLOOR,
-            "",
-            100,
-        );
-        let (a, rn, rt, omega_dot) = slide(&s, 100, false);
+        let (a, rn, rt, omega_dot) = slide(alpha, law, false);
         let rad = f64::to_radians(alpha);
         checks.push(Check::new(
             "NS-2",
@@ -427,15 +421,7 @@ pub fn ns7() -> Vec<Check> {
     let mut checks = Vec::new();
     // without cohesion both angles slide (tan α > 0.3); with F_c = 5 N the first sticks
     for alpha in [25.0f64, 26.0] {
-        let s = scenario(
-            incline(alpha),
-            WET,
-            &single(R, Vector::ZERO, 0.0),
-            FLOOR,
-            "",
-            100,
-        );
-        let (a, ..) = slide(&s, 100, true);
+        let (a, ..) = slide(alpha, WET, true);
         let rad = alpha.to_radians();
         let drive = G * rad.sin();
         let hold = 0.3 * (G * rad.cos() + 5.0);
