@@ -215,6 +215,16 @@ fn bad_nscd_settings_are_refused_with_the_field() {
             .to_string();
         assert!(e.contains(field), "{to}: {e}");
     }
+    // a coating in the wrong unit (1 m long) is refused before it is generated
+    let text = coating(10e-9, NSCD).replacen("length: 0.3e-6", "length: 0.3", 1);
+    let e = build(&parse(&text, "big.ron").unwrap(), BuildOptions::default())
+        .err()
+        .expect("a 0.3 m coating of 10 nm discs")
+        .to_string();
+    assert!(
+        e.contains("particles[0].length") && e.contains("discs"),
+        "{e}"
+    );
     // a same-group pair without a law is named
     let text = coating(10e-9, NSCD).replacen("between: same_group", "between: different_groups", 1);
     let e = build(&parse(&text, "m.ron").unwrap(), BuildOptions::default())
@@ -222,4 +232,60 @@ fn bad_nscd_settings_are_refused_with_the_field() {
         .expect("missing same-group law")
         .to_string();
     assert!(e.contains("same group"), "{e}");
+}
+
+/// `tribodem parametric` names what is wrong: an unknown parameter (listing the law's), an
+/// unknown stage, a pair without a law.
+#[test]
+fn parametric_refuses_unknown_parameters_stages_and_pairs() {
+    let dir = scratch("parametric-bad");
+    let file = dir.join("s.ron");
+    std::fs::write(&file, coating(10e-9, NSCD)).unwrap();
+    let f = file.to_str().unwrap();
+    for (args, expected) in [
+        (
+            vec![
+                "--pair",
+                "mos2,steel",
+                "--parameter",
+                "stiffness",
+                "--values",
+                "1",
+            ],
+            "cohesion, attraction_distance",
+        ),
+        (
+            vec![
+                "--pair",
+                "mos2,steel",
+                "--parameter",
+                "cohesion",
+                "--values",
+                "1e-8",
+                "--stages",
+                "nope",
+            ],
+            "no stage `nope`",
+        ),
+        (
+            vec![
+                "--pair",
+                "mos2,frame",
+                "--between",
+                "same_group",
+                "--parameter",
+                "friction",
+                "--values",
+                "0.1",
+            ],
+            "no law for the pair (mos2, frame)",
+        ),
+    ] {
+        let mut all = vec!["parametric", f];
+        all.extend(args);
+        let o = tribodem(&all);
+        assert!(!o.status.success());
+        let text = String::from_utf8_lossy(&o.stderr);
+        assert!(text.contains(expected), "{text}");
+    }
 }
