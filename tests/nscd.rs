@@ -289,3 +289,40 @@ fn parametric_refuses_unknown_parameters_stages_and_pairs() {
         assert!(text.contains(expected), "{text}");
     }
 }
+
+fn frames_by_step(path: &std::path::Path) -> std::collections::BTreeMap<u64, Vec<[f64; 13]>> {
+    let rec = tribodem_io::read(path).unwrap();
+    rec.topic("/particles")
+        .map(|m| tribodem_io::ParticleFrame::from_json(&m.data).unwrap())
+        .map(|f| (f.step, f.rows))
+        .collect()
+}
+
+/// An NSCD recording is a restart file too: `replay --from` picks up the impulses kept in the
+/// contact histories (the NLGS warm start) and continues bit for bit; `--verify` re-runs it.
+#[test]
+fn nscd_replay_verifies_and_restarts_bit_for_bit() {
+    let text = coating(10e-9, NSCD).replace(
+        "recording: (state_interval: 50)",
+        "recording: (state_interval: 50, restart_interval: Some(100))",
+    );
+    let (_, rec) = run_json("replay", &text, "2");
+    let o = tribodem(&["replay", rec.to_str().unwrap(), "--verify"]);
+    assert!(text(&o).contains("bit-identical"), "{}", text(&o));
+    let out = rec.with_file_name("from-200.mcap");
+    let o = tribodem(&[
+        "replay",
+        rec.to_str().unwrap(),
+        "--from",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (a, b) = (frames_by_step(&rec), frames_by_step(&out));
+    let common: Vec<u64> = b.keys().filter(|k| a.contains_key(k)).copied().collect();
+    assert!(common.len() >= 4 && common[0] == 200, "{common:?}");
+    for step in common {
+        assert!(a[&step] == b[&step], "frames differ at step {step}");
+    }
+}
