@@ -302,11 +302,11 @@ fn frames_by_step(path: &std::path::Path) -> std::collections::BTreeMap<u64, Vec
 /// contact histories (the NLGS warm start) and continues bit for bit; `--verify` re-runs it.
 #[test]
 fn nscd_replay_verifies_and_restarts_bit_for_bit() {
-    let text = coating(10e-9, NSCD).replace(
+    let scenario = coating(10e-9, NSCD).replace(
         "recording: (state_interval: 50)",
         "recording: (state_interval: 50, restart_interval: Some(100))",
     );
-    let (_, rec) = run_json("replay", &text, "2");
+    let (_, rec) = run_json("replay", &scenario, "2");
     let o = tribodem(&["replay", rec.to_str().unwrap(), "--verify"]);
     assert!(text(&o).contains("bit-identical"), "{}", text(&o));
     let out = rec.with_file_name("from-200.mcap");
