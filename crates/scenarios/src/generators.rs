@@ -138,7 +138,7 @@ pub struct ColumnarCoating {
 /// Recipe (deterministic for a seed): column widths drawn uniformly until they fill the
 /// length (a last sliver narrower than w_min/2 joins its neighbour); discs of uniform random
 /// diameter deposited in sweeps from left to right, each at the lowest resting place among
-/// trial abscissae just beside its left neighbour ([`deposit`]: a greedy dense packing,
+/// trial abscissae just beside its left neighbour (a greedy dense packing,
 /// about 0.77 of the area, no overlaps); each column's head at height h ± roughness/2 is
 /// rounded by roughness/2·(2(x − x_c)/w)², and discs above it are removed.
 pub fn columnar_coating(spec: &ColumnarCoating) -> Vec<CoatingParticle> {
