@@ -121,8 +121,10 @@ impl PairTable {
         !self.same_group.is_empty()
     }
 
+    /// Index into `laws` of the law between materials a and b (for particles of the same
+    /// group when `same_group`): solvers look it up once per contact and pass it on.
     #[inline]
-    fn slot(&self, a: u16, b: u16, same_group: bool) -> usize {
+    pub fn law_index(&self, a: u16, b: u16, same_group: bool) -> usize {
         let i = a as usize * self.count + b as usize;
         if same_group && self.has_groups() {
             self.same_group[i] as usize
@@ -134,32 +136,22 @@ impl PairTable {
     /// The law between materials a and b (particles of different groups, or a wall).
     #[inline]
     pub fn law(&self, a: u16, b: u16) -> &dyn ContactLaw {
-        &*self.laws[self.slot(a, b, false)]
+        &*self.laws[self.law_index(a, b, false)]
     }
 
-    /// Response of the law between materials a and b (for particles of the same group when
-    /// `same_group`): built-in laws are called statically (inlined into the solver loop),
-    /// user laws through their trait object.
+    /// Response of law `k` (see [`PairTable::law_index`]): built-in laws are called
+    /// statically (inlined into the solver loop), user laws through their trait object.
     #[inline]
     pub fn respond(
         &self,
-        a: u16,
-        b: u16,
-        same_group: bool,
+        k: usize,
         state: &ContactState,
         history: &mut ContactHistory,
     ) -> ContactResponse {
-        let k = self.slot(a, b, same_group);
         match &self.composed[k] {
             Some(law) => law.respond(state, history),
             None => self.laws[k].response(state, history),
         }
-    }
-
-    /// Range (m) of the law between materials a and b.
-    #[inline]
-    pub fn range(&self, a: u16, b: u16, same_group: bool) -> f64 {
-        self.ranges[self.slot(a, b, same_group)]
     }
 
     /// Fill `ranges` and `composed` from the laws (call after changing `laws`).

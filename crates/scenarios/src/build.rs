@@ -396,8 +396,12 @@ fn pair_table(
                 table.materials[a as usize].name.as_str(),
                 table.materials[b as usize].name.as_str(),
             );
-            if same && a != b && pair_law(s, na, nb, true).is_none() {
-                continue; // particles of two materials share a group rarely: the pair's law
+            if same {
+                let (own, any) = (pair_law(s, na, nb, true), pair_law(s, na, nb, false));
+                let shared = matches!((own, any), (Some(x), Some(y)) if std::ptr::eq(x, y));
+                if shared || (own.is_none() && a != b) {
+                    continue; // the different-group law serves: copied in below
+                }
             }
             let spec = pair_spec(s, table, a, b, same, ctx)?;
             let (ma, mb) = (&table.materials[a as usize], &table.materials[b as usize]);

@@ -234,7 +234,8 @@ pub fn particle_contact_forces(
                     let d = xi - position[j];
                     let dist2 = d.length_squared();
                     let same = grouped && groups.same(i, j);
-                    let reach = ri + rj + table.range(mat_i, material[j], same);
+                    let law = table.law_index(mat_i, material[j], same);
+                    let reach = ri + rj + table.ranges[law];
                     if dist2 >= reach * reach || dist2 == 0.0 {
                         hist[lk] = ContactHistory::default();
                         pf[lk] = Vector::ZERO;
@@ -260,7 +261,7 @@ pub fn particle_contact_forces(
                         effective_mass: 1.0 / (inv_i + inverse_mass[j]),
                         dt,
                     };
-                    let r = table.respond(mat_i, material[j], same, &state, &mut hist[lk]);
+                    let r = table.respond(law, &state, &mut hist[lk]);
                     fi += r.force;
                     ti += cross(bi, r.force) + r.rolling_torque;
                     pf[lk] = r.force;
@@ -338,8 +339,8 @@ pub fn wall_contact_forces(
                 }
                 WallShape::Segment { start, end } => disc_segment(x, r, start, end),
             };
-            let law = table.law(s.material[i], materials[w]);
-            let Some(g) = geometry.filter(|g| g.overlap > -law.range()) else {
+            let law = table.law_index(s.material[i], materials[w], false);
+            let Some(g) = geometry.filter(|g| g.overlap > -table.ranges[law]) else {
                 *hist = ContactHistory::default();
                 return (Vector::ZERO, 0.0, Sums::default());
             };
@@ -360,7 +361,7 @@ pub fn wall_contact_forces(
                 },
                 dt,
             };
-            let resp = table.respond(s.material[i], materials[w], false, &state, hist);
+            let resp = table.respond(law, &state, hist);
             let torque = cross(arm, resp.force) + resp.rolling_torque;
             let sums = Sums {
                 stored: resp.energy.stored,

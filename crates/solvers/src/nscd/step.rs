@@ -26,6 +26,8 @@ pub struct NscdWorkspace {
     increments: Increments,
     inverse_inertia: Vec<f64>,
     free_velocity: Vec<Vector>,
+    /// Positions at the predicted configuration q_m (m).
+    predicted: Vec<Vector>,
 }
 
 /// Solver statistics of the run (`/nscd` records every step's).
@@ -64,7 +66,7 @@ pub fn advance_prescribed(config: Res<IntegratorConfig>, mut store: ResMut<Parti
     }
 }
 
-/// Gap, normal and arms of a wall contact of a disc at x with radius r; the shape is taken at
+/// Gap and normal of a wall contact of a disc at x with radius r; the shape is taken at
 /// the predicted configuration (moved back by θ h v from the end of the step).
 fn wall_geometry(shape: &WallShape, back: Vector, x: Vector, r: f64) -> Option<(f64, Vector)> {
     let g = match *shape {
@@ -106,7 +108,7 @@ pub fn nscd_step(
     // free velocities and the predicted configuration q_m
     let mut external = 0.0;
     w.free_velocity.clear();
-    let mut predicted = Vec::with_capacity(n);
+    w.predicted.clear();
     for i in 0..n {
         let v = s.velocity[i];
         if s.motion[i].is_free() {
@@ -114,16 +116,14 @@ pub fn nscd_step(
             let v_free = v + f * (h / s.mass[i]);
             external += f.dot(v + v_free) * 0.5 * h;
             w.free_velocity.push(v_free);
-            predicted.push(s.position[i] + v * ((1.0 - theta) * h));
+            w.predicted.push(s.position[i] + v * ((1.0 - theta) * h));
         } else {
             // driven bodies already moved to the end of the step
             w.free_velocity.push(v);
-            predicted.push(s.position[i] - v * (theta * h));
+            w.predicted.push(s.position[i] - v * (theta * h));
         }
     }
-    detect(
-        w, s, &pairs, &walls, &predicted, &laws, &groups, &config, h, theta,
-    );
+    detect(w, s, &pairs, &walls, &laws, &groups, &config, h, theta);
     let inv = Inverse {
         mass: &s.inverse_mass,
         inertia: &w.inverse_inertia,
@@ -163,7 +163,6 @@ fn detect(
     s: &ParticleStore,
     pairs: &ContactStore,
     walls: &WallStore,
-    predicted: &[Vector],
     laws: &NscdLawTable,
     groups: &ParticleGroups,
     config: &NscdConfig,
@@ -172,6 +171,8 @@ fn detect(
 ) {
     w.contacts.clear();
     w.sources.clear();
+    // taken out while `enrol` borrows the workspace
+    let predicted = std::mem::take(&mut w.predicted);
     let nl = &pairs.neighbours;
     let velocity = |i: usize, arm: Vector| (s.velocity[i], s.angular_velocity[i], arm);
     for k in 0..nl.len() {
@@ -264,6 +265,7 @@ fn detect(
             Source::Wall(k),
         );
     }
+    w.predicted = predicted; // back into the workspace, keeping its allocation
 }
 
 /// Add a detected contact to the step's problem with its law's local problem and the warm
