@@ -17,6 +17,14 @@ pub struct DiagnoseArgs {
     /// Write a report (index.html and PNG plots) into this folder.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Compare with this tribodem recording (an `indentation` measurement of the same test)
+    /// instead of the case's analytic baseline; a mechanism found is then added to the
+    /// recording's scenario and run again.
+    #[arg(long)]
+    pub simulation: Option<PathBuf>,
+    /// The probed body in the `--simulation` recording, when it has several.
+    #[arg(long, requires = "simulation")]
+    pub body: Option<String>,
 }
 
 /// Print a diagnosis as a person reads it.
@@ -44,6 +52,13 @@ pub fn print(d: &Diagnosis) {
         "  rms before {:.4e}, after {:.4e}",
         d.rms_before, d.rms_after
     );
+    if let Some(r) = &d.resimulation {
+        let _ = writeln!(
+            out,
+            "  the scenario run again with {}: rms {:.4e}",
+            r.law, r.rms
+        );
+    }
     let _ = writeln!(out, "  mismatch (calibrated baseline):");
     for w in d.mismatch.iter().take(6) {
         let _ = writeln!(
@@ -74,7 +89,12 @@ pub fn diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     if !args.case.exists() {
         bail!("{}: no such case file", args.case.display());
     }
-    let d = tribodem_diagnose::diagnose_file(&args.case).map_err(anyhow::Error::msg)?;
+    let d = match &args.simulation {
+        Some(recording) => {
+            crate::simulated::diagnose_against(&args.case, recording, args.body.as_deref())?
+        }
+        None => tribodem_diagnose::diagnose_file(&args.case).map_err(anyhow::Error::msg)?,
+    };
     print(&d);
     if let Some(path) = &args.json {
         std::fs::write(path, serde_json::to_string_pretty(&d)?)

@@ -9,6 +9,7 @@ mod render;
 mod report;
 mod restart;
 mod run;
+mod simulated;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -62,6 +63,9 @@ enum Command {
     /// Generate lab-like cases with known contents and score the diagnosis on them
     /// (attribution rate, false-positive rate).
     DiagnoseBench(diagnose::DiagnoseBenchArgs),
+    /// Turn a simulated bead's force–displacement (an `indentation` measurement) into a lab
+    /// case with noise, offset and drift: case.ron, recording.csv and truth.json.
+    MakeCase(simulated::MakeCaseArgs),
 }
 
 fn main() -> ExitCode {
@@ -81,6 +85,7 @@ fn main() -> ExitCode {
         Command::MaterialTest(args) => calibrate::material_test(args),
         Command::Diagnose(args) => diagnose::diagnose(args),
         Command::DiagnoseBench(args) => diagnose::bench(args),
+        Command::MakeCase(args) => simulated::make_case(args),
     };
     match result {
         Ok(code) => code,

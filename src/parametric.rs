@@ -8,14 +8,13 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use tribodem_contact_laws::LawSpec;
 use tribodem_scenarios::{BuildOptions, PairGroups, Scenario};
 use tribodem_solvers::indentation::{IndentationProbe, IndentationSummary};
 
 /// Arguments of `tribodem parametric`.
 #[derive(Args, Debug)]
 pub struct ParametricArgs {
-    /// A scenario with an `indentation` measurement and NSCD laws.
+    /// A scenario with an `indentation` measurement.
     pub scenario: String,
     /// The material pair of the law to vary, e.g. `mos2,mos2`.
     #[arg(long, value_delimiter = ',', required = true)]
@@ -54,41 +53,17 @@ pub struct ParametricRun {
     pub diagnosis: Option<String>,
 }
 
-fn relation(name: &str) -> Result<PairGroups> {
-    Ok(match name {
-        "any" => PairGroups::Any,
-        "same_group" => PairGroups::SameGroup,
-        "different_groups" => PairGroups::DifferentGroups,
-        other => bail!("--between {other}: use any, same_group or different_groups"),
-    })
-}
-
 /// The scenario with the parameter set and only the chosen stages.
 fn variant(base: &Scenario, args: &ParametricArgs, value: f64) -> Result<Scenario> {
     let mut s = base.clone();
-    let between = relation(&args.between)?;
-    let (a, b) = (&args.pair[0], &args.pair[1]);
-    let entry = s
-        .laws
-        .iter_mut()
-        .find(|l| {
-            l.between == between
-                && ((&l.pair.0 == a && &l.pair.1 == b) || (&l.pair.0 == b && &l.pair.1 == a))
-        })
-        .with_context(|| {
-            format!(
-                "no law for the pair ({a}, {b}) with `between: {}`",
-                args.between
-            )
-        })?;
-    let LawSpec::Nscd(law) = &mut entry.law else {
-        bail!(
-            "the law of ({a}, {b}) is `{}`; `parametric` varies NSCD laws",
-            entry.law.kind()
-        );
-    };
-    law.set_parameter(&args.parameter, value)
-        .map_err(anyhow::Error::msg)?;
+    let between = PairGroups::parse(&args.between).map_err(|e| anyhow::anyhow!("--between {e}"))?;
+    s.set_law_parameter(
+        (&args.pair[0], &args.pair[1]),
+        between,
+        &args.parameter,
+        value,
+    )
+    .map_err(anyhow::Error::msg)?;
     if !args.stages.is_empty() {
         for name in &args.stages {
             if !s.stages.iter().any(|st| &st.name == name) {

@@ -38,6 +38,49 @@ pub struct RunArgs {
     /// Write a run report (index.html with the summary, plots and frames) into this folder.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Change one pair law parameter: `A,B,NAME=VALUE` or `A,B,BETWEEN,NAME=VALUE` (SI),
+    /// e.g. `WC,LZO,work_of_adhesion=0`; repeatable. The recording embeds the changed
+    /// scenario, so replay and restart run what was run.
+    #[arg(long = "law", value_name = "A,B[,BETWEEN],NAME=VALUE")]
+    pub laws: Vec<String>,
+}
+
+/// Apply `--law A,B[,BETWEEN],NAME=VALUE` changes to a scenario text; the changed scenario
+/// comes back as RON.
+pub fn with_law_changes(text: &str, source: &str, changes: &[String]) -> Result<String> {
+    if changes.is_empty() {
+        return Ok(text.to_owned());
+    }
+    let mut scenario = tribodem_scenarios::parse(text, source)?;
+    for change in changes {
+        let bad = || {
+            anyhow::anyhow!(
+                "--law {change}: expected A,B,NAME=VALUE or A,B,BETWEEN,NAME=VALUE (e.g. WC,LZO,work_of_adhesion=0)"
+            )
+        };
+        let parts: Vec<&str> = change.split(',').map(str::trim).collect();
+        let (a, b, between, assignment) = match parts.as_slice() {
+            [a, b, assignment] => (*a, *b, "any", *assignment),
+            [a, b, between, assignment] => (*a, *b, *between, *assignment),
+            _ => return Err(bad()),
+        };
+        let (name, value) = assignment.split_once('=').ok_or_else(bad)?;
+        let value: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| anyhow::anyhow!("--law {change}: `{value}` is not a number"))?;
+        let between = tribodem_scenarios::PairGroups::parse(between)
+            .map_err(|e| anyhow::anyhow!("--law {change}: {e}"))?;
+        scenario
+            .set_law_parameter((a, b), between, name.trim(), value)
+            .map_err(|e| anyhow::anyhow!("--law {change}: {e}"))?;
+    }
+    let pretty = ron::ser::PrettyConfig::default();
+    let changed = ron::ser::to_string_pretty(&scenario, pretty)?;
+    Ok(format!(
+        "// {source} with {}\n{changed}\n",
+        changes.join("; ")
+    ))
 }
 
 /// The scenario text and where it came from.
@@ -187,6 +230,7 @@ pub fn prepare(
 
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (text, source) = load_scenario(args.scenario.as_deref())?;
+    let text = with_law_changes(&text, &source, &args.laws)?;
     let name = tribodem_scenarios::parse(&text, &source)?.name;
     let out = (!args.no_record).then(|| {
         args.out

@@ -127,3 +127,122 @@ impl LawSpec {
         }
     }
 }
+
+impl LawSpec {
+    /// Set one parameter by name, for parametric studies and `tribodem run --law`.
+    ///
+    /// Composed laws: `work_of_adhesion` (turns `hertz` into `dmt`, and `dmt` with 0 back
+    /// into `hertz`), `stiffness` (of a `hooke` or `cohesive` normal), `cohesion`,
+    /// `attraction_distance` (of `cohesive`), `friction` (of the tangential model). NSCD laws:
+    /// see [`crate::impulse::ImpulseLaw::set_parameter`]. The error names what the law has.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+        match self {
+            LawSpec::Nscd(law) => law.set_parameter(name, value),
+            LawSpec::Custom(c) => Err(format!(
+                "custom({}) laws take their parameters from the registry; `{name}` cannot be set here",
+                c.name
+            )),
+            LawSpec::Composed {
+                normal, tangential, ..
+            } => set_composed(normal, tangential, name, value),
+        }
+    }
+}
+
+fn set_composed(
+    normal: &mut NormalSpec,
+    tangential: &mut TangentialSpec,
+    name: &str,
+    value: f64,
+) -> Result<(), String> {
+    let slot = match (name, &mut *normal, &mut *tangential) {
+        ("work_of_adhesion", NormalSpec::Hertz | NormalSpec::Dmt { .. }, _) => {
+            *normal = if value == 0.0 {
+                NormalSpec::Hertz
+            } else {
+                NormalSpec::Dmt {
+                    work_of_adhesion: value,
+                }
+            };
+            return Ok(());
+        }
+        (
+            "stiffness",
+            NormalSpec::Hooke { stiffness } | NormalSpec::Cohesive { stiffness, .. },
+            _,
+        ) => stiffness,
+        ("cohesion", NormalSpec::Cohesive { cohesion, .. }, _) => cohesion,
+        (
+            "attraction_distance",
+            NormalSpec::Cohesive {
+                attraction_distance,
+                ..
+            },
+            _,
+        ) => attraction_distance,
+        (
+            "friction",
+            _,
+            TangentialSpec::LinearHistory { friction, .. } | TangentialSpec::Mindlin { friction },
+        ) => friction,
+        _ => {
+            return Err(format!(
+                "this composed law has no parameter `{name}`; it can set: {}",
+                composed_parameters(normal, tangential).join(", ")
+            ))
+        }
+    };
+    *slot = value;
+    Ok(())
+}
+
+fn composed_parameters(normal: &NormalSpec, tangential: &TangentialSpec) -> Vec<&'static str> {
+    let mut names = match normal {
+        NormalSpec::Hooke { .. } => vec!["stiffness"],
+        NormalSpec::Hertz | NormalSpec::Dmt { .. } => vec!["work_of_adhesion"],
+        NormalSpec::Cohesive { .. } => vec!["stiffness", "cohesion", "attraction_distance"],
+    };
+    if !matches!(tangential, TangentialSpec::None) {
+        names.push("friction");
+    }
+    names
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hertz_law() -> LawSpec {
+        LawSpec::Composed {
+            normal: NormalSpec::Hertz,
+            damping: DampingSpec::None,
+            tangential: TangentialSpec::Mindlin { friction: 0.5 },
+            rolling: RollingSpec::None,
+        }
+    }
+
+    #[test]
+    fn work_of_adhesion_turns_hertz_into_dmt_and_back() {
+        let mut law = hertz_law();
+        law.set_parameter("work_of_adhesion", 0.3).unwrap();
+        let LawSpec::Composed { normal, .. } = &law else {
+            unreachable!()
+        };
+        assert_eq!(
+            *normal,
+            NormalSpec::Dmt {
+                work_of_adhesion: 0.3
+            }
+        );
+        law.set_parameter("work_of_adhesion", 0.0).unwrap();
+        assert_eq!(law, hertz_law());
+    }
+
+    #[test]
+    fn an_unknown_parameter_names_the_ones_the_law_has() {
+        let mut law = hertz_law();
+        law.set_parameter("friction", 0.2).unwrap();
+        let err = law.set_parameter("stiffness", 1e6).unwrap_err();
+        assert!(err.contains("work_of_adhesion, friction"), "{err}");
+    }
+}

@@ -74,9 +74,26 @@ pub struct Diagnosis {
     pub channel: String,
     /// Column the mismatch is measured along.
     pub axis: String,
+    /// The simulation run again with the fitted mechanism (`--simulation` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub resimulation: Option<Resimulation>,
     /// Curves for plots (not serialised).
     #[serde(skip)]
     pub curves: Curves,
+}
+
+/// The scenario of a `--simulation` baseline run again with the fitted mechanism added as
+/// its contact law, calibrated like the baseline.
+#[derive(Clone, Debug, Serialize)]
+pub struct Resimulation {
+    /// The change made to the scenario, e.g. `WC,LZO,work_of_adhesion=0.3`.
+    pub law: String,
+    /// Residual RMS of that simulation against the recording (channel units).
+    pub rms: f64,
+    /// Its prediction of the channel at each sample, instrument terms included (not
+    /// serialised).
+    #[serde(skip)]
+    pub prediction: Vec<f64>,
 }
 
 /// Curves behind the report's plots.
@@ -183,7 +200,54 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
             )
         }
     };
-    let model = model.as_ref();
+    diagnose_model(
+        case,
+        samples,
+        model.as_ref(),
+        spikes_excluded,
+        afm_spikes.as_deref(),
+    )
+}
+
+/// Diagnose an indentation recording against a tribodem simulation of the test (see
+/// [`crate::simulated`]); the error says why the two cannot be compared.
+pub fn diagnose_against_simulation(
+    case: &Case,
+    samples: &Samples,
+    simulation: &crate::simulated::SimulatedIndentation,
+) -> Result<Diagnosis, String> {
+    let s = spikes(samples.column("force_N").unwrap_or_default(), 8.0);
+    let model = crate::simulated::SimulatedIndentationModel::new(case, samples, &s, simulation)?;
+    let mut d = diagnose_model(case, samples, &model, s.len(), None);
+    d.instrument
+        .insert("simulation_time_shift".into(), model.time_shift);
+    d.instrument
+        .insert("depth_rms_about_simulated_path".into(), model.depth_rms);
+    Ok(d)
+}
+
+/// The calibrated baseline fit of a recording against a simulation (contact point, modulus
+/// scale, offset and drift): its RMS and prediction. For a simulation run with the fitted
+/// mechanism, to check the first-order model the diagnosis fitted.
+pub fn calibrated_against_simulation(
+    case: &Case,
+    samples: &Samples,
+    simulation: &crate::simulated::SimulatedIndentation,
+) -> Result<(f64, Vec<f64>), String> {
+    let s = spikes(samples.column("force_N").unwrap_or_default(), 8.0);
+    let model = crate::simulated::SimulatedIndentationModel::new(case, samples, &s, simulation)?;
+    let fit = fit_candidate(&model, &[], &[]);
+    Ok((fit.rms(model.weights()), fit.prediction))
+}
+
+/// Fit every candidate of `model`, select, locate and report.
+fn diagnose_model(
+    case: &Case,
+    samples: &Samples,
+    model: &dyn ExperimentModel,
+    spikes_excluded: usize,
+    afm_spikes: Option<&[usize]>,
+) -> Diagnosis {
     let sets = candidate_sets(model.library());
     // level by level, each set warm-started from the fits of its subsets
     let mut fits: Vec<CandidateFit> = Vec::new();
@@ -290,7 +354,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         parameters.insert("work_of_adhesion_is_lower_bound".into(), 1.0);
     }
     let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
-    if let Some(spikes_afm) = &afm_spikes {
+    if let Some(spikes_afm) = afm_spikes {
         // the sample's modulus as AFM analysis software reads it: the approach segment after
         // the contact point, force offset and contact point fitted (Hertz, rigid probe)
         let fit = crate::afm::approach_hertz_modulus(case, samples, spikes_afm);
@@ -362,6 +426,7 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
         verdict,
         channel: model.channel().into(),
         axis: model.axis().into(),
+        resimulation: None,
         curves: Curves {
             time: model.time().to_vec(),
             axis: model.axis_values().to_vec(),

@@ -19,10 +19,11 @@ pub mod locate;
 pub mod model;
 pub mod report;
 pub mod samples;
+pub mod simulated;
 pub mod stats;
 pub mod synth;
 pub mod tribometer;
 
 pub use case::Case;
-pub use diagnosis::{diagnose, diagnose_file, Diagnosis};
+pub use diagnosis::{diagnose, diagnose_against_simulation, diagnose_file, Diagnosis};
 pub use model::Mechanism;

@@ -179,6 +179,13 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
         "<p>Residual RMS: calibrated baseline {:.4e}, final model {:.4e}.</p>",
         d.rms_before, d.rms_after
     );
+    if let Some(r) = &d.resimulation {
+        let _ = write!(
+            html,
+            "<p>The simulation's scenario run again with the mechanism as its contact law              (<code>--law {}</code>), calibrated like the baseline: residual RMS {:.4e}.</p>",
+            r.law, r.rms
+        );
+    }
     html.push_str("<h2>Calibrated baseline and instrument</h2>");
     let base: Vec<Vec<String>> = d
         .baseline_parameters

@@ -72,7 +72,7 @@ impl Rng {
 }
 
 /// AR(1) noise of standard deviation `sigma` and lag-1 correlation `rho`, plus `spikes`.
-fn noise(rng: &mut Rng, n: usize, sigma: f64, rho: f64, spikes: usize) -> Vec<f64> {
+pub(crate) fn noise(rng: &mut Rng, n: usize, sigma: f64, rho: f64, spikes: usize) -> Vec<f64> {
     let innovation = sigma * (1.0 - rho * rho).sqrt();
     let mut x = sigma * rng.normal();
     let mut out: Vec<f64> = (0..n)

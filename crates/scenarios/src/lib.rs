@@ -45,6 +45,10 @@ pub const BUNDLED: &[(&str, &str)] = &[
         include_str!("../../../scenarios/bonded/indentation.ron"),
     ),
     (
+        "bonded-adhesion-probe",
+        include_str!("../../../scenarios/bonded/adhesion-probe.ron"),
+    ),
+    (
         "settle2d",
         include_str!("../../../scenarios/bench/settle2d.ron"),
     ),

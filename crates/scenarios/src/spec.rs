@@ -254,6 +254,29 @@ pub enum PairGroups {
     DifferentGroups,
 }
 
+impl PairGroups {
+    /// The scenario keyword.
+    pub fn name(self) -> &'static str {
+        match self {
+            PairGroups::Any => "any",
+            PairGroups::SameGroup => "same_group",
+            PairGroups::DifferentGroups => "different_groups",
+        }
+    }
+
+    /// From the scenario keyword; the error lists the valid ones.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        match name {
+            "any" => Ok(PairGroups::Any),
+            "same_group" => Ok(PairGroups::SameGroup),
+            "different_groups" => Ok(PairGroups::DifferentGroups),
+            other => Err(format!(
+                "`{other}`: use any, same_group or different_groups"
+            )),
+        }
+    }
+}
+
 /// Particles.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -531,5 +554,34 @@ impl Scenario {
     /// Total steps of all stages.
     pub fn total_steps(&self) -> u64 {
         self.stages.iter().map(|s| s.steps).sum()
+    }
+
+    /// Set one parameter of the law of the material pair (a, b) (either order) for the
+    /// group relation `between` (see [`LawSpec::set_parameter`] for the names).
+    pub fn set_law_parameter(
+        &mut self,
+        pair: (&str, &str),
+        between: PairGroups,
+        name: &str,
+        value: f64,
+    ) -> Result<(), String> {
+        let (a, b) = pair;
+        let entry = self
+            .laws
+            .iter_mut()
+            .find(|l| {
+                l.between == between
+                    && ((l.pair.0 == a && l.pair.1 == b) || (l.pair.0 == b && l.pair.1 == a))
+            })
+            .ok_or_else(|| {
+                format!(
+                    "no law for the pair ({a}, {b}) with `between: {}`",
+                    between.name()
+                )
+            })?;
+        entry
+            .law
+            .set_parameter(name, value)
+            .map_err(|e| format!("the law of ({a}, {b}): {e}"))
     }
 }

@@ -4,7 +4,7 @@
 //! Every step, on `/indentation/BODY`: the bead's displacement into the coating
 //! d = y₀ − y (m, positive down), the normal force F = R_y (N, the coating pushing the bead
 //! up is positive, an adhesive pull negative), the tangential force R_x (N), the bead's
-//! velocity. At the end ([`IndentationProbe::finish`], also `/indentation/BODY/summary`): the
+//! velocity, its touching contacts and the sum of their reduced radii ΣR*. At the end ([`IndentationProbe::finish`], also `/indentation/BODY/summary`): the
 //! largest force, the adhesive force (the most negative F while the bead moves away from the
 //! coating), and the particles transferred to the bead: coating particles whose centre ends
 //! above the highest point of the initial coating and that hang on the bead through a chain
@@ -100,6 +100,7 @@ pub fn measure_indentation(
     if v.0.y > 0.0 {
         s.adhesive_force = s.adhesive_force.min(force);
     }
+    let (contacts_now, reduced_radius_sum) = touching(&store, &contacts, id.0 as usize);
     let topic = format!("/indentation/{}", probe.body);
     recorder.scalars(
         &topic,
@@ -113,6 +114,8 @@ pub fn measure_indentation(
             ("x", x.0.x),
             ("vx", v.0.x),
             ("vy", v.0.y),
+            ("contacts", contacts_now as f64),
+            ("reduced_radius_sum", reduced_radius_sum),
         ],
     );
     if clock.step == plan.total_steps {
@@ -127,6 +130,26 @@ pub fn measure_indentation(
             &value,
         );
     }
+}
+
+/// The bead's touching contacts: their count and the sum of their reduced radii
+/// ΣR* = Σ r_a r_b/(r_a + r_b) (m), the ΣR* of the Derjaguin reading W = F_ad/(2π ΣR*).
+fn touching(store: &ParticleStore, contacts: &ContactStore, bead: usize) -> (usize, f64) {
+    let nl = &contacts.neighbours;
+    let mut count = 0;
+    let mut sum = 0.0;
+    for k in 0..nl.len() {
+        let (a, b) = (nl.owners[k] as usize, nl.partners[k] as usize);
+        if a != bead && b != bead {
+            continue;
+        }
+        let (ra, rb) = (store.radius[a], store.radius[b]);
+        if (store.position[a] - store.position[b]).length() < ra + rb {
+            count += 1;
+            sum += ra * rb / (ra + rb);
+        }
+    }
+    (count, sum)
 }
 
 /// Coating particles above the initial top that hang on the bead (see the module docs).
