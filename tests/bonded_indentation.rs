@@ -1,8 +1,12 @@
 //! DEM indentation of a bonded coating by a rigid cylinder with the Hertz analytics beside
 //! it (`scenarios/bonded/indentation.ron`): both are recorded, and the contact half-width
 //! the particles carry agrees with Hertz's line-contact b = √(4P'R/(πE*)) to within one
-//! top-coat particle spacing (SPEC.md §3.2: for a 2D line contact check b, not δ).
+//! top-coat particle spacing (SPEC.md §3.2: for a 2D line contact check b, not δ). And on a
+//! regular bonded lattice whose elastic constants are known (`scenarios/bonded/hertz-line.ron`,
+//! SPEC.md BPM-5), the DEM's half-width and peak pressure, recorded beside Hertz's, agree
+//! with Hertz to a few per cent.
 
+mod common;
 use tribodem_core::*;
 
 const SPACING: f64 = 20e-6; // m, top-coat lattice spacing (r = 8–10 µm)
@@ -76,4 +80,51 @@ fn issue_bonded_indentation_contact_width_agrees_with_hertz() {
     );
     // the coating stayed elastic at this load
     assert_eq!(sim.world.resource::<BondStore>().breaks, [0, 0]);
+}
+
+/// The last message of `topic` in a recording, as JSON.
+fn last_message(path: &std::path::Path, topic: &str) -> serde_json::Value {
+    let rec = tribodem_io::read(path).unwrap();
+    let m = rec.topic(topic).last().expect("the topic is recorded");
+    serde_json::from_slice(&m.data).unwrap()
+}
+
+/// Expected: b = √(4P'R/(πE*)) and p0 = 2P'/(πb) (SPEC.md HZ-5, Johnson ch. 4) for the
+/// load the DEM measures, with E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks).
+/// Tolerance: b within 6 %, p0 within 5 %. SPEC.md gives 1e-3 for the analytic formulas and
+/// no DEM tolerance for a line contact; the lattice is discrete (b is five spacings here:
+/// the DEM gives −4.4 % on b, +3.1 % on p0; −3.5 % and +2.6 % on a lattice twice as deep, so
+/// about 1 % of it is the rigid floor and the rest the discreteness and the bonds' bending
+/// stiffness), and a wider contact would need a finer lattice than a test can run.
+#[test]
+fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
+    let dir = common::scratch("hertz-line");
+    let out = dir.join("hertz-line.mcap");
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/bonded/hertz-line.ron"
+    );
+    let o = common::tribodem(&["run", scenario, "-q", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", common::text(&o));
+    let h = last_message(&out, "/hertz/indenter");
+    let get = |k: &str| h[k].as_f64().unwrap_or(f64::NAN);
+    let load = get("load");
+    let e_star = get("effective_modulus");
+    assert!((e_star - 3f64.sqrt() * 100e9).abs() < 1e-3 * e_star, "E* {e_star}");
+    let b = (4.0 * load * 0.1 / (std::f64::consts::PI * e_star)).sqrt();
+    let p0 = 2.0 * load / (std::f64::consts::PI * b);
+    assert!((get("contact_radius") - b).abs() < 1e-9 * b);
+    assert!((get("max_pressure") - p0).abs() < 1e-9 * p0);
+    let (b_dem, p0_dem) = (get("measured_contact_radius"), get("measured_max_pressure"));
+    eprintln!(
+        "P' = {load:.1} N/m: b DEM {b_dem:.4e} m vs Hertz {b:.4e} m ({:+.1} %), p0 DEM {p0_dem:.4e} Pa vs Hertz {p0:.4e} Pa ({:+.1} %)",
+        100.0 * (b_dem / b - 1.0),
+        100.0 * (p0_dem / p0 - 1.0)
+    );
+    assert!(
+        (1.5e4..2.0e4).contains(&load),
+        "the cylinder is pressed to P' = {load} N/m"
+    );
+    assert!((b_dem / b - 1.0).abs() < 0.06, "b DEM {b_dem:e} vs Hertz {b:e}");
+    assert!((p0_dem / p0 - 1.0).abs() < 0.05, "p0 DEM {p0_dem:e} vs Hertz {p0:e}");
 }

@@ -151,6 +151,99 @@ pub fn analyse(
     }
 }
 
+/// The Hertz line-contact pressure profile p(x) = p0 √(1 − ((x − x_c)/b)²) read from the
+/// normal forces of the discrete contacts that carry a probe (a DEM measurement of b and p0,
+/// SPEC.md §3.2: a 2D line contact is verified on b and p0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineProfile {
+    /// Centre of the contact x_c (m, along the surface).
+    pub centre: f64,
+    /// Half-width b (m).
+    pub half_width: f64,
+    /// Peak pressure p0 (Pa): the fitted centre force over the tributary area s·t of one
+    /// contact (s: the mean spacing of the loaded contacts, t: the thickness).
+    pub max_pressure: f64,
+    /// Load per unit length P' = Σf/t (N/m).
+    pub load: f64,
+}
+
+/// The minimum of `f` on [lo, hi] by golden section (`iterations` steps).
+fn golden_min(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, iterations: usize) -> f64 {
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..iterations {
+        let (m1, m2) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
+        if f(m1) < f(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Fit [`LineProfile`] to contact forces `points` = (x (m), normal force (N) ≥ 0) of a 2D
+/// model of thickness `thickness` (m) by least squares: the amplitude is linear for each
+/// (x_c, b); b is searched over [d/2, d + 2s] (d: the farthest loaded contact from x_c, s:
+/// the mean spacing) on a grid and by golden section, x_c by golden section within half a
+/// spacing of the force-weighted mean. None with fewer than 3 contacts.
+pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LineProfile> {
+    let loaded: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1 > 0.0).collect();
+    if loaded.len() < 3 || thickness <= 0.0 {
+        return None;
+    }
+    let total: f64 = loaded.iter().map(|p| p.1).sum();
+    let mean = loaded.iter().map(|p| p.0 * p.1).sum::<f64>() / total;
+    let (lo, hi) = loaded.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
+    let spacing = (hi - lo) / (loaded.len() - 1) as f64;
+    let fit = |centre: f64, b: f64| -> (f64, f64) {
+        let shape: Vec<f64> = loaded
+            .iter()
+            .map(|p| (1.0 - ((p.0 - centre) / b).powi(2)).max(0.0).sqrt())
+            .collect();
+        let gg: f64 = shape.iter().map(|g| g * g).sum();
+        let amplitude =
+            loaded.iter().zip(&shape).map(|(p, g)| p.1 * g).sum::<f64>() / gg.max(1e-300);
+        let rss = loaded
+            .iter()
+            .zip(&shape)
+            .map(|(p, g)| (p.1 - amplitude * g).powi(2))
+            .sum();
+        (rss, amplitude)
+    };
+    // the best half-width for a centre: a grid over [d/2, d + 2s], then golden section
+    let best_width = |centre: f64| -> f64 {
+        let farthest = loaded
+            .iter()
+            .map(|p| (p.0 - centre).abs())
+            .fold(0.0, f64::max);
+        let (a, b) = (0.5 * farthest, farthest + 2.0 * spacing);
+        let grid = 60;
+        let step = (b - a) / grid as f64;
+        let start = (0..=grid)
+            .map(|k| a + step * k as f64)
+            .min_by(|x, y| fit(centre, *x).0.total_cmp(&fit(centre, *y).0))
+            .unwrap_or(a);
+        golden_min(|w| fit(centre, w).0, start - step, start + step, 40)
+    };
+    // the centre within half a spacing of the force-weighted mean (an off-grid centre
+    // samples the profile unevenly, so the mean alone is biased)
+    let centre = golden_min(
+        |c| fit(c, best_width(c)).0,
+        mean - 0.5 * spacing,
+        mean + 0.5 * spacing,
+        40,
+    );
+    let half_width = best_width(centre);
+    Some(LineProfile {
+        centre,
+        half_width,
+        max_pressure: fit(centre, half_width).1 / (spacing * thickness),
+        load: total / thickness,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,5 +259,24 @@ mod tests {
         assert!(rel(t, 0.3100) < 1e-3 && rel(z, 0.4809) < 1e-3, "{t} {z}");
         let (t, z) = line_max_shear();
         assert!(rel(t, 0.3003) < 1e-3 && rel(z, 0.7862) < 1e-3, "{t} {z}");
+    }
+
+    #[test]
+    fn a_sampled_hertz_line_profile_gives_back_its_half_width_and_pressure() {
+        // contacts every s = 20 µm under b = 6.3 s, p0 = 100 MPa, t = 1 mm, off-centre by s/3
+        let (s, t, b, p0, xc) = (20e-6, 1e-3, 6.3 * 20e-6, 1e8, 20e-6 / 3.0);
+        let points: Vec<(f64, f64)> = (-10..=10)
+            .map(|k| {
+                let x = k as f64 * s;
+                let u = (x - xc) / b;
+                (x, p0 * (1.0 - u * u).max(0.0).sqrt() * s * t)
+            })
+            .collect();
+        let fit = fit_line_profile(&points, t).unwrap();
+        assert!((fit.half_width - b).abs() < 1e-3 * b, "{fit:?}");
+        assert!((fit.max_pressure - p0).abs() < 1e-3 * p0, "{fit:?}");
+        // Hertz's P' = π p0 b / 2, which the discrete sum reproduces to the sampling error
+        assert!((fit.load - std::f64::consts::PI * p0 * b / 2.0).abs() < 0.01 * fit.load);
+        assert!(fit_line_profile(&points[..2], t).is_none());
     }
 }

@@ -106,7 +106,9 @@ impl SphereContact {
         if depth <= dr || history.max_depth <= dr {
             return 0.0;
         }
-        history.max_force * ((depth - dr) / (history.max_depth - dr)).powf(1.5)
+        let x = (depth - dr) / (history.max_depth - dr);
+        // x^(3/2) as x√x: the diagnosis evaluates this millions of times, and powf is slow
+        history.max_force * x * x.sqrt()
     }
 
     /// Attraction at a gap g ≥ 0 outside contact (N, negative).
@@ -121,6 +123,12 @@ impl SphereContact {
     /// Force on the probe at depth δ (positive repulsive, N), updating the history.
     pub fn force(&self, depth: f64, history: &mut SphereHistory) -> f64 {
         let surface = self.residual_depth(history);
+        self.force_on(depth, history, surface)
+    }
+
+    /// [`SphereContact::force`] with the history's residual depth already known (a solver
+    /// evaluating many depths against one history computes it once).
+    pub fn force_on(&self, depth: f64, history: &mut SphereHistory, surface: f64) -> f64 {
         history.in_contact = depth > surface;
         if !history.in_contact {
             return self.attraction(surface - depth);

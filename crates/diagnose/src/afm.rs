@@ -183,6 +183,8 @@ impl AfmModel {
         let mut history = SphereHistory::default();
         let mut d = vec![0.0; self.data.axis.len()];
         let mut touching = vec![false; self.data.axis.len()];
+        // (depth, s) of the last sample in contact: the next depth lies within |Δs| of it
+        let mut last: Option<(f64, f64)> = None;
         for i in 0..self.data.axis.len() {
             let u = ((zmax - self.data.axis[i]) / (zmax - zmin).max(1e-300)).clamp(0.0, 1.0);
             let bow = 4.0 * u * (1.0 - u);
@@ -199,12 +201,15 @@ impl AfmModel {
             } else {
                 self.free_equilibrium(&law, &history, s)
             };
-            match free.or_else(|| self.contact_equilibrium(&law, &history, s)) {
+            let near = last.map(|(delta, s_last)| (delta, (s - s_last).abs()));
+            match free.or_else(|| self.contact_equilibrium(&law, &history, s, near)) {
                 Some((deflection, delta, contact)) => {
                     if contact {
                         law.force(delta, &mut history);
+                        last = Some((delta, s));
                     } else {
                         history.in_contact = false;
+                        last = None;
                     }
                     d[i] = deflection;
                     touching[i] = contact;
@@ -212,6 +217,7 @@ impl AfmModel {
                 None => {
                     // contact lost: the tip springs back onto the attraction tail
                     history.in_contact = false;
+                    last = None;
                     let (deflection, _, _) = self
                         .free_equilibrium(&law, &history, s)
                         .unwrap_or((0.0, s, false));
@@ -223,22 +229,36 @@ impl AfmModel {
     }
 
     /// Equilibrium in contact, k d = F(δ), δ = s − d: (deflection, depth, true), or None
-    /// when the contact cannot hold (the adhesion is exceeded).
+    /// when the contact cannot hold (the adhesion is exceeded). `near` = (the last sample's
+    /// depth, |Δs| since): with springs in series the depth moves by at most |Δs|, so the
+    /// root is first sought in that bracket.
     fn contact_equilibrium(
         &self,
         law: &SphereContact,
         history: &SphereHistory,
         s: f64,
+        near: Option<(f64, f64)>,
     ) -> Option<(f64, f64, bool)> {
         let k = self.stiffness;
-        let surface = law.residual_depth(history).max(0.0);
-        let g = |delta: f64| law.force_at(delta, history) - k * (s - delta);
+        let residual = law.residual_depth(history);
+        let surface = residual.max(0.0);
+        let g = |delta: f64| {
+            let mut h = *history;
+            law.force_on(delta, &mut h, residual) - k * (s - delta)
+        };
         let inside = surface + 1e-18_f64.max(surface * 1e-12);
         if g(inside) >= 0.0 {
             return None;
         }
         let pull = tribodem_contact_laws::dmt_pull_off_force(law.radius, law.work_of_adhesion);
-        let delta = root_increasing(g, inside, s + pull / k + 1e-15);
+        let hi = s + pull / k + 1e-15;
+        let bracket = near.and_then(|(delta, ds)| {
+            let width = 1.01 * ds + 1e-15;
+            let (a, b) = ((delta - width).max(inside), (delta + width).min(hi));
+            (a < b && g(a) <= 0.0 && g(b) >= 0.0).then_some((a, b))
+        });
+        let (a, b) = bracket.unwrap_or((inside, hi));
+        let delta = root_increasing(g, a, b);
         Some((s - delta, delta, true))
     }
 
@@ -264,7 +284,20 @@ impl AfmModel {
         if h(g_min) > 0.0 || far <= g_min {
             return None;
         }
-        let gap = root_increasing(h, g_min, far);
+        // h is increasing and convex (A'' < 0): Newton from the right end, where h ≥ 0, comes
+        // down monotonically onto the root without overshoot — one or two steps away from the
+        // surface, where the attraction is small
+        let slope = |g: f64| k - 2.0 * pull * d0 * d0 / (d0 + g).powi(3);
+        let mut gap = far;
+        for _ in 0..100 {
+            let step = h(gap) / slope(gap);
+            let next = (gap - step).max(g_min);
+            let done = (gap - next).abs() <= 1e-13 * gap.abs().max(d0);
+            gap = next;
+            if done {
+                break;
+            }
+        }
         Some((gap + q, s - (gap + q), false))
     }
 }
