@@ -110,7 +110,10 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
     let get = |k: &str| h[k].as_f64().unwrap_or(f64::NAN);
     let load = get("load");
     let e_star = get("effective_modulus");
-    assert!((e_star - 3f64.sqrt() * 100e9).abs() < 1e-3 * e_star, "E* {e_star}");
+    assert!(
+        (e_star - 3f64.sqrt() * 100e9).abs() < 1e-3 * e_star,
+        "E* {e_star}"
+    );
     let b = (4.0 * load * 0.1 / (std::f64::consts::PI * e_star)).sqrt();
     let p0 = 2.0 * load / (std::f64::consts::PI * b);
     assert!((get("contact_radius") - b).abs() < 1e-9 * b);
@@ -125,6 +128,12 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
         (1.5e4..2.0e4).contains(&load),
         "the cylinder is pressed to P' = {load} N/m"
     );
-    assert!((b_dem / b - 1.0).abs() < 0.06, "b DEM {b_dem:e} vs Hertz {b:e}");
-    assert!((p0_dem / p0 - 1.0).abs() < 0.05, "p0 DEM {p0_dem:e} vs Hertz {p0:e}");
+    assert!(
+        (b_dem / b - 1.0).abs() < 0.06,
+        "b DEM {b_dem:e} vs Hertz {b:e}"
+    );
+    assert!(
+        (p0_dem / p0 - 1.0).abs() < 0.05,
+        "p0 DEM {p0_dem:e} vs Hertz {p0:e}"
+    );
 }

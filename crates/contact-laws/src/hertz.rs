@@ -193,9 +193,11 @@ pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LinePro
     }
     let total: f64 = loaded.iter().map(|p| p.1).sum();
     let mean = loaded.iter().map(|p| p.0 * p.1).sum::<f64>() / total;
-    let (lo, hi) = loaded.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
+    let (lo, hi) = loaded
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
     let spacing = (hi - lo) / (loaded.len() - 1) as f64;
     let fit = |centre: f64, b: f64| -> (f64, f64) {
         let shape: Vec<f64> = loaded

@@ -45,6 +45,10 @@ pub const BUNDLED: &[(&str, &str)] = &[
         include_str!("../../../scenarios/bonded/indentation.ron"),
     ),
     (
+        "bonded-hertz-line",
+        include_str!("../../../scenarios/bonded/hertz-line.ron"),
+    ),
+    (
         "bonded-adhesion-probe",
         include_str!("../../../scenarios/bonded/adhesion-probe.ron"),
     ),

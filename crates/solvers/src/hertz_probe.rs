@@ -33,8 +33,7 @@ pub fn record_hertz_predictions(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
     materials: Res<MaterialTable>,
-    store: Res<ParticleStore>,
-    contacts: Res<ContactStore>,
+    (store, contacts): (Res<ParticleStore>, Res<ContactStore>),
     mut recorder: ResMut<Recorder>,
     bodies: Query<(&RigidBody, &ParticleId, &Radius, &MaterialIndex, &Reaction)>,
 ) {
@@ -121,7 +120,12 @@ pub fn measured_line_profile(
                 -contacts.force[k]
             };
             let f = on_body.dot(load);
-            (f > 0.0).then(|| ((store.position[other] - store.position[body]).dot(across), f))
+            (f > 0.0).then(|| {
+                (
+                    (store.position[other] - store.position[body]).dot(across),
+                    f,
+                )
+            })
         })
         .collect();
     fit_line_profile(&points, thickness)
