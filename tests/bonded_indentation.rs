@@ -93,9 +93,10 @@ fn last_message(path: &std::path::Path, topic: &str) -> serde_json::Value {
 /// load the DEM measures, with E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks).
 /// Tolerance: b within 6 %, p0 within 5 %. SPEC.md gives 1e-3 for the analytic formulas and
 /// no DEM tolerance for a line contact; the lattice is discrete (b is five spacings here:
-/// the DEM gives −4.4 % on b, +3.1 % on p0; −3.5 % and +2.6 % on a lattice twice as deep, so
-/// about 1 % of it is the rigid floor and the rest the discreteness and the bonds' bending
-/// stiffness), and a wider contact would need a finer lattice than a test can run.
+/// the DEM gives −4.4 % on b, +3.1 % on p0; −3.5 % and +2.6 % on a lattice twice as deep,
+/// −3.4 % and +2.0 % with 100× less bond bending stiffness: about 1 % each is the rigid floor
+/// and the bending, the rest the discreteness), and a wider contact would need a finer lattice
+/// than a test can run.
 #[test]
 fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
     let dir = common::scratch("hertz-line");
