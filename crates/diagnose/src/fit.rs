@@ -29,6 +29,40 @@ pub struct Param {
 }
 
 impl Param {
+    /// The contact point of a load–unload test: a depth shift within ±`max_depth` (m).
+    pub fn contact_point(max_depth: f64) -> Param {
+        Param {
+            name: "contact_point",
+            initial: 0.0,
+            lower: -max_depth,
+            upper: max_depth,
+            log: false,
+            scale: max_depth * 1e-2,
+            neutral: None,
+        }
+    }
+
+    /// A positive parameter fitted on a log scale, with no neutral value.
+    pub fn positive(name: &'static str, initial: f64, lower: f64, upper: f64) -> Param {
+        Param {
+            name,
+            initial,
+            lower,
+            upper,
+            log: true,
+            scale: 1.0,
+            neutral: None,
+        }
+    }
+
+    /// The same parameter with the value at which its mechanism does nothing.
+    pub fn neutral_at(self, value: f64) -> Param {
+        Param {
+            neutral: Some(value),
+            ..self
+        }
+    }
+
     fn to_internal(&self, v: f64) -> f64 {
         if self.log {
             v.max(1e-300).ln()

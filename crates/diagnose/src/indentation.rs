@@ -176,35 +176,11 @@ impl ExperimentModel for IndentationModel {
     fn params(&self, set: &[Mechanism]) -> Vec<Param> {
         let d = self.max_depth;
         let mut p = vec![
-            Param {
-                name: "contact_point",
-                initial: 0.0,
-                lower: -d,
-                upper: d,
-                log: false,
-                scale: d * 1e-2,
-                neutral: None,
-            },
-            Param {
-                name: "sample_youngs_modulus",
-                initial: self.nominal_modulus,
-                lower: 1.0,
-                upper: 1e13,
-                log: true,
-                scale: 1.0,
-                neutral: None,
-            },
+            Param::contact_point(d),
+            Param::positive("sample_youngs_modulus", self.nominal_modulus, 1.0, 1e13),
         ];
         if set.contains(&Mechanism::Adhesion) {
-            p.push(Param {
-                name: "work_of_adhesion",
-                initial: 0.1,
-                lower: 1e-6,
-                upper: 100.0,
-                log: true,
-                scale: 1.0,
-                neutral: Some(1e-6),
-            });
+            p.push(Param::positive("work_of_adhesion", 0.1, 1e-6, 100.0).neutral_at(1e-6));
             p.push(Param {
                 name: "attraction_range",
                 initial: 1e-9,
