@@ -52,3 +52,78 @@ fn issue_user_system_edits_reach_the_solver() {
     );
     assert!(ledger.balance().abs() < 1e-9, "{ledger:?}");
 }
+
+fn default_experiment() -> Simulation {
+    let text = tribodem_scenarios::bundled("default").unwrap();
+    let s = parse(text, "bundled:default").unwrap();
+    build(
+        &s,
+        BuildOptions {
+            file: "bundled:default".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .simulation
+}
+
+fn components_match_the_solver(sim: &mut Simulation) {
+    let mut q = sim.world.query::<(&ParticleId, &Position, &Velocity)>();
+    let store = sim.world.resource::<ParticleStore>();
+    for (id, x, v) in q.iter(&sim.world) {
+        let i = id.0 as usize;
+        assert_eq!(x.0, store.position[i], "particle {i}");
+        assert_eq!(v.0, store.velocity[i], "particle {i}");
+    }
+}
+
+/// Inside `run` the particles are mirrored into their components only where someone can
+/// look (`ComponentSync`): after a run, and after each `step`, the components are the
+/// solver's state exactly.
+#[test]
+fn components_are_the_solver_state_after_a_run_and_after_a_step() {
+    let mut sim = default_experiment();
+    sim.run(40, |_| {});
+    components_match_the_solver(&mut sim);
+    sim.step();
+    components_match_the_solver(&mut sim);
+}
+
+#[derive(Resource, Default)]
+struct Heights(Vec<f64>);
+
+fn watch_heights(mut heights: ResMut<Heights>, q: Query<&Position, Without<RigidBody>>) {
+    let sum: f64 = q.iter().map(|x| x.0.y).sum();
+    heights.0.push(sum);
+}
+
+/// A system of the user's added to the schedule sees the current particle state at every
+/// step of a `run`, as it does when the steps are taken one by one.
+#[test]
+fn a_user_system_reads_the_current_particles_at_every_step_of_a_run() {
+    let traces: Vec<Vec<f64>> = [true, false]
+        .into_iter()
+        .map(|one_run| {
+            let mut sim = default_experiment();
+            sim.world.insert_resource(Heights::default());
+            sim.schedule
+                .add_systems(watch_heights.in_set(StepSystems::Measure));
+            if one_run {
+                sim.run(30, |_| {});
+            } else {
+                for _ in 0..30 {
+                    sim.step();
+                }
+            }
+            sim.world.resource::<Heights>().0.clone()
+        })
+        .collect();
+    assert_eq!(traces[0].len(), 30);
+    assert_eq!(traces[0], traces[1]);
+    // the particles fall: every step shows a new state, none a stale one
+    assert!(
+        traces[0].windows(2).all(|w| w[1] != w[0]),
+        "{:?}",
+        traces[0]
+    );
+}

@@ -413,3 +413,31 @@ impl ParticleGroups {
         }
     }
 }
+
+/// When the solver mirrors its arrays into the particle components, and looks for edits to
+/// them. The scenario builder inserts it with the number of systems it scheduled; without it
+/// every step mirrors.
+///
+/// Mirroring every particle each step (copying seven components and scanning their change
+/// ticks) cost about a third of a step on the 20,000-disc benchmark. The built-in systems
+/// read the solver's arrays and only the rigid bodies' components, which are mirrored every
+/// step; the particles are mirrored where someone can look: the first and last step of
+/// [`crate::Simulation::run`], every [`crate::Simulation::step`], the steps that record a
+/// particle frame, and every step once the schedule holds systems beyond the built-in ones.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ComponentSync {
+    /// Systems in the schedule as built; more means systems of the user's.
+    pub builtin_systems: usize,
+    /// Mirror the particles in the step about to run.
+    pub this_step: bool,
+}
+
+impl ComponentSync {
+    /// For a schedule of `builtin_systems` systems, mirroring the first step.
+    pub fn new(builtin_systems: usize) -> Self {
+        Self {
+            builtin_systems,
+            this_step: true,
+        }
+    }
+}

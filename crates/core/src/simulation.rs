@@ -2,7 +2,7 @@
 
 use crate::health::Halt;
 use crate::recorder::Recorder;
-use crate::resources::SimulationClock;
+use crate::resources::{ComponentSync, SimulationClock};
 use bevy_ecs::prelude::*;
 
 /// A world and the schedule that advances it by one step.
@@ -59,8 +59,23 @@ impl Simulation {
         })
     }
 
-    /// Advance one step.
+    /// Advance one step. The particle components are in step with the solver afterwards, and
+    /// edits made to them before the call are taken in.
     pub fn step(&mut self) {
+        self.mirror_this_step(true);
+        self.run_schedule();
+    }
+
+    /// Whether the step about to run mirrors the solver's arrays into the particle
+    /// components (see [`ComponentSync`]); without that resource every step does.
+    fn mirror_this_step(&mut self, mirror: bool) {
+        let systems = self.schedule.systems_len();
+        if let Some(mut sync) = self.world.get_resource_mut::<ComponentSync>() {
+            sync.this_step = mirror || systems > sync.builtin_systems;
+        }
+    }
+
+    fn run_schedule(&mut self) {
         let Self {
             world,
             schedule,
@@ -79,9 +94,15 @@ impl Simulation {
     }
 
     /// Run `steps` steps (or until a halt), calling `progress` after each step.
+    ///
+    /// Under [`ComponentSync`] the particle components are mirrored on the first and last
+    /// step of the run (and where a frame is recorded), not in between: nothing outside the
+    /// schedule can look at them meanwhile, and the built-in systems read the solver's
+    /// arrays. A schedule with systems added after it was built mirrors every step.
     pub fn run(&mut self, steps: u64, mut progress: impl FnMut(&SimulationClock)) -> RunOutcome {
-        for _ in 0..steps {
-            self.step();
+        for k in 0..steps {
+            self.mirror_this_step(k == 0 || k + 1 == steps);
+            self.run_schedule();
             let clock = self.clock();
             progress(&clock);
             if let Some(diagnosis) = self.halt_reason() {

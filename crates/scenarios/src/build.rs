@@ -1328,6 +1328,13 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     if has_indentation {
         schedule.add_systems(measure_indentation.in_set(StepSystems::Measure));
     }
+    // counted as the executor will run it (with its sync points), so that a system added
+    // later shows as a larger count
+    world.insert_resource(ComponentSync::new(usize::MAX));
+    schedule
+        .initialize(&mut world)
+        .map_err(|e| ctx.inconsistent(format!("the step schedule: {e}")))?;
+    world.resource_mut::<ComponentSync>().builtin_systems = schedule.systems_len();
     let simulation = Simulation::new(world, schedule, options.threads, total_steps)
         .map_err(|e| ctx.inconsistent(e))?;
     Ok(Experiment {

@@ -47,6 +47,7 @@ type AnyChange = Or<(
 /// potential energy is booked as external work, so the energy budget still balances.
 pub fn sync_into_store(
     config: Res<IntegratorConfig>,
+    sync: Option<Res<ComponentSync>>,
     mut ledger: ResMut<EnergyLedger>,
     mut store: ResMut<ParticleStore>,
     all: Query<&ParticleId>,
@@ -57,6 +58,9 @@ pub fn sync_into_store(
     let first_gather = store.len() != n;
     if first_gather {
         store.resize(n);
+    } else if sync.is_some_and(|s| !s.this_step) {
+        // inside a run with only the built-in systems: nobody can have edited a particle
+        return;
     }
     // changes are rare (all particles only at the first step): one lock per changed particle
     let found = std::sync::Mutex::new(Vec::new());
@@ -376,19 +380,16 @@ pub fn integrate_second_half(
 }
 
 /// Write the arrays back to the components (in parallel; no change ticks, so that
-/// `sync_into_store` sees only other writers).
+/// `sync_into_store` sees only other writers): the rigid bodies every step, the particles
+/// when [`ComponentSync`] asks for it or a particle frame is recorded at the end of the step.
 pub fn write_back_components(
     store: Res<ParticleStore>,
-    mut particles: Query<(
-        &ParticleId,
-        &mut Position,
-        &mut Velocity,
-        &mut Angle,
-        &mut AngularVelocity,
-        &mut Force,
-        &mut Torque,
-        &mut Motion,
-    )>,
+    sync: Option<Res<ComponentSync>>,
+    clock: Res<SimulationClock>,
+    plan: Option<Res<super::RunPlan>>,
+    recorder: Option<Res<Recorder>>,
+    mut bodies: Query<WriteBack, With<RigidBody>>,
+    mut particles: Query<WriteBack, Without<RigidBody>>,
 ) {
     let s = &*store;
     let write = |(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion): WriteBackItem| {
@@ -401,6 +402,17 @@ pub fn write_back_components(
         t.bypass_change_detection().0 = s.total_torque[i];
         *motion.bypass_change_detection() = s.motion[i];
     };
+    bodies.iter_mut().for_each(write);
+    // the step the record system is about to write (the clock advances in between)
+    let next = clock.step + 1;
+    let frame_due = recorder.is_some_and(|r| {
+        r.writer.is_some()
+            && (next.is_multiple_of(r.state_interval.max(1))
+                || plan.is_some_and(|p| next == p.total_steps))
+    });
+    if !(frame_due || sync.is_none_or(|s| s.this_step)) {
+        return;
+    }
     // bevy's task pool wakes up for a parallel pass at a cost that a few thousand particles
     // do not repay (a 1,022-disc run was 20 % slower on two threads than on one)
     if s.len() < SERIAL_BELOW {
@@ -412,6 +424,17 @@ pub fn write_back_components(
 
 /// Below this many particles the component passes run serially.
 const SERIAL_BELOW: usize = 8192;
+
+type WriteBack = (
+    &'static ParticleId,
+    &'static mut Position,
+    &'static mut Velocity,
+    &'static mut Angle,
+    &'static mut AngularVelocity,
+    &'static mut Force,
+    &'static mut Torque,
+    &'static mut Motion,
+);
 
 type WriteBackItem<'a> = (
     &'a ParticleId,
