@@ -2,10 +2,15 @@
 //! `neigh_modify every 1 check yes`).
 //!
 //! The list is a *half* list in compressed-row form: pair (i, j) is stored once, by its
-//! *owner*, the particle with the larger key (radius, index). An owner searches a box of
-//! half-width 2 r_i + skin around itself, which holds every partner with r_j ≤ r_i, so the
-//! search is correct for any size ratio (a 10 mm indenter among 1 mm grains) while the
-//! cell size stays that of the ordinary grains.
+//! *owner*. Between ordinary grains (no larger than four times the median radius) the larger
+//! index owns the pair, and searches a box of half-width r_i + r_max + skin (r_max: the
+//! largest ordinary radius); a larger body (an indenter, a ball) owns all its pairs with
+//! ordinary grains, and among such bodies the larger (radius, index) owns, searching
+//! 2 r_i + skin, which holds every partner with r_j ≤ r_i. So the search is correct for any
+//! size ratio (a 10 mm indenter among 1 mm grains) while the cell size stays that of the
+//! ordinary grains; and since particles near in space tend to be near in index, a
+//! particle's incoming contacts lie in a few runs of the list, which the force gather reads
+//! far faster than contacts scattered by radius.
 //!
 //! A reverse index (`incoming`) lists, for every particle, the contacts in which it is the
 //! partner. Gathering forces per particle over owned then incoming contacts in index order
@@ -62,6 +67,8 @@ pub struct NeighbourList {
 struct CellGrid {
     origin: Vector,
     size: f64,
+    /// Largest radius among the ordinary grains (m).
+    ordinary: f64,
     nx: usize,
     ny: usize,
     start: Vec<u32>,
@@ -229,11 +236,18 @@ pub fn moved_beyond(displacement2: f64, limit2: f64) -> bool {
     displacement2.is_nan() || displacement2 > limit2
 }
 
-/// Whether particle i owns the pair with j: the larger (radius, index) key owns it.
+/// Whether particle i owns the pair with j (see the module docs): between ordinary grains
+/// (radius ≤ `ordinary`) the larger index; a larger body over an ordinary grain; between
+/// larger bodies the larger (radius, index) key.
 #[inline]
-fn owns(i: usize, j: usize, radii: &[f64]) -> bool {
+fn owns(i: usize, j: usize, radii: &[f64], ordinary: f64) -> bool {
     let (ri, rj) = (radii[i], radii[j]);
-    rj < ri || (rj == ri && j < i)
+    match (ri > ordinary, rj > ordinary) {
+        (false, false) => j < i,
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => rj < ri || (rj == ri && j < i),
+    }
 }
 
 impl CellGrid {
@@ -249,7 +263,8 @@ impl CellGrid {
             lo = Vector::ZERO;
             hi = Vector::ZERO;
         }
-        let mut size = 2.0 * ordinary_max_radius(radii) + skin;
+        self.ordinary = ordinary_max_radius(radii);
+        let mut size = 2.0 * self.ordinary + skin;
         let extent = (hi - lo).max(Vector::splat(size));
         // Keep the grid at most a few cells per particle, whatever the spread.
         let max_cells = (4 * n + 16) as f64;
@@ -308,7 +323,12 @@ impl CellGrid {
     ) {
         let xi = positions[i];
         let ri = radii[i];
-        let reach = 2.0 * ri + skin;
+        let ordinary = self.ordinary;
+        let reach = if ri > ordinary {
+            2.0 * ri + skin
+        } else {
+            ri + ordinary + skin
+        };
         let (cx0, cy0) = self.cell_coords(xi - Vector::splat(reach));
         let (cx1, cy1) = self.cell_coords(xi + Vector::splat(reach));
         for cy in cy0..=cy1 {
@@ -317,7 +337,7 @@ impl CellGrid {
                 let c = row + cx;
                 for &j in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
                     let j = j as usize;
-                    if !owns(i, j, radii) {
+                    if !owns(i, j, radii, ordinary) {
                         continue;
                     }
                     let range = ri + radii[j] + skin;
@@ -353,9 +373,10 @@ mod tests {
 
     fn brute_force(positions: &[Vector], radii: &[f64], skin: f64) -> Vec<(u32, u32)> {
         let mut pairs = Vec::new();
+        let ordinary = ordinary_max_radius(radii);
         for i in 0..positions.len() {
             for j in 0..positions.len() {
-                if i != j && owns(i, j, radii) {
+                if i != j && owns(i, j, radii, ordinary) {
                     let range = radii[i] + radii[j] + skin;
                     if (positions[i] - positions[j]).length_squared() < range * range {
                         pairs.push((i as u32, j as u32));
