@@ -41,7 +41,7 @@ fn issue_bonded_indentation_contact_width_agrees_with_hertz() {
         store.radius[indenter] > 0.3,
         "the last particle is the indenter"
     );
-    // contact points of the indenter (it owns its contacts: the larger particle)
+    // contact points of the indenter (a body larger than the grains owns all its pairs)
     let n = &contacts.neighbours;
     let xs: Vec<f64> = (n.offsets[indenter] as usize..n.offsets[indenter + 1] as usize)
         .filter(|&k| contacts.force[k].length() > 0.0)
