@@ -167,8 +167,10 @@ impl PairTable {
 }
 
 /// Contiguous per-particle arrays indexed by [`crate::ParticleId`]: the solver's working copy.
-/// Components changed by anyone else are gathered in at the start of a step, and every
-/// component is written back at the end of it, so the components are the truth between steps.
+/// Components changed by anyone else are gathered in at the start of a step, and the state is
+/// written back to the components at the end of it wherever someone can look (see
+/// [`ComponentSync`]), so the components are the truth between `step` and `run` calls and for
+/// every system of the user's.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ParticleStore {
     /// Positions (m).

@@ -41,7 +41,9 @@ type AnyChange = Or<(
 /// Gather into the arrays the particles whose components someone changed since the last step
 /// (all of them at the first step). The solver's own write-back bypasses change detection,
 /// so this sees only edits by user systems, stage changes and set-up. The scan for changes
-/// runs in parallel; the (rare) changed particles are then copied in id order.
+/// runs in parallel; the (rare) changed particles are then copied in id order. Inside a
+/// `run` with only the built-in systems ([`ComponentSync`]) no one can edit, and the scan is
+/// skipped.
 ///
 /// An edit is work done by an outside agent: its change of kinetic energy and of gravity's
 /// potential energy is booked as external work, so the energy budget still balances.
