@@ -90,12 +90,10 @@ fn material(s: &Scenario, name: &str) -> Result<(String, f64, f64)> {
 
 /// The work of adhesion of the body–coating law (J/m²; 0 for Hertz), when it is `dmt`.
 fn pair_work_of_adhesion(p: &ProbeSetup) -> Option<f64> {
-    let (a, b) = (&p.body_material, &p.coating);
-    let law = p.scenario.laws.iter().find(|l| {
-        l.between == PairGroups::Any
-            && ((&l.pair.0 == a && &l.pair.1 == b) || (&l.pair.0 == b && &l.pair.1 == a))
-    })?;
-    match &law.law {
+    let k = p
+        .scenario
+        .law_index((&p.body_material, &p.coating), PairGroups::Any)?;
+    match &p.scenario.laws[k].law {
         LawSpec::Composed {
             normal: NormalSpec::Dmt { work_of_adhesion },
             ..

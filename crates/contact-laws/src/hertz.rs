@@ -170,12 +170,20 @@ pub struct LineProfile {
 /// The minimum of `f` on [lo, hi] by golden section (`iterations` steps).
 fn golden_min(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, iterations: usize) -> f64 {
     let golden = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut m1, mut m2) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
+    let (mut f1, mut f2) = (f(m1), f(m2));
+    // one new evaluation per step: the surviving inner point is the next step's other one
     for _ in 0..iterations {
-        let (m1, m2) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
-        if f(m1) < f(m2) {
+        if f1 < f2 {
             hi = m2;
+            (m2, f2) = (m1, f1);
+            m1 = hi - golden * (hi - lo);
+            f1 = f(m1);
         } else {
             lo = m1;
+            (m1, f1) = (m2, f2);
+            m2 = lo + golden * (hi - lo);
+            f2 = f(m2);
         }
     }
     0.5 * (lo + hi)

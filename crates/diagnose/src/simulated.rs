@@ -151,7 +151,7 @@ impl Branch {
         for i in indices {
             let d = sim.displacement[i];
             if b.depth.last().is_some_and(|&last| d <= last) {
-                // a hold or a step back: the latest state at the deepest depth stands
+                // a hold or a step back: at a repeated depth the last point visited stands
                 if b.depth.last() == Some(&d) {
                     *b.force.last_mut().unwrap() = sim.force[i];
                     *b.radii.last_mut().unwrap() = sim.reduced_radius_sum[i];

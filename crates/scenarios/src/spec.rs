@@ -566,22 +566,25 @@ impl Scenario {
         value: f64,
     ) -> Result<(), String> {
         let (a, b) = pair;
-        let entry = self
-            .laws
-            .iter_mut()
-            .find(|l| {
-                l.between == between
-                    && ((l.pair.0 == a && l.pair.1 == b) || (l.pair.0 == b && l.pair.1 == a))
-            })
-            .ok_or_else(|| {
-                format!(
-                    "no law for the pair ({a}, {b}) with `between: {}`",
-                    between.name()
-                )
-            })?;
-        entry
+        let k = self.law_index(pair, between).ok_or_else(|| {
+            format!(
+                "no law for the pair ({a}, {b}) with `between: {}`",
+                between.name()
+            )
+        })?;
+        self.laws[k]
             .law
             .set_parameter(name, value)
             .map_err(|e| format!("the law of ({a}, {b}): {e}"))
+    }
+
+    /// Index in `laws` of the law of the material pair (a, b) (either order) for the group
+    /// relation `between`.
+    pub fn law_index(&self, pair: (&str, &str), between: PairGroups) -> Option<usize> {
+        let (a, b) = pair;
+        self.laws.iter().position(|l| {
+            l.between == between
+                && ((l.pair.0 == a && l.pair.1 == b) || (l.pair.0 == b && l.pair.1 == a))
+        })
     }
 }
