@@ -137,6 +137,21 @@ fn a_simulation_that_cannot_serve_as_the_baseline_is_refused_with_the_reason() {
         assert!(!o.status.success());
         assert!(text(&o).contains(expected), "{}", text(&o));
     }
+    // a case of another experiment: a simulated bead compares with an indentation only
+    let afm = tribodem_diagnose::synth::afm(3);
+    tribodem_diagnose::synth::write(&afm, &dir.join("afm")).unwrap();
+    let o = tribodem(&[
+        "diagnose",
+        dir.join("afm/case.ron").to_str().unwrap(),
+        "--simulation",
+        base.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        text(&o).contains("compares an `Indentation` case"),
+        "{}",
+        text(&o)
+    );
     // a law change that does not parse, or names a parameter the law lacks
     for (law, expected) in [
         ("WC,LZO", "expected A,B,NAME=VALUE"),
