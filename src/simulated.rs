@@ -108,6 +108,14 @@ fn pair_work_of_adhesion(p: &ProbeSetup) -> Option<f64> {
 
 /// Run `tribodem make-case`.
 pub fn make_case(args: MakeCaseArgs) -> Result<ExitCode> {
+    // checked before the recording is read; a NaN is refused too
+    let non_negative = |x: f64| x.is_finite() && x >= 0.0;
+    if !(0.0..1.0).contains(&args.correlation)
+        || !non_negative(args.force_noise)
+        || !non_negative(args.depth_noise)
+    {
+        bail!("--correlation must be in [0, 1) and the noise levels finite and >= 0");
+    }
     let (sim, info) = SimulatedIndentation::read(&args.recording, args.body.as_deref())
         .map_err(anyhow::Error::msg)?;
     if let Some(w) = &info.warning {
@@ -142,9 +150,6 @@ pub fn make_case(args: MakeCaseArgs) -> Result<ExitCode> {
         force_drift: args.drift,
         every: args.every,
     };
-    if !(0.0..1.0).contains(&args.correlation) || args.force_noise < 0.0 || args.depth_noise < 0.0 {
-        bail!("--correlation must be in [0, 1) and the noise levels >= 0");
-    }
     let case = tribodem_diagnose::simulated::lab_case(&sim, &lab, &artefacts, truth)
         .map_err(anyhow::Error::msg)?;
     tribodem_diagnose::synth::write(&case, &args.out)

@@ -169,6 +169,23 @@ fn a_simulation_that_cannot_serve_as_the_baseline_is_refused_with_the_reason() {
         assert!(!o.status.success(), "{law}");
         assert!(text(&o).contains(expected), "{law}: {}", text(&o));
     }
+    // an instrument that cannot exist
+    for bad in [["--correlation", "1.5"], ["--force-noise", "NaN"]] {
+        let o = tribodem(&[
+            "make-case",
+            base.to_str().unwrap(),
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+            bad[0],
+            bad[1],
+        ]);
+        assert!(!o.status.success(), "{bad:?}");
+        assert!(
+            text(&o).contains("--correlation must be in [0, 1)"),
+            "{}",
+            text(&o)
+        );
+    }
     // too few samples to make a case
     let o = tribodem(&[
         "make-case",

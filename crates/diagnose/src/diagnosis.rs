@@ -216,9 +216,8 @@ pub fn diagnose_against_simulation(
     samples: &Samples,
     simulation: &crate::simulated::SimulatedIndentation,
 ) -> Result<Diagnosis, String> {
-    let s = spikes(samples.column("force_N").unwrap_or_default(), 8.0);
-    let model = crate::simulated::SimulatedIndentationModel::new(case, samples, &s, simulation)?;
-    let mut d = diagnose_model(case, samples, &model, s.len(), None);
+    let (model, spikes_excluded) = simulated_model(case, samples, simulation)?;
+    let mut d = diagnose_model(case, samples, &model, spikes_excluded, None);
     d.instrument
         .insert("simulation_time_shift".into(), model.time_shift);
     d.instrument
@@ -234,10 +233,21 @@ pub fn calibrated_against_simulation(
     samples: &Samples,
     simulation: &crate::simulated::SimulatedIndentation,
 ) -> Result<(f64, Vec<f64>), String> {
-    let s = spikes(samples.column("force_N").unwrap_or_default(), 8.0);
-    let model = crate::simulated::SimulatedIndentationModel::new(case, samples, &s, simulation)?;
+    let (model, _) = simulated_model(case, samples, simulation)?;
     let fit = fit_candidate(&model, &[], &[]);
     Ok((fit.rms(model.weights()), fit.prediction))
+}
+
+/// The simulated-baseline model of an indentation recording, its force spikes left out of
+/// the fit: (model, spikes left out).
+fn simulated_model(
+    case: &Case,
+    samples: &Samples,
+    simulation: &crate::simulated::SimulatedIndentation,
+) -> Result<(crate::simulated::SimulatedIndentationModel, usize), String> {
+    let s = spikes(samples.column("force_N").unwrap_or_default(), 8.0);
+    let model = crate::simulated::SimulatedIndentationModel::new(case, samples, &s, simulation)?;
+    Ok((model, s.len()))
 }
 
 /// Fit every candidate of `model`, select, locate and report.
