@@ -54,17 +54,13 @@ fn issue_wear_cycle_reports_friction_cracks_debris_and_hertz_depth() {
     }
     let cof = c["cof_force_ratio"].as_f64().unwrap();
     assert!(cof > 0.05 && cof < 2.0, "COF {cof}");
-    // the depth of the largest lateral force under the loaded ball, before sliding, within a
-    // coating particle diameter (20 µm) of the Hertz line-contact depth of the largest
-    // shear, 0.786 b (the issue's criterion)
-    let depth = c["lateral_force_depth_loaded"]
-        .as_f64()
-        .expect("a lateral force depth under the loaded ball");
-    let hertz = c["hertz_shear_depth"].as_f64().unwrap();
-    assert!(
-        (depth - hertz).abs() <= 20e-6,
-        "depth {depth:e} vs Hertz {hertz:e}"
-    );
+    // the depth of the largest lateral force under the ball once it holds its 5 N, before
+    // sliding, within a coating particle diameter (20 µm) of the Hertz line-contact depth of
+    // the largest shear, 0.786 b, for the load it holds (the issue's criterion)
+    let loaded = &c["loaded"];
+    assert_eq!(loaded["target_reached"], true, "{loaded}");
+    assert_hertz_depth(loaded, "5 N");
+    assert_eq!(c["lateral_force_depth_loaded"], loaded["depth"]);
     // the energy budget closes to 1 % of the work the ball and walls did
     let e = &s["energy"];
     let f = |k: &str| e[k].as_f64().unwrap();
@@ -96,6 +92,89 @@ fn issue_wear_cycle_reports_friction_cracks_debris_and_hertz_depth() {
         last = v;
     }
     assert!(export.join("wear_cycles.csv").exists() && export.join("wear.csv").exists());
+}
+
+/// The loaded check's depths, below the original surface and below the ball's lowest point,
+/// lie within a coating particle diameter (the largest LZO disc: 2 × 10 µm) of Hertz's
+/// 0.786 b at the load the ball held (SPEC.md HZ-5; Johnson 1985, ch. 4).
+fn assert_hertz_depth(loaded: &serde_json::Value, label: &str) {
+    let get = |k: &str| loaded[k].as_f64().unwrap_or(f64::NAN);
+    let hertz = get("hertz_shear_depth");
+    for key in ["depth", "depth_below_contact"] {
+        let depth = get(key);
+        println!(
+            "{label}: {key} {depth:e} m vs Hertz {hertz:e} m at {} N",
+            get("normal_force")
+        );
+        assert!(
+            (depth - hertz).abs() <= 20e-6,
+            "{label}: {key} {depth:e} vs Hertz {hertz:e}"
+        );
+    }
+}
+
+/// The reduced case under 25 N, with a 10 µm stroke (dwell 0.3 ms + 0.2 ms of sliding).
+fn case_at_25_newtons() -> String {
+    short_case()
+        .replace("target_force: 5.0", "target_force: 25.0")
+        .replace("stroke: 0.5e-4", "stroke: 0.1e-4")
+        .replace("steps: 35200", "steps: 13600")
+}
+
+/// The first cycle's loaded check of `scenario`.
+fn loaded_check(name: &str, scenario: &str) -> serde_json::Value {
+    let dir = scratch(name);
+    let file = dir.join("wear.ron");
+    std::fs::write(&file, scenario).unwrap();
+    let summary = dir.join("summary.json");
+    let o = tribodem(&[
+        "run",
+        file.to_str().unwrap(),
+        "--no-record",
+        "--json",
+        summary.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    s["cycles"][0]["loaded"].clone()
+}
+
+#[test]
+fn issue_wear_hertz_depth_at_25_newtons() {
+    // The study's top coat (σ̄c = 56.6 MPa) gives way under the ball before 25 N/mm (Hertz
+    // p0 = 2.8 GPa): the check reports the largest load it carried, not the target, with
+    // the cracks that ended it.
+    let breakable = loaded_check("wear-25", &case_at_25_newtons());
+    assert_eq!(breakable["target_reached"], false, "{breakable}");
+    assert!(breakable["cracks"].as_u64().unwrap() > 0, "{breakable}");
+    let carried = breakable["normal_force"].as_f64().unwrap();
+    assert!(carried > 5.0 && carried < 24.5, "{breakable}");
+    assert_hertz_depth(&breakable, "25 N target, largest load carried");
+
+    // the same coating with unbreakable bonds holds 25 N, and its depth agrees with Hertz
+    let mut elastic = case_at_25_newtons();
+    for key in ["tensile_strength", "cohesion", "shear_strength"] {
+        let mut out = String::new();
+        let mut rest = elastic.as_str();
+        while let Some(at) = rest.find(&format!("{key}: ")) {
+            let value_start = at + key.len() + 2;
+            let value_end = value_start
+                + rest[value_start..]
+                    .find([',', ')'])
+                    .expect("a value after the key");
+            out.push_str(&rest[..value_start]);
+            out.push_str("1.0e15");
+            rest = &rest[value_end..];
+        }
+        out.push_str(rest);
+        elastic = out;
+    }
+    let intact = loaded_check("wear-25-elastic", &elastic);
+    assert_eq!(intact["target_reached"], true, "{intact}");
+    assert_eq!(intact["cracks"], 0, "{intact}");
+    assert_hertz_depth(&intact, "25 N, unbreakable bonds");
 }
 
 #[test]

@@ -16,9 +16,11 @@
 //! * debris: particles not in the largest bonded cluster, their count, clusters, mass, and
 //!   how many lie in the track;
 //! * the depth below the surface of the largest lateral (along the sliding) inter-particle
-//!   force in the coating under the ball, at the cycle's end and, in the first cycle, when
-//!   the load is first on (intact coating), beside the Hertz line-contact prediction for
-//!   the depth of the largest subsurface shear, 0.786 b (SPEC.md §3.2);
+//!   force in the coating under the ball, at the cycle's end, beside the Hertz line-contact
+//!   prediction for the depth of the largest subsurface shear, 0.786 b (SPEC.md §3.2);
+//! * in the first cycle, `loaded`: the same depth when the ball first holds its target load,
+//!   before sliding (or, where the coating gives way first, at the largest load it carried),
+//!   with that load, Hertz's depth for it, and the cracks so far ([`LoadedCheck`]);
 //! * the ball's inertial number over the cycle.
 
 use bevy_ecs::prelude::*;
@@ -74,9 +76,36 @@ pub struct CycleRecord {
     /// speed and the mean normal force (≪ 1e-3 is quasi-static; mass scaling raises it).
     pub inertial_number: f64,
     /// Depth (m) of the largest lateral inter-particle force under the ball when the load
-    /// is first reached, before sliding (the intact coating: the study's Fig. 6 reading);
-    /// the first cycle carries it.
+    /// is first reached, before sliding (the study's Fig. 6 reading): `loaded.depth`; the
+    /// first cycle carries it.
     pub lateral_force_depth_loaded: Option<f64>,
+    /// The Hertz check under the loaded ball, before sliding; the first cycle carries it.
+    pub loaded: Option<LoadedCheck>,
+}
+
+/// The depth of the largest lateral inter-particle force under the ball when it first holds
+/// its target load, before sliding, beside Hertz's 0.786 b for the load it holds then. Where
+/// the coating gives way before the target is reached, the check is the one at the largest
+/// load it carried (`target_reached` false): Hertz's field exists only while the coating
+/// is intact.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct LoadedCheck {
+    /// Normal force on the ball when measured (N).
+    pub normal_force: f64,
+    /// The ball's target load (N).
+    pub target_force: f64,
+    /// Whether the ball held the target load (within 2 %) before sliding.
+    pub target_reached: bool,
+    /// Depth of the largest lateral force below the coating's original surface (m).
+    pub depth: f64,
+    /// The same depth below the ball's lowest point, the contact plane from which Hertz's
+    /// depth is measured (m).
+    pub depth_below_contact: f64,
+    /// Hertz line-contact depth of the largest subsurface shear, 0.786 b, at
+    /// `normal_force` (m).
+    pub hertz_shear_depth: f64,
+    /// Bonds broken by then.
+    pub cracks: u64,
 }
 
 /// The wear probe of an experiment.
@@ -93,7 +122,7 @@ pub struct WearProbe {
     /// The finished cycles.
     pub cycles: Vec<CycleRecord>,
     current: CycleSums,
-    loaded_depth: Option<f64>,
+    loaded: Option<LoadedCheck>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -189,13 +218,19 @@ struct Ball {
     sliding: Vector,
     cycles: f64,
     load_direction: Vector,
+    target_force: f64,
 }
 
 fn ball(probe: &WearProbe, clock: &SimulationClock, bodies: &BallQuery) -> Option<Ball> {
     let (_, x, r, m, reaction, drive, start) =
         bodies.iter().find(|(b, ..)| b.name == probe.body)?;
     let (sliding, cycles) = drive.sliding(clock.time - start.time)?;
-    let Drive::Reciprocating { direction, .. } = drive else {
+    let Drive::Reciprocating {
+        direction,
+        target_force,
+        ..
+    } = drive
+    else {
         return None;
     };
     Some(Ball {
@@ -206,6 +241,7 @@ fn ball(probe: &WearProbe, clock: &SimulationClock, bodies: &BallQuery) -> Optio
         sliding,
         cycles,
         load_direction: *direction,
+        target_force: *target_force,
     })
 }
 
@@ -290,6 +326,61 @@ fn lateral_force_depth(
     best.1
 }
 
+/// Hertz line contact of the ball on the coating under `normal` (N), per the 2D thickness.
+fn line_hertz(
+    materials: &MaterialTable,
+    config: &IntegratorConfig,
+    probe: &WearProbe,
+    b: &Ball,
+    normal: f64,
+) -> tribodem_contact_laws::hertz::HertzResult {
+    let coating = &materials.materials[probe.coating as usize];
+    let ball_material = &materials.materials[b.material as usize];
+    analyse(
+        HertzGeometry::Line,
+        normal / config.shape.thickness().unwrap_or(1.0),
+        b.radius,
+        effective_modulus(ball_material, Some(coating)),
+        coating.poisson_ratio,
+        None,
+    )
+}
+
+/// The Hertz check under the loaded ball at normal force `normal` (N), before sliding.
+#[allow(clippy::too_many_arguments)]
+fn loaded_check(
+    probe: &WearProbe,
+    store: &ParticleStore,
+    contacts: &ContactStore,
+    bonds: &BondStore,
+    materials: &MaterialTable,
+    config: &IntegratorConfig,
+    b: &Ball,
+    normal: f64,
+) -> LoadedCheck {
+    let coating_radius = probe.bins.map_or(0.0, |(_, w)| 0.5 * w);
+    let depth = lateral_force_depth(probe, store, contacts, bonds, b, 4.0 * coating_radius, true);
+    // the original surface under the ball, and the ball's lowest point below it
+    let surface = probe.bins.and_then(|(x0, w)| {
+        let bin = ((b.position.x - x0) / w).floor();
+        (bin >= 0.0)
+            .then(|| probe.surface.get(bin as usize))
+            .flatten()
+    });
+    let sink = surface.map_or(0.0, |top| {
+        top - (b.position + b.load_direction * b.radius).y
+    });
+    LoadedCheck {
+        normal_force: normal,
+        target_force: b.target_force,
+        target_reached: false,
+        depth,
+        depth_below_contact: depth - sink.max(0.0),
+        hertz_shear_depth: line_hertz(materials, config, probe, b, normal).max_shear_depth,
+        cracks: 0,
+    }
+}
+
 /// The wear measurements of this step (see the module docs).
 #[allow(clippy::too_many_arguments)]
 pub fn measure_wear(
@@ -325,21 +416,20 @@ pub fn measure_wear(
         s.normal += normal.abs();
         s.samples += 1;
         s.sliding_distance += b.sliding.length() * config.dt;
-        if probe.loaded_depth.is_none() {
-            // the first sliding step: the load is on, the coating still intact
-            let coating_radius = probe.bins.map_or(0.0, |(_, w)| 0.5 * w);
-            let depth = lateral_force_depth(
-                &probe,
-                &store,
-                &contacts,
-                &bonds,
-                &b,
-                4.0 * coating_radius,
-                true,
-            );
-            probe.loaded_depth = Some(depth);
-        }
     } else if finished == 0 && b.cycles == 0.0 {
+        // the load builds: check again at every 0.5 % of the target more, until it is held
+        // (within 2 %: the servo closes the last per cent slowly)
+        let last = probe.loaded.unwrap_or_default();
+        if !last.target_reached && normal >= last.normal_force + 0.005 * b.target_force {
+            let check = loaded_check(
+                &probe, &store, &contacts, &bonds, &materials, &config, &b, normal,
+            );
+            probe.loaded = Some(LoadedCheck {
+                cracks: bonds.breaks[0] + bonds.breaks[1],
+                target_reached: normal >= 0.98 * b.target_force,
+                ..check
+            });
+        }
         // still in the dwell: the cycle's energy count starts when sliding starts
         probe.current.dissipated_at_start = dissipated(&ledger);
         probe.current.breaks_at_start = bonds.breaks;
@@ -377,23 +467,13 @@ pub fn measure_wear(
         .collect();
     let wear_depth_max = wear_profile.iter().flatten().copied().fold(0.0, f64::max);
     let (profile_x0, profile_bin) = probe.bins.unwrap_or_default();
-    let coating = &materials.materials[probe.coating as usize];
-    let ball_material = &materials.materials[b.material as usize];
     let s = probe.current.clone();
     let mean_normal = if s.samples > 0 {
         s.normal / s.samples as f64
     } else {
         0.0
     };
-    let line_load = mean_normal / config.shape.thickness().unwrap_or(1.0);
-    let hertz = analyse(
-        HertzGeometry::Line,
-        line_load,
-        b.radius,
-        effective_modulus(ball_material, Some(coating)),
-        coating.poisson_ratio,
-        None,
-    );
+    let hertz = line_hertz(&materials, &config, &probe, &b, mean_normal);
     // under the ball: a few contact half-widths, and at least two coating particles
     let coating_radius = probe.bins.map_or(0.0, |(_, w)| 0.5 * w);
     let reach = (2.0 * hertz.contact_radius).max(4.0 * coating_radius);
@@ -463,11 +543,8 @@ pub fn measure_wear(
             },
             mean_normal,
         ),
-        lateral_force_depth_loaded: if finished == 0 {
-            probe.loaded_depth
-        } else {
-            None
-        },
+        lateral_force_depth_loaded: probe.loaded.filter(|_| finished == 0).map(|l| l.depth),
+        loaded: probe.loaded.filter(|_| finished == 0),
     };
     if let Ok(value) = serde_json::to_value(&record) {
         recorder.json("/wear/cycles", "tribodem.WearCycle", clock.time, &value);
