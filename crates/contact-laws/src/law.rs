@@ -376,7 +376,7 @@ impl ContactLaw for ComposedLaw {
 impl ComposedLaw {
     /// The force law; `ContactLaw::response` calls this, and solvers call it directly so
     /// that it inlines into their loop.
-    #[inline]
+    #[inline(always)]
     pub fn respond(&self, s: &ContactState, h: &mut ContactHistory) -> ContactResponse {
         let n = s.normal;
         let overlap = s.overlap;

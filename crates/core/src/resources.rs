@@ -141,7 +141,7 @@ impl PairTable {
 
     /// Response of law `k` (see [`PairTable::law_index`]): built-in laws are called
     /// statically (inlined into the solver loop), user laws through their trait object.
-    #[inline]
+    #[inline(always)]
     pub fn respond(
         &self,
         k: usize,

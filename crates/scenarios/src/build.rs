@@ -882,6 +882,60 @@ fn install_bonds(
 }
 
 /// Spawn one entity per bond and the solver's bond arrays.
+/// Spawn the particles (in one batch, so the ECS tables are sized once) and the rigid bodies.
+fn spawn_particles(
+    world: &mut World,
+    s: &Scenario,
+    seeds: &[Seed],
+    masses: &[f64],
+    inertias: &[f64],
+    first_body: usize,
+) {
+    let components = |k: usize, sd: &Seed| {
+        (
+            ParticleId(k as u32),
+            Position(sd.position),
+            Velocity(sd.velocity),
+            Angle(0.0),
+            AngularVelocity(sd.angular_velocity),
+            Radius(sd.radius),
+            Mass(masses[k]),
+            MomentOfInertia(inertias[k]),
+            MaterialIndex(sd.material),
+            Force::default(),
+            Torque::default(),
+            if sd.fixed {
+                Motion::Fixed
+            } else {
+                Motion::Free
+            },
+        )
+    };
+    world
+        .spawn_batch(
+            seeds[..first_body]
+                .iter()
+                .enumerate()
+                .map(|(k, sd)| components(k, sd)),
+        )
+        .for_each(drop);
+    for (k, sd) in seeds.iter().enumerate().skip(first_body) {
+        let spec = &s.bodies[k - first_body];
+        world.spawn((
+            components(k, sd),
+            RigidBody {
+                name: spec.name.clone(),
+            },
+            spec.drive.clone(),
+            DriveStart {
+                time: 0.0,
+                position: sd.position,
+            },
+            Reaction::default(),
+        ));
+    }
+}
+
 fn spawn_bonds(world: &mut World, list: Vec<crate::bonds::NewBond>) -> BondStore {
     let mut store = BondStore::default();
     for (k, b) in list.into_iter().enumerate() {
@@ -1094,43 +1148,6 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
 
     // the world
     let mut world = World::new();
-    for (k, sd) in seeds.iter().enumerate() {
-        let mut e = world.spawn((
-            ParticleId(k as u32),
-            Position(sd.position),
-            Velocity(sd.velocity),
-            Angle(0.0),
-            AngularVelocity(sd.angular_velocity),
-            Radius(sd.radius),
-            Mass(masses[k]),
-            MomentOfInertia(inertias[k]),
-            MaterialIndex(sd.material),
-            Force::default(),
-            Torque::default(),
-            if sd.fixed {
-                Motion::Fixed
-            } else {
-                Motion::Free
-            },
-        ));
-        if k >= first_body {
-            let spec = &s.bodies[k - first_body];
-            e.insert((
-                RigidBody {
-                    name: spec.name.clone(),
-                },
-                spec.drive.clone(),
-                DriveStart {
-                    time: 0.0,
-                    position: sd.position,
-                },
-                Reaction::default(),
-            ));
-        }
-    }
-    let bond_store = spawn_bonds(&mut world, bonds.list);
-    world.insert_resource(bond_store);
-    world.insert_resource(BondBreaks::default());
     for (k, (w, &m)) in s.walls.iter().zip(&wall_materials).enumerate() {
         world.spawn((
             Wall {
@@ -1308,6 +1325,13 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     }
     world.insert_resource(probes);
     world.insert_resource(ParticleGroups(seeds.iter().map(|sd| sd.group).collect()));
+    // Particles and bonds are spawned after the resources: every resource is an entity
+    // with a sparse set indexed by entity, so a resource spawned after N particles costs
+    // 4 N bytes.
+    spawn_particles(&mut world, s, &seeds, &masses, &inertias, first_body);
+    let bond_store = spawn_bonds(&mut world, bonds.list);
+    world.insert_resource(bond_store);
+    world.insert_resource(BondBreaks::default());
     let mut schedule = new_step_schedule(LogLevel::Ignore);
     match (s.solver, nscd) {
         (SolverSpec::Nscd { .. }, Some(laws)) => {
