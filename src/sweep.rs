@@ -39,6 +39,9 @@ pub struct SweepRun {
     pub load: f64,
     /// Sliding speed (m/s).
     pub speed: f64,
+    /// Mean normal force the ball held over the cycles (N): below `load` where the coating
+    /// gives way under the sliding ball faster than the servo follows.
+    pub normal_force: f64,
     /// Mean over the cycles of the force-ratio COF.
     pub cof_force_ratio: f64,
     /// Mean over the cycles of the energy COF.
@@ -112,6 +115,7 @@ fn run_one(text: &str, source: &str, load: f64, speed: f64, cycles: u32) -> Resu
     Ok(SweepRun {
         load,
         speed,
+        normal_force: mean(|r| r.normal_force),
         cof_force_ratio: mean(|r| r.cof_force_ratio),
         cof_energy: mean(|r| r.cof_energy),
         cracks: c.last().map_or(0, |r| r.cracks),
@@ -149,13 +153,14 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
         })
         .collect::<Result<_>>()?;
     println!(
-        "{:>8} {:>8} {:>10} {:>10} {:>8} {:>12} {:>10}",
-        "load_N", "speed", "cof_force", "cof_energy", "cracks", "wear_depth_m", "I_max"
+        "{:>8} {:>8} {:>8} {:>10} {:>10} {:>8} {:>12} {:>10}",
+        "load_N", "held_N", "speed", "cof_force", "cof_energy", "cracks", "wear_depth_m", "I_max"
     );
     for r in &runs {
         println!(
-            "{:>8.2} {:>8.3} {:>10.3} {:>10.3} {:>8} {:>12.3e} {:>10.2e}{}",
+            "{:>8.2} {:>8.2} {:>8.3} {:>10.3} {:>10.3} {:>8} {:>12.3e} {:>10.2e}{}",
             r.load,
+            r.normal_force,
             r.speed,
             r.cof_force_ratio,
             r.cof_energy,
@@ -184,7 +189,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
                 let pts = runs
                     .iter()
                     .filter(|r| r.speed == v)
-                    .map(|r| (r.load, r.cof_force_ratio))
+                    .map(|r| (r.normal_force, r.cof_force_ratio))
                     .collect();
                 (format!("tribodem, V = {v} m/s (force ratio)"), pts)
             })
@@ -199,7 +204,7 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
             .collect();
         let svg = tribodem_io::svg::line_plot(
             "mean coefficient of friction vs normal load",
-            "normal load (N)",
+            "mean normal force held (N)",
             "COF",
             &list,
         );

@@ -224,3 +224,74 @@ fn issue_non_physical_tribometer_drives_are_refused() {
         assert!(t.contains(needle), "{name}: {t}");
     }
 }
+
+#[test]
+fn issue_wear_sweep_writes_the_table_json_and_plot() {
+    let dir = scratch("wear-sweep");
+    let file = dir.join("wear.ron");
+    // a 10 µm stroke: one cycle is 0.2 ms of sliding after the 0.3 ms dwell
+    std::fs::write(
+        &file,
+        short_case().replace("stroke: 0.5e-4", "stroke: 0.1e-4"),
+    )
+    .unwrap();
+    let (json, plot) = (dir.join("sweep.json"), dir.join("sweep.svg"));
+    let o = tribodem(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--loads",
+        "5,10",
+        "--speeds",
+        "0.1",
+        "--cycles",
+        "1",
+        "--json",
+        json.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(t.contains("held_N") && t.contains("the TBC study"), "{t}");
+    let runs: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let runs = runs.as_array().unwrap();
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    for r in runs {
+        let load = r["load"].as_f64().unwrap();
+        let held = r["normal_force"].as_f64().unwrap();
+        // the servo never pushes harder than its target on average
+        assert!(held > 0.0 && held <= 1.02 * load, "{r}");
+        let cof = r["cof_force_ratio"].as_f64().unwrap();
+        assert!(cof > 0.05 && cof < 2.0, "{r}");
+        assert_eq!(r["cycles"].as_array().unwrap().len(), 1, "{r}");
+    }
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("mean normal force held"),
+        "{svg:.200}"
+    );
+
+    // a scenario without a reciprocating ball is refused, saying why
+    let bad = dir.join("bad.ron");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenarios/bench/settle2d.ron"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let o = tribodem(&[
+        "sweep",
+        bad.to_str().unwrap(),
+        "--loads",
+        "5",
+        "--speeds",
+        "0.1",
+    ]);
+    let t = text(&o);
+    assert!(!o.status.success(), "{t}");
+    assert!(t.contains("reciprocating"), "{t}");
+}

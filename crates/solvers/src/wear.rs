@@ -11,8 +11,9 @@
 //!   contact strain, kinetic): Q1/Q2 of the study's eq. 21 (its eq. 20, which turns the loss
 //!   factor into a friction coefficient, is not legible in our copy);
 //! * new cracks by mode, cumulative cracks and bond-failure energy;
-//! * wear depth: the largest drop of the coating's surface (bins one coating diameter wide)
-//!   below its height at the start, counting only particles still bonded to the bulk;
+//! * wear depth: the largest drop of the surface (bins one coating diameter wide) below the
+//!   coating's height at the start, counting only particles still bonded to the bulk; where
+//!   the coating is worn through, the layer below is the surface;
 //! * debris: particles not in the largest bonded cluster, their count, clusters, mass, and
 //!   how many lie in the track;
 //! * the depth below the surface of the largest lateral (along the sliding) inter-particle
@@ -54,7 +55,7 @@ pub struct CycleRecord {
     /// Largest drop of the coating surface (m).
     pub wear_depth_max: f64,
     /// The wear profile: drop of the coating surface below its starting height, per bin
-    /// one coating diameter wide from `profile_x0` (m); null where no coating is left.
+    /// one coating diameter wide from `profile_x0` (m); null where no bulk particle is left.
     pub wear_profile: Vec<Option<f64>>,
     /// Left edge of the first profile bin (m) and the bin width (m).
     pub profile_x0: f64,
@@ -167,14 +168,16 @@ impl WearProbe {
         }
     }
 
-    /// Surface height per bin of the coating's particles that pass `keep` (m).
-    fn surface_now(&self, store: &ParticleStore, keep: &[bool]) -> Vec<f64> {
+    /// Surface height per bin of the particles that pass `keep` (m): of the coating's only,
+    /// or, with `any_material`, of every layer (where the coating is worn through, the layer
+    /// below is the surface).
+    fn surface_now(&self, store: &ParticleStore, keep: &[bool], any_material: bool) -> Vec<f64> {
         let Some((x0, w)) = self.bins else {
             return Vec::new();
         };
         let mut top = vec![f64::NEG_INFINITY; self.surface.len()];
         for (i, _) in keep.iter().enumerate().filter(|(_, k)| **k) {
-            if store.material[i] != self.coating {
+            if !any_material && store.material[i] != self.coating {
                 continue;
             }
             let k = ((store.position[i].x - x0) / w).floor();
@@ -205,7 +208,7 @@ impl WearProbe {
         self.bins = Some((lo - 0.5 * width, width));
         self.surface = vec![f64::NEG_INFINITY; count];
         let all = vec![true; store.len()];
-        self.surface = self.surface_now(store, &all);
+        self.surface = self.surface_now(store, &all, false);
     }
 }
 
@@ -280,7 +283,7 @@ fn lateral_force_depth(
     let surface = if from_original_surface {
         probe.surface.clone()
     } else {
-        probe.surface_now(store, &all)
+        probe.surface_now(store, &all, false)
     };
     let Some((x0, w)) = probe.bins else {
         return f64::NAN;
@@ -458,7 +461,7 @@ pub fn measure_wear(
     }
     // a cycle has just ended
     let bulk = bulk_membership(&store, &bonds);
-    let surface = probe.surface_now(&store, &bulk);
+    let surface = probe.surface_now(&store, &bulk, true);
     let wear_profile: Vec<Option<f64>> = probe
         .surface
         .iter()
