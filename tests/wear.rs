@@ -22,22 +22,8 @@ fn short_case() -> String {
 #[test]
 fn issue_wear_cycle_reports_friction_cracks_debris_and_hertz_depth() {
     let dir = scratch("wear");
-    let file = dir.join("wear.ron");
-    std::fs::write(&file, short_case()).unwrap();
-    let summary = dir.join("summary.json");
     let out = dir.join("wear.mcap");
-    let o = tribodem(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-        summary.to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    let s = run_case(&dir, &short_case(), Some(&out));
     let cycles = s["cycles"].as_array().expect("cycles in the summary");
     assert_eq!(cycles.len(), 1, "{s}");
     let c = &cycles[0];
@@ -121,24 +107,34 @@ fn case_at_25_newtons() -> String {
         .replace("steps: 35200", "steps: 13600")
 }
 
-/// The first cycle's loaded check of `scenario`.
-fn loaded_check(name: &str, scenario: &str) -> serde_json::Value {
-    let dir = scratch(name);
+/// Run `scenario` in `dir` (recorded to `record`, or not recorded) and return its summary.
+fn run_case(
+    dir: &std::path::Path,
+    scenario: &str,
+    record: Option<&std::path::Path>,
+) -> serde_json::Value {
     let file = dir.join("wear.ron");
     std::fs::write(&file, scenario).unwrap();
     let summary = dir.join("summary.json");
-    let o = tribodem(&[
+    let mut args = vec![
         "run",
         file.to_str().unwrap(),
-        "--no-record",
         "--json",
         summary.to_str().unwrap(),
         "-q",
-    ]);
+    ];
+    match record {
+        Some(out) => args.extend(["--out", out.to_str().unwrap()]),
+        None => args.push("--no-record"),
+    }
+    let o = tribodem(&args);
     assert!(o.status.success(), "{}", text(&o));
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
-    s["cycles"][0]["loaded"].clone()
+    serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap()
+}
+
+/// The first cycle's loaded check of `scenario`.
+fn loaded_check(name: &str, scenario: &str) -> serde_json::Value {
+    run_case(&scratch(name), scenario, None)["cycles"][0]["loaded"].clone()
 }
 
 #[test]
