@@ -99,9 +99,11 @@ fn restore(
                     then["x"].as_f64().unwrap_or(0.0),
                     then["y"].as_f64().unwrap_or(0.0),
                 ),
+                ..Default::default()
             };
         }
         let now = json_at(rec, &topic, time).context("the body channel lacks the restart step")?;
+        start.servo_integral = now["servo_integral"].as_f64().unwrap_or(0.0);
         reaction.0 = Vector::new(
             now["fx"].as_f64().unwrap_or(0.0),
             now["fy"].as_f64().unwrap_or(0.0),
@@ -129,6 +131,7 @@ fn restore(
             *start = DriveStart {
                 time: at,
                 position: xy(&then, "dx", "dy"),
+                ..Default::default()
             };
         }
         let now = json_at(rec, &topic, time).context("the wall channel lacks the restart step")?;

@@ -290,14 +290,6 @@ fn parametric_refuses_unknown_parameters_stages_and_pairs() {
     }
 }
 
-fn frames_by_step(path: &std::path::Path) -> std::collections::BTreeMap<u64, Vec<[f64; 13]>> {
-    let rec = tribodem_io::read(path).unwrap();
-    rec.topic("/particles")
-        .map(|m| tribodem_io::ParticleFrame::from_json(&m.data).unwrap())
-        .map(|f| (f.step, f.rows))
-        .collect()
-}
-
 /// An NSCD recording is a restart file too: `replay --from` picks up the impulses kept in the
 /// contact histories (the NLGS warm start) and continues bit for bit; `--verify` re-runs it.
 #[test]

@@ -209,15 +209,6 @@ fn issue_run_report_is_an_html_page_with_its_pictures() {
     }
 }
 
-/// Particle frames of a recording by step.
-fn frames_by_step(path: &str) -> std::collections::BTreeMap<u64, Vec<[f64; 13]>> {
-    let rec = tribodem_io::read(std::path::Path::new(path)).unwrap();
-    rec.topic("/particles")
-        .map(|m| tribodem_io::ParticleFrame::from_json(&m.data).unwrap())
-        .map(|f| (f.step, f.rows))
-        .collect()
-}
-
 #[test]
 fn issue_replay_from_a_full_state_frame_continues_bit_for_bit() {
     // a breaking bonded beam: bonds, cracks, contact histories, a driven loader
@@ -234,17 +225,8 @@ fn issue_replay_from_a_full_state_frame_continues_bit_for_bit() {
     let t = text(&o);
     assert!(o.status.success(), "{t}");
     assert!(t.contains("restarted at step 10000"), "{t}");
-    let (a, b) = (frames_by_step(&rec), frames_by_step(out.to_str().unwrap()));
-    let common: Vec<u64> = b.keys().filter(|k| a.contains_key(k)).copied().collect();
+    let common = same_frames_from(std::path::Path::new(&rec), &out, 0);
     assert!(common.len() >= 5 && common[0] == 10000, "{common:?}");
-    for step in common {
-        let same = a[&step]
-            .iter()
-            .flatten()
-            .zip(b[&step].iter().flatten())
-            .all(|(x, y)| x.to_bits() == y.to_bits());
-        assert!(same, "frames differ at step {step}");
-    }
     // before the first full-state frame there is nothing to restart from
     let o = tribodem(&["replay", &rec, "--from", "500"]);
     let t = text(&o);

@@ -139,15 +139,16 @@ fn loaded_check(name: &str, scenario: &str) -> serde_json::Value {
 
 #[test]
 fn issue_wear_hertz_depth_at_25_newtons() {
-    // The study's top coat (σ̄c = 56.6 MPa) gives way under the ball before 25 N/mm (Hertz
-    // p0 = 2.8 GPa): the check reports the largest load it carried, not the target, with
-    // the cracks that ended it.
-    let breakable = loaded_check("wear-25", &case_at_25_newtons());
-    assert_eq!(breakable["target_reached"], false, "{breakable}");
-    assert!(breakable["cracks"].as_u64().unwrap() > 0, "{breakable}");
-    let carried = breakable["normal_force"].as_f64().unwrap();
-    assert!(carried > 5.0 && carried < 24.5, "{breakable}");
-    assert_hertz_depth(&breakable, "25 N target, largest load carried");
+    // The study's top coat (σ̄c = 56.6 MPa) does not carry 25 N/mm intact (Hertz p0 =
+    // 2.8 GPa, 50 times its strength): the servo reaches the load only by crushing the top
+    // coat under the ball, so there is no Hertz field to compare with, and the check shows it
+    // by its cracks and by how far the ball has sunk (more than a coating radius).
+    let crushed = loaded_check("wear-25", &case_at_25_newtons());
+    let get = |k: &str| crushed[k].as_f64().unwrap_or(f64::NAN);
+    let sink = get("depth") - get("depth_below_contact");
+    println!("25 N, breakable: {crushed} (the ball sank {sink:e} m)");
+    assert!(crushed["cracks"].as_u64().unwrap() > 100, "{crushed}");
+    assert!(sink > 8e-6, "{crushed}");
 
     // the same coating with unbreakable bonds holds 25 N, and its depth agrees with Hertz
     let mut elastic = case_at_25_newtons();
@@ -176,7 +177,9 @@ fn issue_wear_hertz_depth_at_25_newtons() {
 #[test]
 fn issue_wear_needs_a_reciprocating_ball() {
     let dir = scratch("wear-bad");
-    let bad = short_case().replacen("drive: reciprocating(", "drive: servo(", 1);
+    let bad = short_case()
+        .replacen("drive: reciprocating(", "drive: servo(", 1)
+        .replace(", integral_time: 1.0e-5", "");
     let bad = bad.replace(
         ", slide: (1.0, 0.0),\n                              sliding_speed: 0.1, stroke: 0.5e-4, dwell: 3.0e-4)",
         ")",
@@ -290,4 +293,30 @@ fn issue_wear_sweep_writes_the_table_json_and_plot() {
     let t = text(&o);
     assert!(!o.status.success(), "{t}");
     assert!(t.contains("reciprocating"), "{t}");
+}
+
+#[test]
+fn issue_wear_restart_continues_the_servo_bit_for_bit() {
+    // the integral servo's state is in the recording, so a restart mid-slide continues it
+    let dir = scratch("wear-restart");
+    let rec = dir.join("wear.mcap");
+    let scenario = short_case().replace(
+        "recording: (state_interval: 3000)",
+        "recording: (state_interval: 3000, restart_interval: Some(12000))",
+    );
+    run_case(&dir, &scenario, Some(&rec));
+    let out = dir.join("continued.mcap");
+    let o = tribodem(&[
+        "replay",
+        rec.to_str().unwrap(),
+        "--from",
+        "13000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(t.contains("restarted at step 12000"), "{t}");
+    let common = same_frames_from(&rec, &out, 12000);
+    assert!(common.len() >= 4, "{common:?}");
 }

@@ -83,3 +83,32 @@ pub fn record(scenario: &std::path::Path, out: &std::path::Path) {
     ]);
     assert!(o.status.success(), "{}", text(&o));
 }
+
+/// Particle frames of a recording by step.
+pub fn frames_by_step(path: &std::path::Path) -> std::collections::BTreeMap<u64, Vec<[f64; 13]>> {
+    let rec = tribodem_io::read(path).unwrap();
+    rec.topic("/particles")
+        .map(|m| tribodem_io::ParticleFrame::from_json(&m.data).unwrap())
+        .map(|f| (f.step, f.rows))
+        .collect()
+}
+
+/// Whether two recordings hold bit-identical particle frames at every step both have, from
+/// `first` on; returns the steps compared.
+pub fn same_frames_from(a: &std::path::Path, b: &std::path::Path, first: u64) -> Vec<u64> {
+    let (a, b) = (frames_by_step(a), frames_by_step(b));
+    let common: Vec<u64> = b
+        .keys()
+        .filter(|k| a.contains_key(k) && **k >= first)
+        .copied()
+        .collect();
+    for step in &common {
+        let same = a[step]
+            .iter()
+            .flatten()
+            .zip(b[step].iter().flatten())
+            .all(|(x, y)| x.to_bits() == y.to_bits());
+        assert!(same, "frames differ at step {step}");
+    }
+    common
+}

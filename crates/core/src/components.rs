@@ -152,6 +152,11 @@ pub enum Drive {
         /// Time the body waits under load before sliding (s).
         #[serde(default)]
         dwell: f64,
+        /// Integral time T_i of the load servo (s): the servo speed is
+        /// gain × (e + ∫e dt / T_i), e the load error (N), so a surface that wears away under
+        /// the ball is followed without a standing error. 0 (the default): proportional only.
+        #[serde(default)]
+        integral_time: f64,
     },
 }
 
@@ -194,6 +199,9 @@ pub struct DriveStart {
     pub time: f64,
     /// Position at the start (m).
     pub position: Vector,
+    /// Integral of the load servo's error since the start (N·s), for a servo with an
+    /// integral time; it is not integrated while the servo runs at its speed limit.
+    pub servo_integral: f64,
 }
 
 /// Shape of a wall.

@@ -660,9 +660,11 @@ fn check_drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError
             sliding_speed,
             stroke,
             dwell,
+            integral_time,
         } => {
             unit(direction, "direction")?;
             unit(slide, "slide")?;
+            non_negative(integral_time, "integral_time")?;
             non_negative(target_force, "target_force")?;
             non_negative(ramp_time, "ramp_time")?;
             non_negative(gain, "gain")?;
@@ -930,6 +932,7 @@ fn spawn_particles(
             DriveStart {
                 time: 0.0,
                 position: sd.position,
+                ..Default::default()
             },
             Reaction::default(),
         ));

@@ -50,6 +50,7 @@ pub fn apply_stage_changes(
                 *start = DriveStart {
                     time: clock.time,
                     position: position.0,
+                    ..Default::default()
                 };
             }
         }
@@ -59,6 +60,7 @@ pub fn apply_stage_changes(
                 *start = DriveStart {
                     time: clock.time,
                     position: wall.displacement,
+                    ..Default::default()
                 };
             }
         }
@@ -89,57 +91,99 @@ pub fn drive_velocity(
             ramp_time,
             gain,
             max_speed,
-        } => Some(servo(
-            *direction,
-            *target_force,
-            *ramp_time,
-            *gain,
-            *max_speed,
-            time - start.time,
-            reaction,
-        )),
+        } => {
+            let error = servo_error(
+                *direction,
+                *target_force,
+                *ramp_time,
+                time - start.time,
+                reaction,
+            );
+            Some(*direction * servo_speed(*gain, *max_speed, error).0)
+        }
         Drive::Reciprocating {
             direction,
             target_force,
             ramp_time,
             gain,
             max_speed,
+            integral_time,
             ..
         } => {
             let elapsed = time - start.time;
-            let normal = servo(
-                *direction,
-                *target_force,
-                *ramp_time,
-                *gain,
-                *max_speed,
-                elapsed,
-                reaction,
-            );
+            let error = servo_error(*direction, *target_force, *ramp_time, elapsed, reaction);
+            let integral = if *integral_time > 0.0 {
+                start.servo_integral / integral_time
+            } else {
+                0.0
+            };
+            let (speed, _) = servo_speed(*gain, *max_speed, error + integral);
             let (sliding, _) = drive.sliding(elapsed).unwrap_or_default();
-            Some(normal + sliding)
+            Some(*direction * speed + sliding)
         }
     }
 }
 
-/// Servo velocity along `direction`: gain × (ramped target − measured reaction), limited.
-fn servo(
+/// Load error of a servo (N): the ramped target minus the reaction measured along −direction.
+fn servo_error(
     direction: Vector,
     target_force: f64,
     ramp_time: f64,
-    gain: f64,
-    max_speed: f64,
     elapsed: f64,
     reaction: Vector,
-) -> Vector {
+) -> f64 {
     let ramp = if ramp_time > 0.0 {
         (elapsed / ramp_time).clamp(0.0, 1.0)
     } else {
         1.0
     };
-    let measured = -reaction.dot(direction);
-    let speed = (gain * (target_force * ramp - measured)).clamp(-max_speed, max_speed);
-    direction * speed
+    target_force * ramp + reaction.dot(direction)
+}
+
+/// Servo speed (m/s) along its direction, gain × error, limited to ±max_speed; and whether
+/// the limit acted.
+fn servo_speed(gain: f64, max_speed: f64, error: f64) -> (f64, bool) {
+    let wanted = gain * error;
+    let speed = wanted.clamp(-max_speed, max_speed);
+    (speed, speed != wanted)
+}
+
+/// Integrate the load error of a reciprocating drive's servo with an integral time over the
+/// step (N·s), after [`drive_velocity`] used the integral so far; not while the servo runs at
+/// its speed limit (so it does not wind up while the ball is out of contact).
+pub fn advance_servo_integral(
+    drive: &Drive,
+    start: &mut DriveStart,
+    reaction: Vector,
+    time: f64,
+    dt: f64,
+) {
+    let Drive::Reciprocating {
+        direction,
+        target_force,
+        ramp_time,
+        gain,
+        max_speed,
+        integral_time,
+        ..
+    } = drive
+    else {
+        return;
+    };
+    if *integral_time <= 0.0 {
+        return;
+    }
+    let error = servo_error(
+        *direction,
+        *target_force,
+        *ramp_time,
+        time - start.time,
+        reaction,
+    );
+    let integral = start.servo_integral / integral_time;
+    if !servo_speed(*gain, *max_speed, error + integral).1 {
+        start.servo_integral += error * dt;
+    }
 }
 
 /// Displacement along a piecewise-linear path at time t (s) since its start.
@@ -204,6 +248,7 @@ mod tests {
             sliding_speed: 0.1,
             stroke: 1e-3,
             dwell: 1e-3,
+            integral_time: 0.0,
         };
         let start = DriveStart::default();
         let v =
@@ -214,6 +259,46 @@ mod tests {
         assert_eq!(v(22e-3), Vector::new(0.1, 0.0)); // second cycle
         let (_, cycles) = drive.sliding(21e-3).unwrap();
         assert!((cycles - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn integral_servo_removes_a_standing_error_and_does_not_wind_up() {
+        let pi = |integral_time: f64, max_speed: f64| Drive::Reciprocating {
+            direction: Vector::new(0.0, -1.0),
+            target_force: 5.0,
+            ramp_time: 0.0,
+            gain: 0.02,
+            max_speed,
+            slide: Vector::X,
+            sliding_speed: 0.1,
+            stroke: 1e-3,
+            dwell: 1.0,
+            integral_time,
+        };
+        // the ball carries 4 N of its 5 N: 1 N of error
+        let reaction = Vector::new(0.0, 4.0);
+        let speed = |d: &Drive, s: &DriveStart| {
+            -drive_velocity(d, s, Vector::ZERO, reaction, 0.0, 1e-6)
+                .unwrap()
+                .y
+        };
+        // proportional only: 0.02 m/s per N, no state
+        let (p, mut start) = (pi(0.0, 1.0), DriveStart::default());
+        advance_servo_integral(&p, &mut start, reaction, 0.0, 1e-6);
+        assert_eq!(start.servo_integral, 0.0);
+        assert!((speed(&p, &start) - 0.02).abs() < 1e-15);
+        // with T_i = 10 µs, 10 µs of 1 N error adds the proportional speed once more
+        let d = pi(1e-5, 1.0);
+        for _ in 0..10 {
+            advance_servo_integral(&d, &mut start, reaction, 0.0, 1e-6);
+        }
+        assert!((start.servo_integral - 1e-5).abs() < 1e-18);
+        assert!((speed(&d, &start) - 0.04).abs() < 1e-12);
+        // at the speed limit the error is not integrated
+        let (limited, mut start) = (pi(1e-5, 0.01), DriveStart::default());
+        advance_servo_integral(&limited, &mut start, reaction, 0.0, 1e-6);
+        assert_eq!(start.servo_integral, 0.0);
+        assert_eq!(speed(&limited, &start), 0.01);
     }
 
     #[test]

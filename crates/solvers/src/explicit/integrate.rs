@@ -183,17 +183,19 @@ pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
     mut store: ResMut<ParticleStore>,
-    bodies: Query<(&ParticleId, &Drive, &DriveStart, &Reaction), With<RigidBody>>,
+    mut bodies: Query<(&ParticleId, &Drive, &mut DriveStart, &Reaction), With<RigidBody>>,
 ) {
     let h = config.dt;
-    for (id, drive, start, reaction) in &bodies {
+    for (id, drive, mut start, reaction) in &mut bodies {
         let i = id.0 as usize;
         // the position before this step's drift (the first half already moved prescribed bodies)
         let before = match store.motion[i] {
             Motion::Prescribed { velocity, .. } => store.position[i] - velocity * h,
             _ => store.position[i],
         };
-        match drive_velocity(drive, start, before, reaction.0, clock.time, h) {
+        let velocity = drive_velocity(drive, &start, before, reaction.0, clock.time, h);
+        super::drives::advance_servo_integral(drive, &mut start, reaction.0, clock.time, h);
+        match velocity {
             Some(velocity) => {
                 let angular_velocity = match drive {
                     Drive::Velocity {

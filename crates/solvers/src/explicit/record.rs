@@ -65,6 +65,7 @@ type BodyQuery<'w, 's> = Query<
         &'static AngularVelocity,
         &'static Reaction,
         &'static Radius,
+        &'static DriveStart,
     ),
 >;
 
@@ -75,7 +76,7 @@ fn write_bodies_and_walls(
     bodies: &BodyQuery,
     walls: &Query<(&Wall, &Reaction)>,
 ) {
-    for (body, x, v, w, r, radius) in bodies {
+    for (body, x, v, w, r, radius, start) in bodies {
         let inertial_number = inertial.inertial_number(radius.0, v.0.length(), r.0.length());
         recorder.scalars(
             &format!("/bodies/{}", body.name),
@@ -91,6 +92,7 @@ fn write_bodies_and_walls(
                 ("fx", r.0.x),
                 ("fy", r.0.y),
                 ("inertial_number", inertial_number),
+                ("servo_integral", start.servo_integral),
             ],
         );
     }
