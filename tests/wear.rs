@@ -214,6 +214,12 @@ fn issue_non_physical_tribometer_drives_are_refused() {
             "slide: (2.0, 0.0)",
             "unit vector",
         ),
+        (
+            "integral time",
+            "integral_time: 1.0e-5",
+            "integral_time: -1.0e-5",
+            "bodies[0].drive.integral_time",
+        ),
     ] {
         let file = dir.join(format!("{name}.ron"));
         std::fs::write(&file, short_case().replace(from, to)).unwrap();
