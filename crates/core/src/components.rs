@@ -128,8 +128,9 @@ pub enum Drive {
         /// Speed limit (m/s).
         max_speed: f64,
     },
-    /// Ball-on-flat reciprocating sliding (a tribometer): the servo of [`Drive::Servo`]
-    /// along `direction` holds the normal load, while the body slides along `slide` at
+    /// Ball-on-flat reciprocating sliding (a tribometer): the servo of [`Drive::Servo`],
+    /// with an integral term when `integral_time` > 0, along `direction` holds the normal
+    /// load, while the body slides along `slide` at
     /// `sliding_speed`, forward for `stroke` then back, from the stage start; a cycle is
     /// one stroke forward and one back (2 · stroke / sliding_speed).
     Reciprocating {
