@@ -101,25 +101,10 @@ pub fn drive_velocity(
             );
             Some(*direction * servo_speed(*gain, *max_speed, error).0)
         }
-        Drive::Reciprocating {
-            direction,
-            target_force,
-            ramp_time,
-            gain,
-            max_speed,
-            integral_time,
-            ..
-        } => {
-            let elapsed = time - start.time;
-            let error = servo_error(*direction, *target_force, *ramp_time, elapsed, reaction);
-            let integral = if *integral_time > 0.0 {
-                start.servo_integral / integral_time
-            } else {
-                0.0
-            };
-            let (speed, _) = servo_speed(*gain, *max_speed, error + integral);
-            let (sliding, _) = drive.sliding(elapsed).unwrap_or_default();
-            Some(*direction * speed + sliding)
+        Drive::Reciprocating { direction, .. } => {
+            let servo = load_servo(drive, start, reaction, time)?;
+            let (sliding, _) = drive.sliding(time - start.time).unwrap_or_default();
+            Some(*direction * servo.speed + sliding)
         }
     }
 }
@@ -148,16 +133,21 @@ fn servo_speed(gain: f64, max_speed: f64, error: f64) -> (f64, bool) {
     (speed, speed != wanted)
 }
 
-/// Integrate the load error of a reciprocating drive's servo with an integral time over the
-/// step (N·s), after [`drive_velocity`] used the integral so far; not while the servo runs at
-/// its speed limit (so it does not wind up while the ball is out of contact).
-pub fn advance_servo_integral(
-    drive: &Drive,
-    start: &mut DriveStart,
-    reaction: Vector,
-    time: f64,
-    dt: f64,
-) {
+/// The load servo of a reciprocating drive at `time`.
+struct LoadServo {
+    /// Speed along the load direction (m/s).
+    speed: f64,
+    /// Whether the speed limit acted.
+    limited: bool,
+    /// Load error (N).
+    error: f64,
+    /// Integral time (s); 0: proportional only.
+    integral_time: f64,
+}
+
+/// The servo of a `reciprocating` drive: gain × (e + ∫e dt / T_i), limited; None for other
+/// drives.
+fn load_servo(drive: &Drive, start: &DriveStart, reaction: Vector, time: f64) -> Option<LoadServo> {
     let Drive::Reciprocating {
         direction,
         target_force,
@@ -168,11 +158,8 @@ pub fn advance_servo_integral(
         ..
     } = drive
     else {
-        return;
+        return None;
     };
-    if *integral_time <= 0.0 {
-        return;
-    }
     let error = servo_error(
         *direction,
         *target_force,
@@ -180,9 +167,34 @@ pub fn advance_servo_integral(
         time - start.time,
         reaction,
     );
-    let integral = start.servo_integral / integral_time;
-    if !servo_speed(*gain, *max_speed, error + integral).1 {
-        start.servo_integral += error * dt;
+    let integral = if *integral_time > 0.0 {
+        start.servo_integral / integral_time
+    } else {
+        0.0
+    };
+    let (speed, limited) = servo_speed(*gain, *max_speed, error + integral);
+    Some(LoadServo {
+        speed,
+        limited,
+        error,
+        integral_time: *integral_time,
+    })
+}
+
+/// Integrate the load error of a reciprocating drive's servo with an integral time over the
+/// step (N·s), after [`drive_velocity`] used the integral so far; not while the servo runs at
+/// its speed limit (so it does not wind up while the ball is out of contact).
+pub fn advance_servo_integral(
+    drive: &Drive,
+    start: &mut DriveStart,
+    reaction: Vector,
+    time: f64,
+    dt: f64,
+) {
+    if let Some(servo) = load_servo(drive, start, reaction, time) {
+        if servo.integral_time > 0.0 && !servo.limited {
+            start.servo_integral += servo.error * dt;
+        }
     }
 }
 
