@@ -278,24 +278,8 @@ fn issue_wear_sweep_writes_the_table_json_and_plot() {
     );
 
     // a scenario without a reciprocating ball is refused, saying why
-    let bad = dir.join("bad.ron");
-    std::fs::write(
-        &bad,
-        std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/scenarios/bench/settle2d.ron"
-        ))
-        .unwrap(),
-    )
-    .unwrap();
-    let o = tribodem(&[
-        "sweep",
-        bad.to_str().unwrap(),
-        "--loads",
-        "5",
-        "--speeds",
-        "0.1",
-    ]);
+    let bad = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/bench/settle2d.ron");
+    let o = tribodem(&["sweep", bad, "--loads", "5", "--speeds", "0.1"]);
     let t = text(&o);
     assert!(!o.status.success(), "{t}");
     assert!(t.contains("reciprocating"), "{t}");

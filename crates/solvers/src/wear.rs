@@ -168,21 +168,26 @@ impl WearProbe {
         }
     }
 
+    /// The surface bin holding abscissa x (m), if it lies right of the first bin's edge.
+    fn bin(&self, x: f64) -> Option<usize> {
+        let (x0, w) = self.bins?;
+        let k = ((x - x0) / w).floor();
+        (k >= 0.0).then_some(k as usize)
+    }
+
     /// Surface height per bin of the particles that pass `keep` (m): of the coating's only,
     /// or, with `any_material`, of every layer (where the coating is worn through, the layer
     /// below is the surface).
     fn surface_now(&self, store: &ParticleStore, keep: &[bool], any_material: bool) -> Vec<f64> {
-        let Some((x0, w)) = self.bins else {
+        if self.bins.is_none() {
             return Vec::new();
-        };
+        }
         let mut top = vec![f64::NEG_INFINITY; self.surface.len()];
         for (i, _) in keep.iter().enumerate().filter(|(_, k)| **k) {
             if !any_material && store.material[i] != self.coating {
                 continue;
             }
-            let k = ((store.position[i].x - x0) / w).floor();
-            if k >= 0.0 && (k as usize) < top.len() {
-                let t = &mut top[k as usize];
+            if let Some(t) = self.bin(store.position[i].x).and_then(|k| top.get_mut(k)) {
                 *t = t.max(store.position[i].y + store.radius[i]);
             }
         }
@@ -364,12 +369,7 @@ fn loaded_check(
     let coating_radius = probe.bins.map_or(0.0, |(_, w)| 0.5 * w);
     let depth = lateral_force_depth(probe, store, contacts, bonds, b, 4.0 * coating_radius, true);
     // the original surface under the ball, and the ball's lowest point below it
-    let surface = probe.bins.and_then(|(x0, w)| {
-        let bin = ((b.position.x - x0) / w).floor();
-        (bin >= 0.0)
-            .then(|| probe.surface.get(bin as usize))
-            .flatten()
-    });
+    let surface = probe.bin(b.position.x).and_then(|k| probe.surface.get(k));
     let sink = surface.map_or(0.0, |top| {
         top - (b.position + b.load_direction * b.radius).y
     });
