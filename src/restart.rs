@@ -201,7 +201,7 @@ fn restore(
     {
         let mut contacts = world.resource_mut::<ContactStore>();
         let c = &mut *contacts;
-        c.neighbours.build(&positions, &radii);
+        c.rebuild_list(&positions, &radii);
         c.history = c
             .neighbours
             .owners

@@ -258,6 +258,49 @@ pub struct ContactStore {
     pub force: Vec<Vector>,
     /// Torque on the partner of each pair this step (N·m).
     pub partner_torque: Vec<f64>,
+    /// `remote[remote_offsets[p]..remote_offsets[p + 1]]` are the contacts, ascending, in
+    /// which p is the partner and the owner lies in another [`ContactStore::kernel_chunk`]:
+    /// the explicit kernel adds a contact's reaction to a partner in the owner's own chunk
+    /// directly, and these later, per particle (see [`ContactStore::rebuild_list`]).
+    pub remote_offsets: Vec<u32>,
+    /// See `remote_offsets`.
+    pub remote: Vec<u32>,
+}
+
+impl ContactStore {
+    /// Particles per parallel work item of the explicit contact kernel for n particles. It
+    /// depends on n alone, so the sums do not depend on the thread count; 16 items keep two
+    /// threads busy, and long items keep most partners in their owner's item.
+    pub fn kernel_chunk(n: usize) -> usize {
+        n.div_ceil(16).max(512)
+    }
+
+    /// Rebuild the Verlet list at these positions and the remote-contact index that goes with
+    /// it (histories, forces and torques are the caller's).
+    pub fn rebuild_list(&mut self, position: &[Vector], radius: &[f64]) {
+        self.neighbours.build(position, radius);
+        self.rebuild_remote(position.len());
+    }
+
+    fn rebuild_remote(&mut self, n: usize) {
+        let chunk = Self::kernel_chunk(n);
+        let list = &self.neighbours;
+        self.remote.clear();
+        self.remote_offsets.clear();
+        self.remote_offsets.push(0);
+        for p in 0..n {
+            let (lo, hi) = (
+                list.incoming_offsets[p] as usize,
+                list.incoming_offsets[p + 1] as usize,
+            );
+            for &k in &list.incoming[lo..hi] {
+                if list.owners[k as usize] as usize / chunk != p / chunk {
+                    self.remote.push(k);
+                }
+            }
+            self.remote_offsets.push(self.remote.len() as u32);
+        }
+    }
 }
 
 /// Walls as solver arrays, and the (particle, wall) candidates of the last rebuild.

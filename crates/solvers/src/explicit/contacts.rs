@@ -8,9 +8,6 @@ use tribodem_geometry::{
     cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate,
 };
 
-/// Particles per parallel work item; fixed so reductions do not depend on the thread count.
-const CHUNK: usize = 512;
-
 /// Copy the walls into the solver arrays.
 pub fn gather_walls(mut walls_store: ResMut<WallStore>, walls: Query<&Wall>) {
     let nw = walls.iter().len();
@@ -109,7 +106,7 @@ pub fn update_neighbours(
         return;
     }
     let c = &mut *contacts;
-    c.neighbours.build(&store.position, &store.radius);
+    c.rebuild_list(&store.position, &store.radius);
     c.history = c.neighbours.carry_over(&c.history);
     let m = c.neighbours.len();
     c.force.clear();
@@ -156,13 +153,10 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
     out
 }
 
-#[allow(
-    clippy::needless_range_loop,
-    reason = "k indexes the partner list and the per-contact arrays together"
-)]
-/// Particle–particle contact forces: parallel over owners (each owner's contacts are
-/// contiguous); every particle adds its incoming contacts later, in index order
-/// ([`incoming_contact_force`]).
+/// Particle–particle contact forces: parallel over chunks of owners (each owner's contacts
+/// are contiguous). A contact's reaction goes straight to its partner when the partner is in
+/// the owner's chunk, and otherwise is added by the partner's second half-kick
+/// ([`remote_contact_force`]); either way in a fixed order, whatever the thread count.
 pub fn particle_contact_forces(
     config: Res<IntegratorConfig>,
     table: Res<PairTable>,
@@ -191,9 +185,11 @@ pub fn particle_contact_forces(
         history,
         force: pair_force,
         partner_torque,
+        ..
     } = &mut *contacts;
-    let chunks = n.div_ceil(CHUNK);
-    let particle_bounds: Vec<usize> = (0..=chunks).map(|c| (c * CHUNK).min(n)).collect();
+    let chunk = ContactStore::kernel_chunk(n);
+    let chunks = n.div_ceil(chunk);
+    let particle_bounds: Vec<usize> = (0..=chunks).map(|c| (c * chunk).min(n)).collect();
     let contact_bounds: Vec<usize> = particle_bounds
         .iter()
         .map(|&p| neighbours.offsets.get(p).copied().unwrap_or(0) as usize)
@@ -215,7 +211,7 @@ pub fn particle_contact_forces(
             let p0 = particle_bounds[c];
             let k0 = contact_bounds[c];
             let mut sums = Sums::default();
-            for (local_i, (fi_out, ti_out)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
+            for local_i in 0..f_out.len() {
                 let i = p0 + local_i;
                 let (xi, vi, wi, ri, inv_i) = (
                     position[i],
@@ -264,22 +260,27 @@ pub fn particle_contact_forces(
                     let r = table.respond(law, &state, &mut hist[lk]);
                     fi += r.force;
                     ti += cross(bi, r.force) + r.rolling_torque;
+                    let tj = cross(bj, -r.force) - r.rolling_torque;
                     pf[lk] = r.force;
-                    pt[lk] = cross(bj, -r.force) - r.rolling_torque;
+                    pt[lk] = tj;
+                    if let Some(lj) = j.checked_sub(p0).filter(|&lj| lj < f_out.len()) {
+                        f_out[lj] -= r.force;
+                        t_out[lj] += tj;
+                    }
                     sums.stored += r.energy.stored;
                     sums.friction += r.energy.friction;
                     sums.damping += r.energy.damping;
                     sums.contacts += (r.normal_force != 0.0 || overlap > 0.0) as u64;
                 }
-                *fi_out += fi;
-                *ti_out += ti;
+                f_out[local_i] += fi;
+                t_out[local_i] += ti;
             }
             sums
         })
         .collect();
 
-    // the incoming contacts (where a particle is the partner) are added per particle, in
-    // index order, by the second half-kick (`incoming_contact_force`), in the same pass
+    // the remote contacts (partner in another chunk) are added per particle, in index
+    // order, by the second half-kick (`remote_contact_force`), in the same pass
     let total = sums.into_iter().fold(Sums::default(), Sums::add);
     ledger.stored = total.stored;
     ledger.friction += total.friction;
@@ -288,17 +289,35 @@ pub fn particle_contact_forces(
 }
 
 /// Force and torque (N, N·m) on particle p from the contacts in which it is the partner,
-/// summed in contact-index order (so the sum does not depend on the thread count).
+/// summed in contact-index order (so the sum does not depend on the thread count); for
+/// solvers that add no reaction in their kernel (the contact dynamics solver).
 #[inline]
 pub fn incoming_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64) {
     let n = &contacts.neighbours;
-    let (lo, hi) = match (n.incoming_offsets.get(p), n.incoming_offsets.get(p + 1)) {
+    sum_reactions(contacts, &n.incoming_offsets, &n.incoming, p)
+}
+
+/// Force and torque (N, N·m) on particle p from the contacts whose owner is in another chunk
+/// of [`particle_contact_forces`] (which added the others already), in contact-index order.
+#[inline]
+pub fn remote_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64) {
+    sum_reactions(contacts, &contacts.remote_offsets, &contacts.remote, p)
+}
+
+#[inline]
+fn sum_reactions(
+    contacts: &ContactStore,
+    offsets: &[u32],
+    list: &[u32],
+    p: usize,
+) -> (Vector, f64) {
+    let (lo, hi) = match (offsets.get(p), offsets.get(p + 1)) {
         (Some(&lo), Some(&hi)) => (lo as usize, hi as usize),
         _ => return (Vector::ZERO, 0.0),
     };
     let mut f = Vector::ZERO;
     let mut t = 0.0;
-    for &k in &n.incoming[lo..hi] {
+    for &k in &list[lo..hi] {
         f -= contacts.force[k as usize];
         t += contacts.partner_torque[k as usize];
     }
@@ -406,7 +425,7 @@ pub fn measure_reactions(
     let mut work = 0.0;
     for (id, mut r) in &mut bodies {
         let i = id.0 as usize;
-        let new = store.force[i] + incoming_contact_force(&contacts, i).0;
+        let new = store.force[i] + remote_contact_force(&contacts, i).0;
         if !store.motion[i].is_free() {
             work -= 0.5 * (r.0 + new).dot(store.velocity[i]) * h;
         }

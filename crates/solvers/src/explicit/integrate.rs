@@ -326,7 +326,7 @@ pub fn integrate_second_half(
                 .zip(cfs.iter_mut().zip(cts.iter_mut()));
             for (k, ((((v, w), f_out), t_out), (contact_f, contact_t))) in chunk.enumerate() {
                 let i = ci * CHUNK + k;
-                let (fin, tin) = super::contacts::incoming_contact_force(contacts, i);
+                let (fin, tin) = super::contacts::remote_contact_force(contacts, i);
                 *contact_f += fin;
                 *contact_t += tin;
                 if motion[i].is_free() {
