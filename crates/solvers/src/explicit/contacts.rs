@@ -153,6 +153,10 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
     out
 }
 
+#[allow(
+    clippy::needless_range_loop,
+    reason = "k indexes the partner list and the per-contact arrays together"
+)]
 /// Particle–particle contact forces: parallel over chunks of owners (each owner's contacts
 /// are contiguous). A contact's reaction goes straight to its partner when the partner is in
 /// the owner's chunk, and otherwise is added by the partner's second half-kick
