@@ -20,8 +20,9 @@ pub struct ParallelBond {
     pub tensile_strength: f64,
     /// Cohesion c̄ (Pa): the shear strength at zero normal stress.
     pub cohesion: f64,
-    /// Friction angle φ̄ (rad): τ̄c = c̄ − σ̄n tan φ̄, σ̄n the mean normal stress (tension +).
-    pub friction_angle: f64,
+    /// tan φ̄ of the friction angle φ̄: τ̄c = c̄ − σ̄n tan φ̄, σ̄n the mean normal stress
+    /// (tension +); kept as the tangent, which every step needs.
+    pub friction_coefficient: f64,
     /// Moment contribution factor β̄ (0…1) in the peak tensile stress.
     pub moment_contribution: f64,
     /// Bond radius R̄ = λ̄ min(R_a, R_b) (m).
@@ -33,7 +34,8 @@ pub struct ParallelBond {
 }
 
 impl ParallelBond {
-    /// A 2D parallel bond of radius `radius` (m) across a disc thickness `thickness` (m).
+    /// A 2D parallel bond of radius `radius` (m) across a disc thickness `thickness` (m), with
+    /// friction angle `friction_angle` (rad).
     #[allow(clippy::too_many_arguments, reason = "the eleven PFC bond properties")]
     pub fn disc(
         normal_stiffness: f64,
@@ -50,7 +52,7 @@ impl ParallelBond {
             shear_stiffness,
             tensile_strength,
             cohesion,
-            friction_angle,
+            friction_coefficient: friction_angle.tan(),
             moment_contribution,
             radius,
             area: 2.0 * radius * thickness,
@@ -153,7 +155,7 @@ pub fn advance_bond(
                 return Some(BreakMode::Tension);
             }
             let mean_normal = state.normal_force / p.area;
-            let shear_strength = p.cohesion - mean_normal * p.friction_angle.tan();
+            let shear_strength = p.cohesion - mean_normal * p.friction_coefficient;
             (tau >= shear_strength).then_some(BreakMode::Shear)
         }
         BondModel::Contact(c) => {

@@ -12,7 +12,7 @@ pub struct Simulation {
     /// One step of the experiment.
     pub schedule: Schedule,
     /// The thread pool every parallel loop runs in (its size never changes the results).
-    pub pool: rayon::ThreadPool,
+    pub pool: std::sync::Arc<rayon::ThreadPool>,
     /// Total steps of the experiment (sum of its stages).
     pub total_steps: u64,
 }
@@ -54,7 +54,7 @@ impl Simulation {
         Ok(Self {
             world,
             schedule,
-            pool,
+            pool: std::sync::Arc::new(pool),
             total_steps,
         })
     }
@@ -99,7 +99,24 @@ impl Simulation {
     /// step of the run (and where a frame is recorded), not in between: nothing outside the
     /// schedule can look at them meanwhile, and the built-in systems read the solver's
     /// arrays. A schedule with systems added after it was built mirrors every step.
-    pub fn run(&mut self, steps: u64, mut progress: impl FnMut(&SimulationClock)) -> RunOutcome {
+    ///
+    /// The whole run executes inside the thread pool, so the calling thread is one of its
+    /// workers: a parallel loop hands no work to another thread unless there is another
+    /// thread to share it with (each hand-off costs microseconds, a tenth of a small step).
+    pub fn run(
+        &mut self,
+        steps: u64,
+        mut progress: impl FnMut(&SimulationClock) + Send,
+    ) -> RunOutcome {
+        let pool = std::sync::Arc::clone(&self.pool);
+        pool.install(|| self.run_in_pool(steps, &mut progress))
+    }
+
+    fn run_in_pool(
+        &mut self,
+        steps: u64,
+        progress: &mut impl FnMut(&SimulationClock),
+    ) -> RunOutcome {
         for k in 0..steps {
             self.mirror_this_step(k == 0 || k + 1 == steps);
             self.run_schedule();

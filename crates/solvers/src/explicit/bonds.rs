@@ -19,7 +19,7 @@ const CHUNK: usize = 1024;
 
 /// What one bond does this step.
 #[derive(Clone, Copy, Default)]
-struct BondOutcome {
+pub struct BondOutcome {
     /// Force on b (N); a gets the opposite.
     force_b: Vector,
     /// Torques on a and b (N·m).
@@ -108,6 +108,7 @@ pub fn bond_forces(
     mut breaks: ResMut<BondBreaks>,
     mut store: ResMut<ParticleStore>,
     mut ledger: ResMut<EnergyLedger>,
+    mut outcomes: Local<Vec<BondOutcome>>,
 ) {
     breaks.0.clear();
     if bonds.pairs.is_empty() {
@@ -122,27 +123,27 @@ pub fn bond_forces(
         intact,
         ..
     } = &mut *bonds;
-    let outcomes: Vec<BondOutcome> = states
+    // one buffer for the whole run: a fresh one each step would be a fresh mapping of
+    // pages to fault in (a quarter of the step of a 1,000-disc coating)
+    outcomes.resize(pairs.len(), BondOutcome::default());
+    outcomes
         .par_chunks_mut(CHUNK)
+        .zip(states.par_chunks_mut(CHUNK))
         .enumerate()
-        .flat_map_iter(|(c, chunk)| {
+        .for_each(|(c, (outs, chunk))| {
             let base = c * CHUNK;
-            let pairs = &pairs[base..base + chunk.len()];
-            let models = &models[base..base + chunk.len()];
-            let intact = &intact[base..base + chunk.len()];
-            chunk
-                .iter_mut()
-                .zip(pairs.iter().zip(models).zip(intact))
-                .map(|(state, ((pair, model), ok))| {
-                    if *ok {
-                        advance_one(s, dt, *pair, model, state)
-                    } else {
-                        BondOutcome::default()
-                    }
-                })
-                .collect::<Vec<_>>()
-        })
-        .collect();
+            let bonds = pairs[base..]
+                .iter()
+                .zip(&models[base..])
+                .zip(&intact[base..]);
+            for ((out, state), ((pair, model), ok)) in outs.iter_mut().zip(chunk).zip(bonds) {
+                *out = if *ok {
+                    advance_one(s, dt, *pair, model, state)
+                } else {
+                    BondOutcome::default()
+                };
+            }
+        });
     let time = clock.time + dt; // the end of this step
     let mut stored = 0.0;
     for (k, out) in outcomes.iter().enumerate() {
