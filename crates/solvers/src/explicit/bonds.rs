@@ -129,6 +129,7 @@ pub fn bond_forces(
     outcomes
         .par_chunks_mut(CHUNK)
         .zip(states.par_chunks_mut(CHUNK))
+        .with_min_len(super::min_split(pairs.len()))
         .enumerate()
         .for_each(|(c, (outs, chunk))| {
             let base = c * CHUNK;

@@ -211,6 +211,7 @@ pub fn particle_contact_forces(
     let table = &*table;
     let sums: Vec<Sums> = work
         .into_par_iter()
+        .with_min_len(super::min_split(n))
         .map(|(c, ((((f_out, t_out), hist), pf), pt))| {
             let p0 = particle_bounds[c];
             let k0 = contact_bounds[c];
@@ -352,6 +353,7 @@ pub fn wall_contact_forces(
     let results: Vec<(Vector, f64, Sums)> = candidates
         .par_iter()
         .zip(history.par_iter_mut())
+        .with_min_len(super::min_split(candidates.len()))
         .map(|(cand, hist)| {
             let i = cand.particle as usize;
             let w = cand.wall as usize;

@@ -2,6 +2,7 @@
 //! damping; and the synchronisation of the arrays with the components.
 
 use super::drives::drive_velocity;
+use super::{min_split, SERIAL_BELOW};
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use tribodem_core::*;
@@ -137,11 +138,13 @@ pub fn integrate_first_half(
         total_torque,
         ..
     } = &mut *store;
+    let split = min_split(position.len());
     let work: Vec<f64> = position
         .par_chunks_mut(CHUNK)
         .zip(velocity.par_chunks_mut(CHUNK))
         .zip(angle.par_chunks_mut(CHUNK))
         .zip(angular_velocity.par_chunks_mut(CHUNK))
+        .with_min_len(split)
         .enumerate()
         .map(|(c, (((xs, vs), angles), ws))| {
             let mut work = 0.0;
@@ -315,6 +318,7 @@ pub fn integrate_second_half(
                 .par_chunks_mut(CHUNK)
                 .zip(torque.par_chunks_mut(CHUNK)),
         )
+        .with_min_len(min_split(position.len()))
         .enumerate()
         .map(|(ci, ((((vs, ws), fs), ts), (cfs, cts)))| {
             let mut out = ChunkResult::default();
@@ -425,9 +429,6 @@ pub fn write_back_components(
         particles.par_iter_mut().for_each(write);
     }
 }
-
-/// Below this many particles the component passes run serially.
-const SERIAL_BELOW: usize = 8192;
 
 type WriteBack = (
     &'static ParticleId,

@@ -28,6 +28,21 @@ pub use record::{particle_frame, record_initial_state, RunPlan};
 use bevy_ecs::prelude::*;
 use tribodem_core::StepSystems;
 
+/// Below this many particles (or bonds, or wall candidates) a per-step loop runs on one
+/// thread: waking a second one costs more than it saves (the 1,022-disc reduced wear case was
+/// 10 % slower on two threads than on one, and a 1,022-disc settling run 20 %).
+pub(crate) const SERIAL_BELOW: usize = 8192;
+
+/// The `with_min_len` of a parallel loop over `count` elements: no split below
+/// [`SERIAL_BELOW`]. The work items stay the same, so the results do not change.
+pub(crate) fn min_split(count: usize) -> usize {
+    if count < SERIAL_BELOW {
+        usize::MAX
+    } else {
+        1
+    }
+}
+
 /// The systems other solvers share with the explicit one: stage changes, drives, the
 /// neighbour list, the write-back to components, the clock, health checks and recording.
 pub mod systems {
