@@ -5,15 +5,26 @@
 mod common;
 use common::*;
 
-/// The bundled reduced case with a 50 µm stroke and one cycle.
+/// The bundled reduced case with a 50 µm stroke, one cycle and a 10⁴ mass scaling.
 fn short_case() -> String {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/tbc/wear-reduced.ron"
     ))
     .unwrap();
+    // the bundled 10³ mass scaling (h = 11.7 ns) made 10⁴ (h = 37 ns): a third of the steps,
+    // and the tests check the measurements, not the scaling's convergence (README)
+    let mut text = text;
+    for (from, to) in [
+        ("mass_scaling: 1.0e3", "mass_scaling: 1.0e4"),
+        ("time_step: 1.17e-8", "time_step: 3.7e-8"),
+        ("stroke: 1.5e-4", "stroke: 0.5e-4"),
+        ("state_interval: 9500", "state_interval: 3000"),
+    ] {
+        assert!(text.contains(from), "the bundled scenario no longer has `{from}`");
+        text = text.replace(from, to);
+    }
     // dwell 0.3 ms + one cycle of 2 × 50 µm at 0.1 m/s = 1.3 ms = 35,200 steps of 37 ns
-    let text = text.replace("stroke: 1.5e-4", "stroke: 0.5e-4");
     let start = text.find("steps: ").unwrap();
     let end = start + text[start..].find(')').unwrap();
     format!("{}steps: 35200{}", &text[..start], &text[end..])
