@@ -127,3 +127,66 @@ fn a_user_system_reads_the_current_particles_at_every_step_of_a_run() {
         traces[0]
     );
 }
+
+/// A compressed square block of 48 × 48 discs (2,304: five work items of the contact kernel,
+/// which adds a reaction to a partner in the owner's item directly and gathers the others),
+/// no gravity, no walls: every contact force has its reaction, so after a step the forces
+/// sum to zero to round-off (1e-12 of the largest), and the two thread counts agree bit for
+/// bit.
+#[test]
+fn contact_reactions_balance_across_the_kernels_work_items() {
+    let (side, spacing, radius) = (48, 0.019, 0.01);
+    let particles: Vec<String> = (0..side * side)
+        .map(|k| {
+            let (x, y) = ((k % side) as f64 * spacing, (k / side) as f64 * spacing);
+            // a little spread in the radii, so the contact forces differ
+            let r = radius * (1.0 + 0.02 * ((k * 7919 % 13) as f64 / 13.0));
+            format!("single(position: ({x:e}, {y:e}), radius: {r:e}, material: \"a\")")
+        })
+        .collect();
+    let text = format!(
+        r#"Scenario(
+    name: "block", shape: disc(thickness: 0.01), time_step: 1e-5, skin: 1e-3,
+    materials: [(name: "a", youngs_modulus: 1e9, poisson_ratio: 0.3, density: 1000.0)],
+    laws: [(pair: ("a", "a"), law: composed(normal: hooke(stiffness: 1e4), damping: mass_velocity(gamma_n: 5.0),
+        tangential: linear_history(stiffness: 3e3, gamma_t: 2.5, friction: 0.5), rolling: none))],
+    particles: [{}],
+    stages: [(name: "run", steps: 3)],
+)"#,
+        particles.join(",\n        ")
+    );
+    let forces: Vec<Vec<tribodem_geometry::Vector>> = [1, 2]
+        .into_iter()
+        .map(|threads| {
+            let s = parse(&text, "block.ron").unwrap();
+            let mut e = build(
+                &s,
+                BuildOptions {
+                    file: "block.ron".into(),
+                    threads,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            e.simulation.run(3, |_| {});
+            e.simulation
+                .world
+                .resource::<ParticleStore>()
+                .total_force
+                .clone()
+        })
+        .collect();
+    assert_eq!(forces[0], forces[1], "1 and 2 threads");
+    let largest = forces[0].iter().map(|f| f.length()).fold(0.0, f64::max);
+    let net = forces[0]
+        .iter()
+        .fold(tribodem_geometry::Vector::ZERO, |a, f| a + *f);
+    assert!(
+        largest > 1.0,
+        "the block is compressed: largest force {largest} N"
+    );
+    assert!(
+        net.length() < 1e-12 * largest * forces[0].len() as f64,
+        "net {net:?}, largest {largest}"
+    );
+}
