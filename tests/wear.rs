@@ -21,7 +21,10 @@ fn short_case() -> String {
         ("stroke: 1.5e-4", "stroke: 0.5e-4"),
         ("state_interval: 9500", "state_interval: 3000"),
     ] {
-        assert!(text.contains(from), "the bundled scenario no longer has `{from}`");
+        assert!(
+            text.contains(from),
+            "the bundled scenario no longer has `{from}`"
+        );
         text = text.replace(from, to);
     }
     // dwell 0.3 ms + one cycle of 2 × 50 µm at 0.1 m/s = 1.3 ms = 35,200 steps of 37 ns

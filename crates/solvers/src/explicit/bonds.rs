@@ -100,7 +100,10 @@ fn crack_angle(n: Vector) -> f64 {
 }
 
 /// Bond forces and breakage for this step.
-#[allow(clippy::too_many_arguments, reason = "a system's resources, one parameter each")]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a system's resources, one parameter each"
+)]
 pub fn bond_forces(
     mut commands: Commands,
     config: Res<IntegratorConfig>,
