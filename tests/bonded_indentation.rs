@@ -91,11 +91,12 @@ fn last_message(path: &std::path::Path, topic: &str) -> serde_json::Value {
 
 /// Expected: b = √(4P'R/(πE*)) and p0 = 2P'/(πb) (SPEC.md HZ-5, Johnson ch. 4) for the
 /// load the DEM measures, with E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks).
-/// Tolerance: b within 6 %, p0 within 5 %. SPEC.md gives 1e-3 for the analytic formulas and
-/// no DEM tolerance for a line contact; the lattice is discrete (b is five spacings here:
-/// the DEM gives −4.4 % on b, +3.1 % on p0; −3.5 % and +2.6 % on a lattice twice as deep,
-/// −3.4 % and +2.0 % with 100× less bond bending stiffness: about 1 % each is the rigid floor
-/// and the bending, the rest the discreteness), and a wider contact would need a finer lattice
+/// Tolerance: b and p0 within 4 %. SPEC.md gives 1e-3 for the analytic formulas and no DEM
+/// tolerance for a line contact; the lattice is discrete (b is five spacings here: the DEM
+/// gives −2.9 % on b, +2.9 % on p0 with the tributary-width fit; the point-sample fit of
+/// earlier builds gave −4.4 % and +3.1 %, −3.5 % and +2.6 % on a lattice twice as deep, −3.4 %
+/// and +2.0 % with 100× less bond bending stiffness: about 1 % each is the rigid floor and
+/// the bending, the rest the discreteness), and a wider contact would need a finer lattice
 /// than a test can run.
 #[test]
 fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
@@ -130,11 +131,11 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
         "the cylinder is pressed to P' = {load} N/m"
     );
     assert!(
-        (b_dem / b - 1.0).abs() < 0.06,
+        (b_dem / b - 1.0).abs() < 0.04,
         "b DEM {b_dem:e} vs Hertz {b:e}"
     );
     assert!(
-        (p0_dem / p0 - 1.0).abs() < 0.05,
+        (p0_dem / p0 - 1.0).abs() < 0.04,
         "p0 DEM {p0_dem:e} vs Hertz {p0:e}"
     );
 }

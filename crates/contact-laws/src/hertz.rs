@@ -189,8 +189,21 @@ fn golden_min(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, iterations: usiz
     0.5 * (lo + hi)
 }
 
+/// Mean of the unit Hertz profile √(1 − (x/b)²) over the width `s` centred on `x`: the
+/// share of the pressure a contact carries over its tributary width. (A point sample there
+/// instead biases the fitted b by about 1 % at five contacts per half-width.)
+fn tributary_mean(x: f64, b: f64, s: f64) -> f64 {
+    // ∫ √(1 − u²) du = ½ (u √(1 − u²) + asin u), over the window clipped to [−1, 1]
+    let integral = |u: f64| {
+        let u = u.clamp(-1.0, 1.0);
+        0.5 * (u * (1.0 - u * u).sqrt() + u.asin())
+    };
+    b / s * (integral((x + 0.5 * s) / b) - integral((x - 0.5 * s) / b))
+}
+
 /// Fit [`LineProfile`] to contact forces `points` = (x (m), normal force (N) ≥ 0) of a 2D
-/// model of thickness `thickness` (m) by least squares: the amplitude is linear for each
+/// model of thickness `thickness` (m) by least squares, each force being the pressure over
+/// its tributary width (the mean spacing s of the loaded contacts): the amplitude is linear for each
 /// (x_c, b); b is searched over [d/2, d + 2s] (d: the farthest loaded contact from x_c, s:
 /// the mean spacing) on a grid and by golden section, x_c by golden section within half a
 /// spacing of the force-weighted mean. None with fewer than 3 contacts.
@@ -210,7 +223,7 @@ pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LinePro
     let fit = |centre: f64, b: f64| -> (f64, f64) {
         let shape: Vec<f64> = loaded
             .iter()
-            .map(|p| (1.0 - ((p.0 - centre) / b).powi(2)).max(0.0).sqrt())
+            .map(|p| tributary_mean(p.0 - centre, b, spacing))
             .collect();
         let gg: f64 = shape.iter().map(|g| g * g).sum();
         let amplitude =
@@ -273,20 +286,21 @@ mod tests {
 
     #[test]
     fn a_sampled_hertz_line_profile_gives_back_its_half_width_and_pressure() {
-        // contacts every s = 20 µm under b = 6.3 s, p0 = 100 MPa, t = 1 mm, off-centre by s/3
+        // contacts every s = 20 µm under b = 6.3 s, p0 = 100 MPa, t = 1 mm, off-centre by s/3,
+        // each carrying the pressure over its width
         let (s, t, b, p0, xc) = (20e-6, 1e-3, 6.3 * 20e-6, 1e8, 20e-6 / 3.0);
         let points: Vec<(f64, f64)> = (-10..=10)
             .map(|k| {
                 let x = k as f64 * s;
-                let u = (x - xc) / b;
-                (x, p0 * (1.0 - u * u).max(0.0).sqrt() * s * t)
+                (x, p0 * tributary_mean(x - xc, b, s) * s * t)
             })
+            .filter(|p| p.1 > 0.0)
             .collect();
         let fit = fit_line_profile(&points, t).unwrap();
         assert!((fit.half_width - b).abs() < 1e-3 * b, "{fit:?}");
         assert!((fit.max_pressure - p0).abs() < 1e-3 * p0, "{fit:?}");
-        // Hertz's P' = π p0 b / 2, which the discrete sum reproduces to the sampling error
-        assert!((fit.load - std::f64::consts::PI * p0 * b / 2.0).abs() < 0.01 * fit.load);
+        // Hertz's P' = π p0 b / 2: the widths tile the contact, so the sum is exact
+        assert!((fit.load - std::f64::consts::PI * p0 * b / 2.0).abs() < 1e-9 * fit.load);
         assert!(fit_line_profile(&points[..2], t).is_none());
     }
 }
