@@ -28,15 +28,21 @@ pub use record::{particle_frame, record_initial_state, RunPlan};
 use bevy_ecs::prelude::*;
 use tribodem_core::StepSystems;
 
-/// Below this many particles (or bonds, or wall candidates) a per-step loop runs on one
-/// thread: waking a second one costs more than it saves (the 1,022-disc reduced wear case was
-/// 10 % slower on two threads than on one, and a 1,022-disc settling run 20 %).
+/// Below this many particles the passes over the particle components run on one thread:
+/// bevy's task pool wakes up at a cost that a few thousand particles do not repay (a 1,022-disc
+/// settling run was 20 % slower on two threads than on one).
 pub(crate) const SERIAL_BELOW: usize = 8192;
 
+/// Below this many particles (or bonds, or wall candidates) a per-step loop of the solver runs
+/// on one thread: waking a second one costs more than it saves (the 1,022-disc, 2,864-bond
+/// reduced wear case was 10 % slower on two threads than on one), while from a few thousand
+/// on it pays (5,000 settling discs: 15.7 M particle-steps/s on two threads, 11.8 M on one).
+const PARALLEL_FROM: usize = 4096;
+
 /// The `with_min_len` of a parallel loop over `count` elements: no split below
-/// [`SERIAL_BELOW`]. The work items stay the same, so the results do not change.
+/// [`PARALLEL_FROM`]. The work items stay the same, so the results do not change.
 pub(crate) fn min_split(count: usize) -> usize {
-    if count < SERIAL_BELOW {
+    if count < PARALLEL_FROM {
         usize::MAX
     } else {
         1
