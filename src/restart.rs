@@ -8,6 +8,7 @@
 //! the run continues: bit-identical to the original (tests/recording.rs).
 
 use anyhow::{bail, Context, Result};
+use bevy_ecs::system::RunSystemOnce;
 use std::path::Path;
 use std::process::ExitCode;
 use tribodem_contact_laws::{BondState, ContactHistory};
@@ -27,11 +28,23 @@ fn numbers(v: &serde_json::Value) -> Vec<f64> {
         .unwrap_or_default()
 }
 
+/// A recorded history row: tangential x, y, rolling, extra; recordings written before the
+/// history had one free slot have a fifth column, always zero for the built-in laws.
 fn history(row: &[f64]) -> ContactHistory {
     ContactHistory {
         tangential: Vector::new(row[0], row[1]),
         rolling: row[2],
-        extra: [row[3], row[4]],
+        extra: row[3],
+    }
+}
+
+/// Columns per history row in a `/state` with `pairs` rows and these numbers (4, or 5 in
+/// recordings from before the history had one free slot).
+fn history_columns(numbers: &[f64], pairs: usize) -> usize {
+    if pairs > 0 && numbers.len() == 5 * pairs {
+        5
+    } else {
+        4
     }
 }
 
@@ -52,10 +65,9 @@ fn restore(
         &mut Velocity,
         &mut Angle,
         &mut AngularVelocity,
-        &mut Force,
-        &mut Torque,
     )>();
-    for (id, mut x, mut v, mut a, mut w, mut f, mut t) in q.iter_mut(world) {
+    let mut loads = vec![(Vector::ZERO, 0.0); frame.rows.len()];
+    for (id, mut x, mut v, mut a, mut w) in q.iter_mut(world) {
         let r = frame
             .rows
             .get(id.0 as usize)
@@ -64,8 +76,20 @@ fn restore(
         v.0 = Vector::new(r[5], r[6]);
         a.0 = r[7];
         w.0 = r[8];
-        f.0 = Vector::new(r[9], r[10]);
-        t.0 = r[11];
+        loads[id.0 as usize] = (Vector::new(r[9], r[10]), r[11]);
+    }
+    // the forces live in the solver's arrays, not in components: gather the particles into
+    // them now (the first step's gather then finds the same values and books no work) and
+    // put the frame's forces and torques there, which the first half-kick uses
+    world
+        .run_system_once(tribodem_solvers::explicit::systems::sync_into_store)
+        .map_err(|e| anyhow::anyhow!("gathering the restored particles: {e}"))?;
+    {
+        let mut store = world.resource_mut::<ParticleStore>();
+        for (i, (f, t)) in loads.into_iter().enumerate().take(store.len()) {
+            store.total_force[i] = f;
+            store.total_torque[i] = t;
+        }
     }
     // drives as the stage plan had them at this step, with their start and last reaction
     let plan = world
@@ -83,10 +107,8 @@ fn restore(
         &mut DriveStart,
         &mut Reaction,
         &mut Motion,
-        &Velocity,
-        &AngularVelocity,
     )>();
-    for (body, mut drive, mut start, mut reaction, mut motion, v, w) in bodies.iter_mut(world) {
+    for (body, mut drive, mut start, mut reaction, mut motion) in bodies.iter_mut(world) {
         let topic = format!("/bodies/{}", body.name);
         if let Some(change) = changes(&body.name) {
             let at = change.at_step as f64 * dt;
@@ -109,10 +131,7 @@ fn restore(
             now["fy"].as_f64().unwrap_or(0.0),
         );
         *motion = if drive.is_kinematic() {
-            Motion::Prescribed {
-                velocity: v.0,
-                angular_velocity: w.0,
-            }
+            Motion::Prescribed
         } else {
             Motion::Free
         };
@@ -194,9 +213,13 @@ fn restore(
     let owner = numbers(&state["contacts"]["owner"]);
     let partner = numbers(&state["contacts"]["partner"]);
     let rows = numbers(&state["contacts"]["history"]);
+    let columns = history_columns(&rows, owner.len());
+    if rows.len() < columns * owner.len() {
+        bail!("the recorded contact histories are shorter than their pair list");
+    }
     let mut recorded: std::collections::HashMap<(u32, u32), ContactHistory> = Default::default();
     for (k, (o, p)) in owner.iter().zip(&partner).enumerate() {
-        recorded.insert((*o as u32, *p as u32), history(&rows[5 * k..5 * k + 5]));
+        recorded.insert((*o as u32, *p as u32), history(&rows[columns * k..]));
     }
     {
         let mut contacts = world.resource_mut::<ContactStore>();
@@ -222,6 +245,10 @@ fn restore(
     let wp = numbers(&state["walls"]["particle"]);
     let ww = numbers(&state["walls"]["wall"]);
     let wrows = numbers(&state["walls"]["history"]);
+    let wcolumns = history_columns(&wrows, wp.len());
+    if wrows.len() < wcolumns * wp.len() {
+        bail!("the recorded wall-contact histories are shorter than their pair list");
+    }
     {
         let mut walls = world.resource_mut::<WallStore>();
         walls.candidates = wp
@@ -233,7 +260,7 @@ fn restore(
             })
             .collect();
         walls.history = (0..wp.len())
-            .map(|k| history(&wrows[5 * k..5 * k + 5]))
+            .map(|k| history(&wrows[wcolumns * k..]))
             .collect();
         walls.force = vec![Vector::ZERO; wp.len()];
     }

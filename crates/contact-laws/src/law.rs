@@ -35,8 +35,10 @@ pub struct ContactHistory {
     pub tangential: Vector,
     /// Rolling resistance moment (N·m).
     pub rolling: f64,
-    /// Free slots for user laws (their meaning is the law's own).
-    pub extra: [f64; 2],
+    /// A free slot for a user law (its meaning is the law's own); the non-smooth solver keeps
+    /// its stick flag here. One slot, not more: the history is the bulk of the contact list,
+    /// and each 8 B here is about 33 B per particle in a settled 2D pile.
+    pub extra: f64,
 }
 
 /// Energies of one contact for the energy budget (J).

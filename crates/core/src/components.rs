@@ -1,6 +1,9 @@
 //! Components. A particle is an entity with the kinematic and inertial components below;
 //! a rigid body (indenter, bead, ball) is a particle with a [`RigidBody`] and a [`Drive`];
-//! a wall is an entity with a [`Wall`]; a bond is an entity with a [`Bond`].
+//! a wall is an entity with a [`Wall`]; a bond is an entity with a [`Bond`]. Forces and
+//! torques are solver output and stay in the solver's arrays
+//! ([`crate::ParticleStore::total_force`], `total_torque`, indexed by [`ParticleId`]), not
+//! in components: two components cost 40 B per particle, a tenth of the memory budget.
 
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -42,14 +45,6 @@ pub struct MomentOfInertia(pub f64);
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MaterialIndex(pub u16);
 
-/// Total force at the end of the last step: contacts, bonds, gravity, applied (N).
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
-pub struct Force(pub Vector);
-
-/// Total torque at the end of the last step (N·m).
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
-pub struct Torque(pub f64);
-
 /// How a particle moves.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
 pub enum Motion {
@@ -58,13 +53,9 @@ pub enum Motion {
     Free,
     /// Never moves; acts as an infinite mass in contacts.
     Fixed,
-    /// Moves with a prescribed velocity (kinematic); infinite mass in contacts.
-    Prescribed {
-        /// Velocity (m/s).
-        velocity: Vector,
-        /// Angular velocity (rad/s).
-        angular_velocity: f64,
-    },
+    /// Moves with a prescribed velocity (kinematic): its [`Velocity`] and
+    /// [`AngularVelocity`], which forces do not change; infinite mass in contacts.
+    Prescribed,
 }
 
 impl Motion {

@@ -191,13 +191,13 @@ pub struct ParticleStore {
     pub motion: Vec<crate::Motion>,
     /// Applied force of a `Drive::Force` body (N), zero otherwise.
     pub applied: Vec<Vector>,
-    /// Total force at the end of the last step (N): what the first half-kick uses.
+    /// Total force at the end of the last step: contacts, bonds, gravity, applied and
+    /// damping (N); what the first half-kick uses, and what the particle frames record.
     pub total_force: Vec<Vector>,
     /// Total torque at the end of the last step (N·m).
     pub total_torque: Vec<f64>,
-    /// Mass seen by contacts (kg): infinite for fixed and kinematic particles.
-    pub contact_mass: Vec<f64>,
-    /// 1 / `contact_mass` (1/kg): 0 for fixed and kinematic particles.
+    /// 1 / the mass seen by contacts (1/kg): 1 / mass for free particles, 0 for fixed and
+    /// kinematic ones (an infinite mass).
     pub inverse_mass: Vec<f64>,
     /// Material indices.
     pub material: Vec<u16>,
@@ -212,7 +212,6 @@ impl ParticleStore {
     pub fn set_motion(&mut self, i: usize, motion: crate::Motion) {
         self.motion[i] = motion;
         let free = motion.is_free();
-        self.contact_mass[i] = if free { self.mass[i] } else { f64::INFINITY };
         self.inverse_mass[i] = if free { 1.0 / self.mass[i] } else { 0.0 };
     }
 
@@ -239,7 +238,6 @@ impl ParticleStore {
         self.applied.resize(n, Vector::ZERO);
         self.total_force.resize(n, Vector::ZERO);
         self.total_torque.resize(n, 0.0);
-        self.contact_mass.resize(n, 0.0);
         self.inverse_mass.resize(n, 0.0);
         self.material.resize(n, 0);
         self.force.resize(n, Vector::ZERO);

@@ -195,37 +195,51 @@ impl NeighbourList {
         if self.previous_offsets.len() != n + 1 || old.len() != self.previous_partners.len() {
             return new;
         }
-        let mut rows: Vec<&mut [T]> = Vec::with_capacity(n);
+        // one slice per block of particles (not per particle: that index would cost 16 B
+        // per particle at the rebuild, the moment of peak memory)
+        let mut blocks: Vec<&mut [T]> = Vec::with_capacity(n.div_ceil(BUILD_BLOCK));
         let mut rest = new.as_mut_slice();
-        for i in 0..n {
-            let len = (self.offsets[i + 1] - self.offsets[i]) as usize;
-            let (row, tail) = rest.split_at_mut(len);
-            rows.push(row);
+        for lo in (0..n).step_by(BUILD_BLOCK) {
+            let hi = (lo + BUILD_BLOCK).min(n);
+            let (block, tail) = rest.split_at_mut((self.offsets[hi] - self.offsets[lo]) as usize);
+            blocks.push(block);
             rest = tail;
         }
-        rows.par_iter_mut().enumerate().for_each(|(i, row)| {
-            let new_partners =
-                &self.partners[self.offsets[i] as usize..self.offsets[i + 1] as usize];
-            let (olo, ohi) = (
-                self.previous_offsets[i] as usize,
-                self.previous_offsets[i + 1] as usize,
-            );
-            let old_partners = &self.previous_partners[olo..ohi];
-            let old_values = &old[olo..ohi];
-            let (mut a, mut b) = (0, 0);
-            while a < new_partners.len() && b < old_partners.len() {
-                match new_partners[a].cmp(&old_partners[b]) {
-                    std::cmp::Ordering::Less => a += 1,
-                    std::cmp::Ordering::Greater => b += 1,
-                    std::cmp::Ordering::Equal => {
-                        row[a] = old_values[b];
-                        a += 1;
-                        b += 1;
-                    }
-                }
+        blocks.par_iter_mut().enumerate().for_each(|(b, block)| {
+            let lo = b * BUILD_BLOCK;
+            let base = self.offsets[lo] as usize;
+            for i in lo..(lo + BUILD_BLOCK).min(n) {
+                let (nlo, nhi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+                let (olo, ohi) = (
+                    self.previous_offsets[i] as usize,
+                    self.previous_offsets[i + 1] as usize,
+                );
+                merge_row(
+                    &self.partners[nlo..nhi],
+                    &mut block[nlo - base..nhi - base],
+                    &self.previous_partners[olo..ohi],
+                    &old[olo..ohi],
+                );
             }
         });
         new
+    }
+}
+
+/// Copy into `values` (aligned with the sorted `partners`) the value of each partner found
+/// in the sorted `old_partners`.
+fn merge_row<T: Copy>(partners: &[u32], values: &mut [T], old_partners: &[u32], old: &[T]) {
+    let (mut a, mut b) = (0, 0);
+    while a < partners.len() && b < old_partners.len() {
+        match partners[a].cmp(&old_partners[b]) {
+            std::cmp::Ordering::Less => a += 1,
+            std::cmp::Ordering::Greater => b += 1,
+            std::cmp::Ordering::Equal => {
+                values[a] = old[b];
+                a += 1;
+                b += 1;
+            }
+        }
     }
 }
 

@@ -904,8 +904,6 @@ fn spawn_particles(
             Mass(masses[k]),
             MomentOfInertia(inertias[k]),
             MaterialIndex(sd.material),
-            Force::default(),
-            Torque::default(),
             if sd.fixed {
                 Motion::Fixed
             } else {

@@ -41,14 +41,21 @@ pub struct ParticleState {
 pub fn particle(sim: &mut Simulation, id: u32) -> ParticleState {
     let mut q = sim
         .world
-        .query::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Force)>();
+        .query::<(&ParticleId, &Position, &Velocity, &AngularVelocity)>();
+    let force = sim
+        .world
+        .resource::<ParticleStore>()
+        .total_force
+        .get(id as usize)
+        .copied()
+        .unwrap_or_default();
     q.iter(&sim.world)
         .find(|(p, ..)| p.0 == id)
-        .map(|(_, x, v, w, f)| ParticleState {
+        .map(|(_, x, v, w)| ParticleState {
             position: x.0,
             velocity: v.0,
             angular_velocity: w.0,
-            force: f.0,
+            force,
         })
         .unwrap_or_default()
 }

@@ -106,13 +106,15 @@ pub fn update_neighbours(
         return;
     }
     let c = &mut *contacts;
+    // freed before the rebuild rather than resized after it: while the history is carried
+    // over, two lists' worth of it is held, the run's moment of peak memory
+    c.force = Vec::new();
+    c.partner_torque = Vec::new();
     c.rebuild_list(&store.position, &store.radius);
     c.history = c.neighbours.carry_over(&c.history);
     let m = c.neighbours.len();
-    c.force.clear();
-    c.force.resize(m, Vector::ZERO);
-    c.partner_torque.clear();
-    c.partner_torque.resize(m, 0.0);
+    c.force = vec![Vector::ZERO; m];
+    c.partner_torque = vec![0.0; m];
     rebuild_wall_candidates(&store, &mut walls, settings.skin);
 }
 
@@ -377,13 +379,9 @@ pub fn wall_contact_forces(
                 relative_velocity: vrel,
                 relative_angular_velocity: s.angular_velocity[i],
                 effective_radius: r,
-                // a fixed or driven body against a wall: its own mass for the damping (its
-                // infinite contact mass would make a dashpot NaN)
-                effective_mass: if s.motion[i].is_free() {
-                    s.contact_mass[i]
-                } else {
-                    s.mass[i]
-                },
+                // a fixed or driven body against a wall too: its own mass for the damping
+                // (its infinite contact mass would make a dashpot NaN)
+                effective_mass: s.mass[i],
                 dt,
             };
             let resp = table.respond(law, &state, hist);

@@ -22,8 +22,6 @@ type Synced<'a> = (
     &'a MomentOfInertia,
     &'a MaterialIndex,
     &'a Motion,
-    &'a Force,
-    &'a Torque,
     Option<&'a Drive>,
 );
 
@@ -83,7 +81,7 @@ pub fn sync_into_store(
     found.dedup_by_key(|(id, _)| *id);
     let s = &mut *store;
     for (_, e) in found {
-        let Ok((id, x, v, a, w, r, m, inertia, mat, motion, f, t, drive)) = data.get(e) else {
+        let Ok((id, x, v, a, w, r, m, inertia, mat, motion, drive)) = data.get(e) else {
             continue;
         };
         let i = id.0 as usize;
@@ -108,8 +106,6 @@ pub fn sync_into_store(
         s.inertia[i] = inertia.0;
         s.material[i] = mat.0;
         s.set_motion(i, *motion);
-        s.total_force[i] = f.0;
-        s.total_torque[i] = t.0;
         s.applied[i] = match drive {
             Some(Drive::Force { force }) => *force,
             _ => Vector::ZERO,
@@ -163,14 +159,9 @@ pub fn integrate_first_half(
                         *v = Vector::ZERO;
                         *w = 0.0;
                     }
-                    Motion::Prescribed {
-                        velocity,
-                        angular_velocity,
-                    } => {
-                        *v = velocity;
-                        *w = angular_velocity;
-                        *x += velocity * h;
-                        *a += angular_velocity * h;
+                    Motion::Prescribed => {
+                        *x += *v * h;
+                        *a += *w * h;
                     }
                 }
             }
@@ -193,7 +184,7 @@ pub fn move_kinematic_bodies(
         let i = id.0 as usize;
         // the position before this step's drift (the first half already moved prescribed bodies)
         let before = match store.motion[i] {
-            Motion::Prescribed { velocity, .. } => store.position[i] - velocity * h,
+            Motion::Prescribed => store.position[i] - store.velocity[i] * h,
             _ => store.position[i],
         };
         let velocity = drive_velocity(drive, &start, before, reaction.0, clock.time, h);
@@ -206,13 +197,7 @@ pub fn move_kinematic_bodies(
                     } => *angular_velocity,
                     _ => 0.0,
                 };
-                store.set_motion(
-                    i,
-                    Motion::Prescribed {
-                        velocity,
-                        angular_velocity,
-                    },
-                );
+                store.set_motion(i, Motion::Prescribed);
                 store.velocity[i] = velocity;
                 store.angular_velocity[i] = angular_velocity;
                 store.position[i] = before + velocity * h;
@@ -400,14 +385,12 @@ pub fn write_back_components(
     mut particles: Query<WriteBack, Without<RigidBody>>,
 ) {
     let s = &*store;
-    let write = |(id, mut x, mut v, mut a, mut w, mut f, mut t, mut motion): WriteBackItem| {
+    let write = |(id, mut x, mut v, mut a, mut w, mut motion): WriteBackItem| {
         let i = id.0 as usize;
         x.bypass_change_detection().0 = s.position[i];
         v.bypass_change_detection().0 = s.velocity[i];
         a.bypass_change_detection().0 = s.angle[i];
         w.bypass_change_detection().0 = s.angular_velocity[i];
-        f.bypass_change_detection().0 = s.total_force[i];
-        t.bypass_change_detection().0 = s.total_torque[i];
         *motion.bypass_change_detection() = s.motion[i];
     };
     bodies.iter_mut().for_each(write);
@@ -436,8 +419,6 @@ type WriteBack = (
     &'static mut Velocity,
     &'static mut Angle,
     &'static mut AngularVelocity,
-    &'static mut Force,
-    &'static mut Torque,
     &'static mut Motion,
 );
 
@@ -447,7 +428,5 @@ type WriteBackItem<'a> = (
     Mut<'a, Velocity>,
     Mut<'a, Angle>,
     Mut<'a, AngularVelocity>,
-    Mut<'a, Force>,
-    Mut<'a, Torque>,
     Mut<'a, Motion>,
 );

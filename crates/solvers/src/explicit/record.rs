@@ -21,18 +21,24 @@ type FrameQuery<'w, 's> = Query<
         &'static Angle,
         &'static AngularVelocity,
         &'static Radius,
-        &'static Force,
-        &'static Torque,
         &'static MaterialIndex,
     ),
 >;
 
-/// The particle frame of the current state, rows ordered by particle id.
-pub fn particle_frame(clock: &SimulationClock, particles: &FrameQuery) -> ParticleFrame {
+/// The particle frame of the current state, rows ordered by particle id; the forces and
+/// torques are the solver's (zero before the first step).
+pub fn particle_frame(
+    clock: &SimulationClock,
+    particles: &FrameQuery,
+    store: &ParticleStore,
+) -> ParticleFrame {
     let n = particles.iter().len();
     let mut rows = vec![[0.0; 13]; n];
-    for (id, x, v, a, w, r, f, t, m) in particles {
-        rows[id.0 as usize] = [
+    for (id, x, v, a, w, r, m) in particles {
+        let i = id.0 as usize;
+        let f = store.total_force.get(i).copied().unwrap_or_default();
+        let t = store.total_torque.get(i).copied().unwrap_or_default();
+        rows[i] = [
             id.0 as f64,
             x.0.x,
             x.0.y,
@@ -42,9 +48,9 @@ pub fn particle_frame(clock: &SimulationClock, particles: &FrameQuery) -> Partic
             v.0.y,
             a.0,
             w.0,
-            f.0.x,
-            f.0.y,
-            t.0,
+            f.x,
+            f.y,
+            t,
             m.0 as f64,
         ];
     }
@@ -206,13 +212,7 @@ fn write_restart_state(
 ) {
     let zero = tribodem_contact_laws::ContactHistory::default();
     let row = |h: &tribodem_contact_laws::ContactHistory| {
-        [
-            h.tangential.x,
-            h.tangential.y,
-            h.rolling,
-            h.extra[0],
-            h.extra[1],
-        ]
+        [h.tangential.x, h.tangential.y, h.rolling, h.extra]
     };
     let n = &contacts.neighbours;
     let (mut owner, mut partner, mut history) = (Vec::new(), Vec::new(), Vec::new());
@@ -262,8 +262,9 @@ pub fn record_step(
     walls: Query<(&Wall, &Reaction)>,
     inertial: Res<InertialNumberInputs>,
     bonds: (Res<BondStore>, Res<BondBreaks>),
-    walls_store: Res<WallStore>,
+    stores: (Res<WallStore>, Res<ParticleStore>),
 ) {
+    let (walls_store, store) = stores;
     if recorder.writer.is_none() {
         return;
     }
@@ -295,7 +296,7 @@ pub fn record_step(
     write_bodies_and_walls(&mut recorder, t, &inertial, &bodies, &walls);
     write_bonds(&mut recorder, t, &ledger, &bonds.0, &bonds.1);
     if clock.step.is_multiple_of(recorder.state_interval) || clock.step == plan.total_steps {
-        let frame = particle_frame(&clock, &particles);
+        let frame = particle_frame(&clock, &particles, &store);
         recorder.frame(&frame);
         write_interactions(&mut recorder, &clock, &contacts, &bonds.0);
         let restart = recorder.restart_interval;
@@ -325,15 +326,17 @@ pub fn record_initial_state(world: &mut World) {
         BodyQuery,
         Query<(&Wall, &Reaction)>,
         Res<InertialNumberInputs>,
+        Res<ParticleStore>,
     )> = bevy_ecs::system::SystemState::new(world);
-    let Ok((clock, mut recorder, particles, bodies, walls, inertial)) = state.get_mut(world) else {
+    let Ok((clock, mut recorder, particles, bodies, walls, inertial, store)) = state.get_mut(world)
+    else {
         return;
     };
     if recorder.writer.is_none() {
         return;
     }
     write_bodies_and_walls(&mut recorder, clock.time, &inertial, &bodies, &walls);
-    let frame = particle_frame(&clock, &particles);
+    let frame = particle_frame(&clock, &particles, &store);
     recorder.frame(&frame);
     // the bonds as installed: with `/bonds/breaks`, any later bond network follows
     if let Some(bonds) = bond_list {

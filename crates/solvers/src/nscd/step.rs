@@ -53,15 +53,9 @@ pub fn advance_prescribed(config: Res<IntegratorConfig>, mut store: ResMut<Parti
     let h = config.dt;
     let s = &mut *store;
     for i in 0..s.len() {
-        if let Motion::Prescribed {
-            velocity,
-            angular_velocity,
-        } = s.motion[i]
-        {
-            s.velocity[i] = velocity;
-            s.angular_velocity[i] = angular_velocity;
-            s.position[i] += velocity * h;
-            s.angle[i] += angular_velocity * h;
+        if s.motion[i] == Motion::Prescribed {
+            s.position[i] += s.velocity[i] * h;
+            s.angle[i] += s.angular_velocity[i] * h;
         }
     }
 }
@@ -269,7 +263,7 @@ fn detect(
 }
 
 /// Add a detected contact to the step's problem with its law's local problem and the warm
-/// start from its history (impulse in `tangential`, stick flag in `extra[0]`); a law with no
+/// start from its history (impulse in `tangential`, stick flag in `extra`); a law with no
 /// reaction this step leaves it out.
 #[allow(clippy::too_many_arguments)]
 fn enrol(
@@ -282,7 +276,7 @@ fn enrol(
     (h, theta): (f64, f64),
     source: Source,
 ) {
-    let Some(problem) = law.problem(gap, before, h, theta, history.extra[0] == 1.0) else {
+    let Some(problem) = law.problem(gap, before, h, theta, history.extra == 1.0) else {
         return;
     };
     c.problem = problem;
@@ -360,7 +354,7 @@ fn book_contacts(
         let history = ContactHistory {
             tangential: Vector::new(c.r[0], c.r[1]),
             rolling: 0.0,
-            extra: [stuck, 0.0],
+            extra: stuck,
         };
         s.force[a] += force;
         s.torque[a] += cross(c.arm_a, force);
