@@ -189,7 +189,9 @@ pub struct ParticleStore {
     pub inertia: Vec<f64>,
     /// How each particle moves.
     pub motion: Vec<crate::Motion>,
-    /// Applied force of a `Drive::Force` body (N), zero otherwise.
+    /// Applied force of a `Drive::Force` body (N), zero otherwise; empty while no particle
+    /// has had one (most runs: 16 B per particle saved). Read with [`Self::applied`] or
+    /// `applied.get(i)`, written with [`Self::set_applied`].
     pub applied: Vec<Vector>,
     /// Total force at the end of the last step: contacts, bonds, gravity, applied and
     /// damping (N); what the first half-kick uses, and what the particle frames record.
@@ -215,6 +217,22 @@ impl ParticleStore {
         self.inverse_mass[i] = if free { 1.0 / self.mass[i] } else { 0.0 };
     }
 
+    /// The applied force on particle i (N).
+    #[inline]
+    pub fn applied(&self, i: usize) -> Vector {
+        self.applied.get(i).copied().unwrap_or(Vector::ZERO)
+    }
+
+    /// Set the applied force on particle i (N); the array is allocated at the first non-zero.
+    pub fn set_applied(&mut self, i: usize, force: Vector) {
+        if self.applied.is_empty() && force != Vector::ZERO {
+            self.applied = vec![Vector::ZERO; self.len()];
+        }
+        if let Some(a) = self.applied.get_mut(i) {
+            *a = force;
+        }
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.position.len()
@@ -235,7 +253,9 @@ impl ParticleStore {
         self.mass.resize(n, 0.0);
         self.inertia.resize(n, 0.0);
         self.motion.resize(n, crate::Motion::Free);
-        self.applied.resize(n, Vector::ZERO);
+        if !self.applied.is_empty() {
+            self.applied.resize(n, Vector::ZERO);
+        }
         self.total_force.resize(n, Vector::ZERO);
         self.total_torque.resize(n, 0.0);
         self.inverse_mass.resize(n, 0.0);
@@ -280,23 +300,33 @@ impl ContactStore {
         self.rebuild_remote(position.len());
     }
 
+    /// A counting sort by partner of the contacts whose owner lies in another chunk:
+    /// ascending contact index within each partner.
     fn rebuild_remote(&mut self, n: usize) {
         let chunk = Self::kernel_chunk(n);
         let list = &self.neighbours;
-        self.remote.clear();
+        let remote_pairs = || {
+            list.owners
+                .iter()
+                .zip(&list.partners)
+                .enumerate()
+                .filter(move |(_, (&o, &p))| o as usize / chunk != p as usize / chunk)
+        };
         self.remote_offsets.clear();
-        self.remote_offsets.push(0);
+        self.remote_offsets.resize(n + 1, 0);
+        for (_, (_, &p)) in remote_pairs() {
+            self.remote_offsets[p as usize + 1] += 1;
+        }
         for p in 0..n {
-            let (lo, hi) = (
-                list.incoming_offsets[p] as usize,
-                list.incoming_offsets[p + 1] as usize,
-            );
-            for &k in &list.incoming[lo..hi] {
-                if list.owners[k as usize] as usize / chunk != p / chunk {
-                    self.remote.push(k);
-                }
-            }
-            self.remote_offsets.push(self.remote.len() as u32);
+            self.remote_offsets[p + 1] += self.remote_offsets[p];
+        }
+        let mut cursor: Vec<u32> = self.remote_offsets[..n].to_vec();
+        self.remote.clear();
+        self.remote.resize(self.remote_offsets[n] as usize, 0);
+        for (k, (_, &p)) in remote_pairs() {
+            let slot = &mut cursor[p as usize];
+            self.remote[*slot as usize] = k as u32;
+            *slot += 1;
         }
     }
 }
@@ -442,7 +472,7 @@ pub struct BondBreaks(pub Vec<BondBreak>);
 
 /// The group of each particle, indexed by [`crate::ParticleId`] (e.g. the column of a columnar
 /// coating; 0 for particles outside any group). Pair laws may differ between particles of the
-/// same group and of different groups.
+/// same group and of different groups. Empty when no particle has a group.
 #[derive(Resource, Clone, Debug, Default, PartialEq)]
 pub struct ParticleGroups(pub Vec<u32>);
 

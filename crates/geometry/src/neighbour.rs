@@ -12,9 +12,10 @@
 //! particle's incoming contacts lie in a few runs of the list, which the force gather reads
 //! far faster than contacts scattered by radius.
 //!
-//! A reverse index (`incoming`) lists, for every particle, the contacts in which it is the
-//! partner. Gathering forces per particle over owned then incoming contacts in index order
-//! gives sums whose order does not depend on the thread count.
+//! A reverse index (`incoming`, built on request: [`NeighbourList::keep_incoming`]) lists, for
+//! every particle, the contacts in which it is the partner. Gathering forces per particle
+//! over owned then incoming contacts in index order gives sums whose order does not depend
+//! on the thread count.
 
 use crate::math::Vector;
 use rayon::prelude::*;
@@ -47,8 +48,11 @@ pub struct NeighbourList {
     pub partners: Vec<u32>,
     /// Owner of each candidate pair (same length as `partners`).
     pub owners: Vec<u32>,
+    /// Build the reverse index `incoming` (off by default: the explicit solver gathers only
+    /// the contacts outside a work item, and the index costs about 20 B per particle).
+    pub keep_incoming: bool,
     /// `incoming[incoming_offsets[p]..incoming_offsets[p + 1]]` are the contact indices in
-    /// which p is the partner, ascending.
+    /// which p is the partner, ascending (empty unless `keep_incoming`).
     pub incoming_offsets: Vec<u32>,
     /// See `incoming_offsets`.
     pub incoming: Vec<u32>,
@@ -73,7 +77,6 @@ struct CellGrid {
     ny: usize,
     start: Vec<u32>,
     items: Vec<u32>,
-    cell_of: Vec<u32>,
 }
 
 /// Particles are processed in blocks of this many for parallel builds; the result does not
@@ -155,6 +158,11 @@ impl NeighbourList {
             }
             self.partners.extend_from_slice(partners);
         }
+        // the grid is needed again only at the next build: freed now, it is not held
+        // through the history carry-over, the moment of peak memory
+        self.cells.start = Vec::new();
+        self.cells.items = Vec::new();
+        drop(blocks);
         self.rebuild_owners_and_incoming(n);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
@@ -167,6 +175,11 @@ impl NeighbourList {
         for i in 0..n {
             let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
             self.owners[lo..hi].fill(i as u32);
+        }
+        if !self.keep_incoming {
+            self.incoming_offsets = Vec::new();
+            self.incoming = Vec::new();
+            return;
         }
         // counting sort of contact indices by partner: ascending within each partner
         self.incoming_offsets.clear();
@@ -292,12 +305,12 @@ impl CellGrid {
         let ncells = self.nx * self.ny;
         self.start.clear();
         self.start.resize(ncells + 1, 0);
-        self.cell_of.clear();
-        self.cell_of.reserve(n);
-        for p in positions {
-            let c = self.cell_index(*p);
-            self.cell_of.push(c as u32);
-            self.start[c + 1] += 1;
+        let cell_of: Vec<u32> = positions
+            .iter()
+            .map(|p| self.cell_index(*p) as u32)
+            .collect();
+        for &c in &cell_of {
+            self.start[c as usize + 1] += 1;
         }
         for c in 0..ncells {
             self.start[c + 1] += self.start[c];
@@ -305,7 +318,7 @@ impl CellGrid {
         let mut cursor: Vec<u32> = self.start[..ncells].to_vec();
         self.items.clear();
         self.items.resize(n, 0);
-        for (i, &c) in self.cell_of.iter().enumerate() {
+        for (i, &c) in cell_of.iter().enumerate() {
             let slot = &mut cursor[c as usize];
             self.items[*slot as usize] = i as u32;
             *slot += 1;
@@ -443,6 +456,7 @@ mod tests {
     fn incoming_index_lists_every_contact_once() {
         let (p, r) = lcg_points(300, 3);
         let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        list.keep_incoming = true;
         list.build(&p, &r);
         let mut seen = vec![0u32; list.len()];
         for pp in 0..p.len() {

@@ -1205,8 +1205,11 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     world.insert_resource(table);
     world.insert_resource(pairs);
     world.insert_resource(ParticleStore::default());
+    let mut neighbours = NeighbourList::new(NeighbourSettings { skin: skin_total });
+    // the non-smooth solver gathers every contact through the reverse index
+    neighbours.keep_incoming = matches!(s.solver, SolverSpec::Nscd { .. });
     world.insert_resource(ContactStore {
-        neighbours: NeighbourList::new(NeighbourSettings { skin: skin_total }),
+        neighbours,
         ..Default::default()
     });
     world.insert_resource(WallStore::default());
@@ -1325,24 +1328,37 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         world.insert_resource(w);
     }
     world.insert_resource(probes);
-    world.insert_resource(ParticleGroups(seeds.iter().map(|sd| sd.group).collect()));
-    // Particles and bonds are spawned after the resources: every resource is an entity
-    // with a sparse set indexed by entity, so a resource spawned after N particles costs
-    // 4 N bytes.
-    spawn_particles(&mut world, s, &seeds, &masses, &inertias, first_body);
-    let bond_store = spawn_bonds(&mut world, bonds.list);
-    world.insert_resource(bond_store);
+    // no array when no particle has a group (4 B per particle saved)
+    let grouped = seeds.iter().any(|sd| sd.group != 0);
+    world.insert_resource(ParticleGroups(if grouped {
+        seeds.iter().map(|sd| sd.group).collect()
+    } else {
+        Vec::new()
+    }));
+    let nscd_solver = matches!(s.solver, SolverSpec::Nscd { .. }) && nscd.is_some();
+    if let (true, Some(laws)) = (nscd_solver, nscd) {
+        world.insert_resource(nscd_config(s, &ctx)?);
+        world.insert_resource(laws);
+        world.insert_resource(NscdStats::default());
+        world.insert_resource(NscdWorkspace::default());
+    }
+    // counted as the executor will run it (with its sync points), so that a system added
+    // later shows as a larger count
+    world.insert_resource(ComponentSync::new(usize::MAX));
     world.insert_resource(BondBreaks::default());
+    world.init_resource::<Schedules>();
+    // Particles and bonds are spawned after the resources (the bond store is filled in
+    // place, and the schedule's resource exists before it is initialised): every resource
+    // is an entity with a sparse set indexed by entity, so a resource spawned after N
+    // particles costs 4 N bytes.
+    world.insert_resource(BondStore::default());
+    spawn_particles(&mut world, s, &seeds, &masses, &inertias, first_body);
+    *world.resource_mut::<BondStore>() = spawn_bonds(&mut world, bonds.list);
     let mut schedule = new_step_schedule(LogLevel::Ignore);
-    match (s.solver, nscd) {
-        (SolverSpec::Nscd { .. }, Some(laws)) => {
-            world.insert_resource(nscd_config(s, &ctx)?);
-            world.insert_resource(laws);
-            world.insert_resource(NscdStats::default());
-            world.insert_resource(NscdWorkspace::default());
-            tribodem_solvers::add_nscd_solver(&mut schedule);
-        }
-        _ => tribodem_solvers::add_explicit_solver(&mut schedule),
+    if nscd_solver {
+        tribodem_solvers::add_nscd_solver(&mut schedule);
+    } else {
+        tribodem_solvers::add_explicit_solver(&mut schedule);
     }
     if has_probes {
         schedule.add_systems(record_hertz_predictions.in_set(StepSystems::Measure));
@@ -1353,9 +1369,6 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     if has_indentation {
         schedule.add_systems(measure_indentation.in_set(StepSystems::Measure));
     }
-    // counted as the executor will run it (with its sync points), so that a system added
-    // later shows as a larger count
-    world.insert_resource(ComponentSync::new(usize::MAX));
     schedule
         .initialize(&mut world)
         .map_err(|e| ctx.inconsistent(format!("the step schedule: {e}")))?;

@@ -106,10 +106,11 @@ pub fn sync_into_store(
         s.inertia[i] = inertia.0;
         s.material[i] = mat.0;
         s.set_motion(i, *motion);
-        s.applied[i] = match drive {
+        let applied = match drive {
             Some(Drive::Force { force }) => *force,
             _ => Vector::ZERO,
         };
+        s.set_applied(i, applied);
     }
 }
 
@@ -153,7 +154,8 @@ pub fn integrate_first_half(
                         let dx = *v * h;
                         *x += dx;
                         *a += *w * h;
-                        work += (g * mass[i] + applied[i]).dot(dx);
+                        let applied = applied.get(i).copied().unwrap_or_default();
+                        work += (g * mass[i] + applied).dot(dx);
                     }
                     Motion::Fixed => {
                         *v = Vector::ZERO;
@@ -207,10 +209,11 @@ pub fn move_kinematic_bodies(
                     // switched from kinematic to free: integrated from the next step on
                     store.set_motion(i, Motion::Free);
                 }
-                store.applied[i] = match drive {
+                let applied = match drive {
                     Drive::Force { force } => *force,
                     _ => Vector::ZERO,
                 };
+                store.set_applied(i, applied);
             }
         }
     }
@@ -320,7 +323,8 @@ pub fn integrate_second_half(
                 *contact_t += tin;
                 if motion[i].is_free() {
                     let m = mass[i];
-                    let mut total = *contact_f + g * m + applied[i];
+                    let applied = applied.get(i).copied().unwrap_or_default();
+                    let mut total = *contact_f + g * m + applied;
                     let mut t = *contact_t;
                     if alpha > 0.0 || c > 0.0 {
                         let fd = local_damping(total, *v, alpha) - *v * (c * m);

@@ -106,7 +106,7 @@ pub fn nscd_step(
     for i in 0..n {
         let v = s.velocity[i];
         if s.motion[i].is_free() {
-            let f = g * s.mass[i] + s.applied[i];
+            let f = g * s.mass[i] + s.applied(i);
             let v_free = v + f * (h / s.mass[i]);
             external += f.dot(v + v_free) * 0.5 * h;
             w.free_velocity.push(v_free);
@@ -440,7 +440,7 @@ pub fn nscd_reactions(
         s.force[i] += f;
         s.torque[i] += t;
         let body = if s.motion[i].is_free() {
-            g * s.mass[i] + s.applied[i]
+            g * s.mass[i] + s.applied(i)
         } else {
             Vector::ZERO
         };
