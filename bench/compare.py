@@ -52,18 +52,20 @@ def run_tribodem(ron, threads, steps, work, record=False):
 
 
 def run_lammps(ranks, steps, data, xhi, work):
-    p = sh(["mpirun", "--allow-run-as-root", "-np", str(ranks), "lmp", "-in", os.path.join(ROOT, "bench", "in.settle2d.lmp"),
+    p = sh(["/usr/bin/time", "-v", "mpirun", "--allow-run-as-root", "-np", str(ranks), "lmp", "-in", os.path.join(ROOT, "bench", "in.settle2d.lmp"),
             "-var", "data", data, "-var", "nsteps", str(steps), "-var", "xhi", str(xhi), "-log", "none"], cwd=work)
     if p.returncode != 0:
         sys.exit(f"LAMMPS failed:\n{p.stdout}\n{p.stderr}")
     m = re.search(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", p.stdout)
     loop, nsteps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3))
+    # the largest single process of the run (for 2 ranks: one rank, not their sum)
+    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1)) * 1024
     thermo = {}
     for line in p.stdout.splitlines():
         f = line.split()
         if len(f) == 6 and f[0].isdigit() and f[1] == str(atoms):
             thermo[int(f[0])] = (float(f[4]), float(f[5]))
-    return atoms * nsteps / loop, thermo
+    return atoms * nsteps / loop, thermo, rss
 
 
 def tribodem_thermo(mcap_path):
@@ -101,23 +103,27 @@ def main():
     subprocess.run([sys.executable, os.path.join(ROOT, "bench", "gen_lammps_data.py"), "400", "50", data], check=True)
     ron = scenario(400, 50, work)
     rates = {k: [] for k in ["lammps-1", "tribodem-1", "lammps-2", "tribodem-2"]}
-    rss = None
+    rss = {}
     thermo_lammps = None
     for rep in range(a.repeats):
         for ranks in (1, 2):
-            r, thermo = run_lammps(ranks, a.steps, data, 500.0, work)
+            r, thermo, mem = run_lammps(ranks, a.steps, data, 500.0, work)
             rates[f"lammps-{ranks}"].append(r)
+            rss[f"lammps-{ranks}"] = max(rss.get(f"lammps-{ranks}", 0), mem)
             thermo_lammps = thermo_lammps or thermo
-            t, rss, _ = run_tribodem(ron, ranks, a.steps, work)
+            t, mem, _ = run_tribodem(ron, ranks, a.steps, work)
             rates[f"tribodem-{ranks}"].append(t)
+            rss[f"tribodem-{ranks}"] = max(rss.get(f"tribodem-{ranks}", 0), mem)
             print(f"run {rep + 1}: LAMMPS {ranks} rank(s) {r / 1e6:6.2f} M, tribodem {ranks} thread(s) {t / 1e6:6.2f} M particle-steps/s", flush=True)
     med = {k: statistics.median(v) for k, v in rates.items()}
     print("\nmedian particle-steps/s (20,000 discs, %d steps, %d runs each)" % (a.steps, a.repeats))
     print(f"{'':10} {'LAMMPS':>10} {'tribodem':>10} {'ratio':>7}")
     for n in (1, 2):
         print(f"{n} core(s) {med[f'lammps-{n}'] / 1e6:9.2f}M {med[f'tribodem-{n}'] / 1e6:9.2f}M {med[f'tribodem-{n}'] / med[f'lammps-{n}']:7.2f}")
-    result = {"median": med, "runs": rates, "peak_rss_bytes_per_particle": rss / 20000}
-    print(f"tribodem peak memory: {rss / 20000:.0f} bytes per particle (max RSS / N)")
+    per_particle = {k: v / 20000 for k, v in rss.items()}
+    result = {"median": med, "runs": rates, "peak_rss_bytes_per_particle": per_particle}
+    print("peak memory, largest max RSS of the runs / N (bytes per particle; LAMMPS 2 ranks: one rank's):")
+    print("  " + ", ".join(f"{k} {v:.0f}" for k, v in sorted(per_particle.items())))
 
     # same physics: ycm and ymax at the thermo steps
     run_tribodem(ron, 2, a.steps, work, record=True)
