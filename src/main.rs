@@ -69,7 +69,8 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    fix_mmap_threshold();
+    // large blocks in mappings of their own (see the module for why)
+    tribodem_core::placement::fix_mmap_threshold();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run::run(args),
@@ -94,18 +95,6 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
-    }
-}
-
-/// glibc raises its mmap threshold each time a large block is freed, so after the first
-/// neighbour-list rebuild the list's arrays are allocated in the brk heap, which then
-/// fragments: 29.1 MB peak for the 20,000-disc benchmark instead of 23.2 MB. A fixed
-/// threshold keeps every block of 128 KiB or more in a mapping of its own, returned on free.
-fn fix_mmap_threshold() {
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    // SAFETY: mallopt only sets an allocator parameter; it is called before any thread starts.
-    unsafe {
-        libc::mallopt(libc::M_MMAP_THRESHOLD, 128 * 1024);
     }
 }
 

@@ -225,6 +225,7 @@ pub fn prepare(
             steps,
         },
     )?;
+    tribodem_core::placement::release_free_memory();
     Ok((scenario, experiment))
 }
 

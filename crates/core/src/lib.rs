@@ -7,6 +7,7 @@
 
 pub mod components;
 pub mod health;
+pub mod placement;
 pub mod recorder;
 pub mod resources;
 pub mod schedule;

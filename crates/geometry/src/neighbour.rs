@@ -200,6 +200,14 @@ impl NeighbourList {
         }
     }
 
+    /// Free the list before the last rebuild once its data are carried over: it is needed
+    /// again only at the next rebuild, which makes its own, and the memory it holds meanwhile
+    /// is part of the run's peak.
+    pub fn release_previous(&mut self) {
+        self.previous_offsets = Vec::new();
+        self.previous_partners = Vec::new();
+    }
+
     /// Carry per-contact data over the last rebuild: a pair present in both lists keeps its
     /// value, a new pair starts from `T::default()`. A merge over the sorted rows, no hashing.
     pub fn carry_over<T: Copy + Default + Send + Sync>(&self, old: &[T]) -> Vec<T> {

@@ -112,6 +112,7 @@ pub fn update_neighbours(
     c.partner_torque = Vec::new();
     c.rebuild_list(&store.position, &store.radius);
     c.history = c.neighbours.carry_over(&c.history);
+    c.neighbours.release_previous();
     let m = c.neighbours.len();
     c.force = vec![Vector::ZERO; m];
     c.partner_torque = vec![0.0; m];

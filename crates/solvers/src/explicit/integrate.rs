@@ -58,7 +58,8 @@ pub fn sync_into_store(
     let n = all.iter().len();
     let first_gather = store.len() != n;
     if first_gather {
-        store.resize(n);
+        // allocated together, not each in a mapping of its own: see `placement`
+        tribodem_core::placement::in_heap(|| store.resize(n));
     } else if sync.is_some_and(|s| !s.this_step) {
         // inside a run with only the built-in systems: nobody can have edited a particle
         return;
