@@ -3,7 +3,7 @@
 //!
 //! - By default glibc raises its mmap threshold each time a large block is freed, so after
 //!   the first neighbour-list rebuild the list's arrays are allocated in the brk heap, which
-//!   then fragments: 29.1 MB peak instead of 23.2 MB. [`fix_mmap_threshold`] keeps every
+//!   then fragments: 29,050 KiB peak instead of 23,400 KiB. [`fix_mmap_threshold`] keeps every
 //!   block of [`MMAP_THRESHOLD`] or more in a mapping of its own, returned on free.
 //! - But a block in a mapping of its own starts at the same offset in its page as every
 //!   other. The two dozen per-particle arrays, read together at the same index, then fall
