@@ -89,26 +89,19 @@ fn last_message(path: &std::path::Path, topic: &str) -> serde_json::Value {
     serde_json::from_slice(&m.data).unwrap()
 }
 
-/// Expected: b = √(4P'R/(πE*)) and p0 = 2P'/(πb) (SPEC.md HZ-5, Johnson ch. 4) for the
-/// load the DEM measures, with E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks).
-/// Tolerance: b and p0 within 4 %. SPEC.md gives 1e-3 for the analytic formulas and no DEM
-/// tolerance for a line contact; the lattice is discrete (b is five spacings here: the DEM
-/// gives −2.9 % on b, +2.9 % on p0 with the tributary-width fit; the point-sample fit of
-/// earlier builds gave −4.4 % and +3.1 %, −3.5 % and +2.6 % on a lattice twice as deep, −3.4 %
-/// and +2.0 % with 100× less bond bending stiffness: about 1 % each is the rigid floor and
-/// the bending, the rest the discreteness), and a wider contact would need a finer lattice
-/// than a test can run.
-#[test]
-fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
-    let dir = common::scratch("hertz-line");
-    let out = dir.join("hertz-line.mcap");
-    let scenario = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/bonded/hertz-line.ron"
-    );
-    let o = common::tribodem(&["run", scenario, "-q", "--out", out.to_str().unwrap()]);
+/// The DEM's (b, p0) on `/hertz/indenter` of a run of `scenario` against Hertz's for the
+/// load it measures: b = √(4P'R/(πE*)), p0 = 2P'/(πb) (SPEC.md HZ-5, Johnson ch. 4), with
+/// E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks). Returns the relative errors.
+fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> (f64, f64) {
+    let o = common::tribodem(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", common::text(&o));
-    let h = last_message(&out, "/hertz/indenter");
+    let h = last_message(out, "/hertz/indenter");
     let get = |k: &str| h[k].as_f64().unwrap_or(f64::NAN);
     let load = get("load");
     let e_star = get("effective_modulus");
@@ -122,7 +115,8 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
     assert!((get("max_pressure") - p0).abs() < 1e-9 * p0);
     let (b_dem, p0_dem) = (get("measured_contact_radius"), get("measured_max_pressure"));
     eprintln!(
-        "P' = {load:.1} N/m: b DEM {b_dem:.4e} m vs Hertz {b:.4e} m ({:+.1} %), p0 DEM {p0_dem:.4e} Pa vs Hertz {p0:.4e} Pa ({:+.1} %)",
+        "{}: P' = {load:.1} N/m: b DEM {b_dem:.4e} m vs Hertz {b:.4e} m ({:+.2} %), p0 DEM {p0_dem:.4e} Pa vs Hertz {p0:.4e} Pa ({:+.2} %)",
+        scenario.display(),
         100.0 * (b_dem / b - 1.0),
         100.0 * (p0_dem / p0 - 1.0)
     );
@@ -130,12 +124,64 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
         (1.5e4..2.0e4).contains(&load),
         "the cylinder is pressed to P' = {load} N/m"
     );
-    assert!(
-        (b_dem / b - 1.0).abs() < 0.04,
-        "b DEM {b_dem:e} vs Hertz {b:e}"
+    (b_dem / b - 1.0, p0_dem / p0 - 1.0)
+}
+
+/// Tolerance: b and p0 within 4 %. SPEC.md gives 1e-3 for the analytic formulas and no DEM
+/// tolerance for a line contact; the lattice is discrete (b is five spacings here: the DEM
+/// gives −2.9 % on b, +2.9 % on p0 with the tributary-width fit). The error is the
+/// discreteness: see the finer lattice below.
+#[test]
+fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
+    let dir = common::scratch("hertz-line");
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/bonded/hertz-line.ron"
     );
-    assert!(
-        (p0_dem / p0 - 1.0).abs() < 0.04,
-        "p0 DEM {p0_dem:e} vs Hertz {p0:e}"
+    let (b, p0) = hertz_line_errors(scenario.as_ref(), &dir.join("hertz-line.mcap"));
+    assert!(b.abs() < 0.04, "b {:+.2} % off Hertz", 100.0 * b);
+    assert!(p0.abs() < 0.04, "p0 {:+.2} % off Hertz", 100.0 * p0);
+}
+
+/// The same experiment on a lattice twice as fine (every length, the time step, the skin and
+/// the bond gap halved, twice the steps; the continuum is the same, since Kn = Ē* t does not
+/// depend on the disc size): b is eleven spacings, and the DEM comes within 1.5 % of Hertz
+/// (measured: b −0.71 %, p0 +1.08 %, against −2.9 % and +2.9 % on the bundled lattice).
+#[test]
+fn issue_hertz_line_contact_converges_on_a_finer_lattice() {
+    let dir = common::scratch("hertz-line-fine");
+    let bundled = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/bonded/hertz-line.ron"
     );
+    let mut text = std::fs::read_to_string(bundled).unwrap();
+    // the top of the finer lattice: 2 r + 95 rows × spacing × √3/2, and the same 20 nm gap
+    let top = 1e-5 + 95.0 * 1e-5 * 3f64.sqrt() / 2.0 + 2e-8;
+    for (from, to) in [
+        ("time_step: 2.0e-8", "time_step: 1.0e-8".to_string()),
+        ("skin: 1.0e-6", "skin: 0.5e-6".to_string()),
+        (
+            "columns: 80, rows: 48, spacing: 2.0e-05",
+            "columns: 160, rows: 96, spacing: 1.0e-05".to_string(),
+        ),
+        (
+            "radius: (1.0e-05, 1.0e-05)",
+            "radius: (5.0e-06, 5.0e-06)".to_string(),
+        ),
+        ("gap: 1.0e-6", "gap: 0.5e-6".to_string()),
+        (
+            "position: (8.0e-4, 0.10083408387955738)",
+            format!("position: (8.0e-4, {:?})", 0.1 + top),
+        ),
+        ("steps: 15000", "steps: 30000".to_string()),
+        ("state_interval: 5000", "state_interval: 30000".to_string()),
+    ] {
+        assert!(text.contains(from), "the bundled scenario has `{from}`");
+        text = text.replace(from, &to);
+    }
+    let scenario = dir.join("hertz-line-fine.ron");
+    std::fs::write(&scenario, text).unwrap();
+    let (b, p0) = hertz_line_errors(&scenario, &dir.join("hertz-line-fine.mcap"));
+    assert!(b.abs() < 0.015, "b {:+.2} % off Hertz", 100.0 * b);
+    assert!(p0.abs() < 0.015, "p0 {:+.2} % off Hertz", 100.0 * p0);
 }
