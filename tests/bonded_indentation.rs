@@ -129,8 +129,8 @@ fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> (f64,
 
 /// Tolerance: b and p0 within 4 %. SPEC.md gives 1e-3 for the analytic formulas and no DEM
 /// tolerance for a line contact; the lattice is discrete (b is five spacings here: the DEM
-/// gives −2.9 % on b, +2.9 % on p0 with the tributary-width fit). The error is the
-/// discreteness: see the finer lattice below.
+/// gives −2.9 % on b, +2.9 % on p0 with the tributary-width fit). Most of the error is
+/// the discreteness: see the finer lattice below.
 #[test]
 fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
     let dir = common::scratch("hertz-line");
@@ -146,9 +146,10 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
 /// The same experiment on a lattice twice as fine (every length, the time step, the skin and
 /// the bond gap halved, twice the steps; the continuum is the same, since Kn = Ē* t does not
 /// depend on the disc size): b is eleven spacings, and the DEM comes within 1.5 % of Hertz
-/// (measured: b −0.71 %, p0 +1.08 %, against −2.9 % and +2.9 % on the bundled lattice).
+/// (measured: b −0.71 %, p0 +1.08 %, against −2.9 % and +2.9 % on the bundled lattice; a
+/// lattice three times as fine gives −1.22 % and +1.18 %, so 1.5 % is the level, not a trend).
 #[test]
-fn issue_hertz_line_contact_converges_on_a_finer_lattice() {
+fn issue_hertz_line_contact_on_a_finer_lattice_is_within_1_5_percent_of_hertz() {
     let dir = common::scratch("hertz-line-fine");
     let bundled = concat!(
         env!("CARGO_MANIFEST_DIR"),
