@@ -117,6 +117,8 @@ pub fn sync_into_store(
 
 /// First half: v ← v + F/m·h/2 and x ← x + v·h for free particles; prescribed particles move
 /// with their velocity. The work of gravity and applied forces is booked here (Δx = v·h).
+/// The contact and bond force accumulators are zeroed in the same pass (for the explicit
+/// solver this replaces `clear_forces`, a pass of its own).
 pub fn integrate_first_half(
     config: Res<IntegratorConfig>,
     mut store: ResMut<ParticleStore>,
@@ -134,6 +136,8 @@ pub fn integrate_first_half(
         applied,
         total_force,
         total_torque,
+        force,
+        torque,
         ..
     } = &mut *store;
     let split = min_split(position.len());
@@ -142,9 +146,16 @@ pub fn integrate_first_half(
         .zip(velocity.par_chunks_mut(CHUNK))
         .zip(angle.par_chunks_mut(CHUNK))
         .zip(angular_velocity.par_chunks_mut(CHUNK))
+        .zip(
+            force
+                .par_chunks_mut(CHUNK)
+                .zip(torque.par_chunks_mut(CHUNK)),
+        )
         .with_min_len(split)
         .enumerate()
-        .map(|(c, (((xs, vs), angles), ws))| {
+        .map(|(c, ((((xs, vs), angles), ws), (fs, ts)))| {
+            fs.fill(Vector::ZERO);
+            ts.fill(0.0);
             let mut work = 0.0;
             for (k, (((x, v), a), w)) in xs.iter_mut().zip(vs).zip(angles).zip(ws).enumerate() {
                 let i = c * CHUNK + k;

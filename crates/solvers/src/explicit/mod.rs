@@ -84,7 +84,7 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
             .chain()
             .in_set(StepSystems::NeighbourSearch),
     );
-    schedule.add_systems(contacts::clear_forces.in_set(StepSystems::ClearForces));
+    // the first half-kick zeroes the force accumulators (no `clear_forces` pass)
     schedule.add_systems(
         (
             contacts::particle_contact_forces,
