@@ -298,10 +298,15 @@ pub fn particle_contact_forces(
 
 /// Force and torque (N, N·m) on particle p from the contacts in which it is the partner,
 /// summed in contact-index order (so the sum does not depend on the thread count); for
-/// solvers that add no reaction in their kernel (the contact dynamics solver).
+/// solvers that add no reaction in their kernel (the contact dynamics solver). It reads the
+/// reverse index, which the list builds only with `keep_incoming` (as the scenario builder
+/// sets it for that solver); without it the sum is zero.
 #[inline]
 pub fn incoming_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64) {
     let n = &contacts.neighbours;
+    if n.incoming_offsets.len() <= p + 1 {
+        return (Vector::ZERO, 0.0);
+    }
     sum_reactions(contacts, &n.incoming_offsets, &n.incoming, p)
 }
 
