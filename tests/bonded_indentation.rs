@@ -4,7 +4,7 @@
 //! top-coat particle spacing (SPEC.md §3.2: for a 2D line contact check b, not δ). And on a
 //! regular bonded lattice whose elastic constants are known (`scenarios/bonded/hertz-line.ron`,
 //! SPEC.md BPM-5), the DEM's half-width and peak pressure, recorded beside Hertz's, agree
-//! with Hertz to a few per cent.
+//! with Hertz to a few per cent and converge to it as the lattice is refined.
 
 mod common;
 use tribodem_core::*;
@@ -89,10 +89,20 @@ fn last_message(path: &std::path::Path, topic: &str) -> serde_json::Value {
     serde_json::from_slice(&m.data).unwrap()
 }
 
-/// The DEM's (b, p0) on `/hertz/indenter` of a run of `scenario` against Hertz's for the
+/// The DEM's contact on `/hertz/indenter` of a run of `scenario` against Hertz's for the
 /// load it measures: b = √(4P'R/(πE*)), p0 = 2P'/(πb) (SPEC.md HZ-5, Johnson ch. 4), with
-/// E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks). Returns the relative errors.
-fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> (f64, f64) {
+/// E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks).
+struct LineErrors {
+    /// Relative error of the fitted half-width (`measured_contact_radius`).
+    b_fit: f64,
+    /// Relative error of the fitted peak pressure (`measured_max_pressure`).
+    p0_fit: f64,
+    /// Relative error of the half-width from the forces' second moment
+    /// (`measured_contact_radius_moment`, no fit).
+    b_moment: f64,
+}
+
+fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> LineErrors {
     let o = common::tribodem(&[
         "run",
         scenario.to_str().unwrap(),
@@ -113,48 +123,49 @@ fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> (f64,
     let p0 = 2.0 * load / (std::f64::consts::PI * b);
     assert!((get("contact_radius") - b).abs() < 1e-9 * b);
     assert!((get("max_pressure") - p0).abs() < 1e-9 * p0);
-    let (b_dem, p0_dem) = (get("measured_contact_radius"), get("measured_max_pressure"));
+    let errors = LineErrors {
+        b_fit: get("measured_contact_radius") / b - 1.0,
+        p0_fit: get("measured_max_pressure") / p0 - 1.0,
+        b_moment: get("measured_contact_radius_moment") / b - 1.0,
+    };
     eprintln!(
-        "{}: P' = {load:.1} N/m: b DEM {b_dem:.4e} m vs Hertz {b:.4e} m ({:+.2} %), p0 DEM {p0_dem:.4e} Pa vs Hertz {p0:.4e} Pa ({:+.2} %)",
+        "{}: P' = {load:.1} N/m, Hertz b = {b:.4e} m, p0 = {p0:.4e} Pa; DEM: b fitted {:+.2} %, p0 fitted {:+.2} %, b from the second moment {:+.2} %",
         scenario.display(),
-        100.0 * (b_dem / b - 1.0),
-        100.0 * (p0_dem / p0 - 1.0)
+        100.0 * errors.b_fit,
+        100.0 * errors.p0_fit,
+        100.0 * errors.b_moment
     );
     assert!(
         (1.5e4..2.0e4).contains(&load),
         "the cylinder is pressed to P' = {load} N/m"
     );
-    (b_dem / b - 1.0, p0_dem / p0 - 1.0)
+    errors
 }
 
-/// Tolerance: b and p0 within 4 %. SPEC.md gives 1e-3 for the analytic formulas and no DEM
-/// tolerance for a line contact; the lattice is discrete (b is five spacings here: the DEM
-/// gives −2.9 % on b, +2.9 % on p0 with the tributary-width fit). Most of the error is
-/// the discreteness: see the finer lattice below.
+/// The bundled lattice (`scenarios/bonded/hertz-line.ron`, b ≈ 5.4 spacings) and the same
+/// experiment on a lattice twice as fine (every length, the time step, the skin and the bond
+/// gap halved, twice the steps; the continuum is the same, since Kn = Ē* t does not depend
+/// on the disc size): the DEM's contact converges to Hertz's as the spacing s shrinks.
+///
+/// Tolerances. Bundled lattice: b and p0 fitted within 4 % (measured −2.93 %, +2.91 %), b
+/// from the forces' second moment within 3 % (measured −2.39 %). Twice as fine: fitted b
+/// and p0 within 1.5 % (−0.71 %, +1.08 %); the moment's b is closer by at least a third
+/// (−1.26 %: first order in s, as a surface sampled at spacing s is), and the first-order
+/// Richardson extrapolation to s → 0, 2 e(s/2) − e(s), is within SPEC.md's DEM tolerance of
+/// 0.5 % (HZ-2; measured −0.13 %). A lattice three times as fine gives −0.93 % (README).
 #[test]
-fn issue_hertz_line_contact_on_a_bonded_lattice_is_recorded_beside_hertz() {
+fn issue_hertz_line_contact_on_a_bonded_lattice_converges_to_hertz() {
     let dir = common::scratch("hertz-line");
-    let scenario = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/bonded/hertz-line.ron"
-    );
-    let (b, p0) = hertz_line_errors(scenario.as_ref(), &dir.join("hertz-line.mcap"));
-    assert!(b.abs() < 0.04, "b {:+.2} % off Hertz", 100.0 * b);
-    assert!(p0.abs() < 0.04, "p0 {:+.2} % off Hertz", 100.0 * p0);
-}
-
-/// The same experiment on a lattice twice as fine (every length, the time step, the skin and
-/// the bond gap halved, twice the steps; the continuum is the same, since Kn = Ē* t does not
-/// depend on the disc size): b is eleven spacings, and the DEM comes within 1.5 % of Hertz
-/// (measured: b −0.71 %, p0 +1.08 %, against −2.9 % and +2.9 % on the bundled lattice; a
-/// lattice three times as fine gives −1.22 % and +1.18 %, so 1.5 % is the level, not a trend).
-#[test]
-fn issue_hertz_line_contact_on_a_finer_lattice_is_within_1_5_percent_of_hertz() {
-    let dir = common::scratch("hertz-line-fine");
     let bundled = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/bonded/hertz-line.ron"
     );
+    let coarse = hertz_line_errors(bundled.as_ref(), &dir.join("hertz-line.mcap"));
+    let pct = |e: f64| format!("{:+.2} %", 100.0 * e);
+    assert!(coarse.b_fit.abs() < 0.04, "b {}", pct(coarse.b_fit));
+    assert!(coarse.p0_fit.abs() < 0.04, "p0 {}", pct(coarse.p0_fit));
+    assert!(coarse.b_moment.abs() < 0.03, "b {}", pct(coarse.b_moment));
+
     let mut text = std::fs::read_to_string(bundled).unwrap();
     // the top of the finer lattice: 2 r + 95 rows × spacing × √3/2, and the same 20 nm gap
     let top = 1e-5 + 95.0 * 1e-5 * 3f64.sqrt() / 2.0 + 2e-8;
@@ -182,7 +193,19 @@ fn issue_hertz_line_contact_on_a_finer_lattice_is_within_1_5_percent_of_hertz() 
     }
     let scenario = dir.join("hertz-line-fine.ron");
     std::fs::write(&scenario, text).unwrap();
-    let (b, p0) = hertz_line_errors(&scenario, &dir.join("hertz-line-fine.mcap"));
-    assert!(b.abs() < 0.015, "b {:+.2} % off Hertz", 100.0 * b);
-    assert!(p0.abs() < 0.015, "p0 {:+.2} % off Hertz", 100.0 * p0);
+    let fine = hertz_line_errors(&scenario, &dir.join("hertz-line-fine.mcap"));
+    assert!(fine.b_fit.abs() < 0.015, "b {}", pct(fine.b_fit));
+    assert!(fine.p0_fit.abs() < 0.015, "p0 {}", pct(fine.p0_fit));
+    assert!(
+        fine.b_moment.abs() < 0.67 * coarse.b_moment.abs(),
+        "b {} on the finer lattice against {} on the bundled one",
+        pct(fine.b_moment),
+        pct(coarse.b_moment)
+    );
+    let extrapolated = 2.0 * fine.b_moment - coarse.b_moment;
+    assert!(
+        extrapolated.abs() < 0.005,
+        "b extrapolated to zero spacing: {}",
+        pct(extrapolated)
+    );
 }

@@ -165,6 +165,11 @@ pub struct LineProfile {
     pub max_pressure: f64,
     /// Load per unit length P' = Σf/t (N/m).
     pub load: f64,
+    /// Half-width b (m) from the second moment of the forces alone, no fit: a Hertz
+    /// pressure p0 √(1 − x²/b²) has ∫x²p dx / ∫p dx = b²/4, so b = 2 √(σ² − s²/12), with σ²
+    /// the force-weighted variance of the contact positions and s²/12 Sheppard's correction
+    /// for sampling at spacing s (tributary widths; within 0.05 % of b for b ≥ 5 s).
+    pub moment_half_width: f64,
 }
 
 /// The minimum of `f` on [lo, hi] by golden section (`iterations` steps).
@@ -259,11 +264,17 @@ pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LinePro
         40,
     );
     let half_width = best_width(centre);
+    let variance = loaded
+        .iter()
+        .map(|p| p.1 * (p.0 - mean).powi(2))
+        .sum::<f64>()
+        / total;
     Some(LineProfile {
         centre,
         half_width,
         max_pressure: fit(centre, half_width).1 / (spacing * thickness),
         load: total / thickness,
+        moment_half_width: 2.0 * (variance - spacing * spacing / 12.0).max(0.0).sqrt(),
     })
 }
 
@@ -299,6 +310,7 @@ mod tests {
         let fit = fit_line_profile(&points, t).unwrap();
         assert!((fit.half_width - b).abs() < 1e-3 * b, "{fit:?}");
         assert!((fit.max_pressure - p0).abs() < 1e-3 * p0, "{fit:?}");
+        assert!((fit.moment_half_width - b).abs() < 1e-3 * b, "{fit:?}");
         // Hertz's P' = π p0 b / 2: the widths tile the contact, so the sum is exact
         assert!((fit.load - std::f64::consts::PI * p0 * b / 2.0).abs() < 1e-9 * fit.load);
         assert!(fit_line_profile(&points[..2], t).is_none());

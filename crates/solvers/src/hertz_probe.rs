@@ -3,7 +3,9 @@
 //! next to the measured `/bodies/BODY` (SPEC.md §3.1–3.2). For a line contact the DEM's own
 //! half-width and peak pressure are recorded beside them (`measured_contact_radius`,
 //! `measured_max_pressure`): the Hertz profile fitted to the normal forces of the contacts
-//! that carry the body ([`tribodem_contact_laws::hertz::fit_line_profile`]).
+//! that carry the body ([`tribodem_contact_laws::hertz::fit_line_profile`]), and the
+//! half-width from the second moment of those forces, no fit
+//! (`measured_contact_radius_moment`, [`LineProfile::moment_half_width`]).
 
 use bevy_ecs::prelude::*;
 use tribodem_contact_laws::hertz::{analyse, fit_line_profile, HertzGeometry, LineProfile};
@@ -87,6 +89,10 @@ pub fn record_hertz_predictions(
                 (
                     "measured_max_pressure",
                     measured.map_or(f64::NAN, |m| m.max_pressure),
+                ),
+                (
+                    "measured_contact_radius_moment",
+                    measured.map_or(f64::NAN, |m| m.moment_half_width),
                 ),
             ],
         );
