@@ -68,6 +68,21 @@ def run_lammps(ranks, steps, data, xhi, work):
     return atoms * nsteps / loop, thermo, rss
 
 
+def ensure_mcap():
+    """Python's `mcap` reader, installed from PyPI when missing; False if that fails."""
+    try:
+        import mcap  # noqa: F401
+        return True
+    except ImportError:
+        print("installing Python's mcap (the independent reader of the physics check) ...", flush=True)
+        subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "mcap"])
+        try:
+            import mcap  # noqa: F401
+            return True
+        except ImportError:
+            return False
+
+
 def tribodem_thermo(mcap_path):
     """Centre-of-mass height and top of the pile (max y + r... LAMMPS bound(ymax) is max y) per frame."""
     import base64, struct
@@ -126,15 +141,18 @@ def main():
     print("  " + ", ".join(f"{k} {v:.0f}" for k, v in sorted(per_particle.items())))
 
     # same physics: ycm and ymax at the thermo steps
-    run_tribodem(ron, 2, a.steps, work, record=True)
-    ours = tribodem_thermo(os.path.join(work, "tribodem.mcap"))
-    print("\nstep    ycm LAMMPS  ycm tribodem   ymax LAMMPS  ymax tribodem")
     physics = []
-    for step in sorted(thermo_lammps):
-        if step in ours:
-            (yl, ml), (yt, mt) = thermo_lammps[step], ours[step]
-            print(f"{step:6d} {yl:11.4f} {yt:13.4f} {ml:13.4f} {mt:14.4f}")
-            physics.append({"step": step, "ycm_lammps": yl, "ycm_tribodem": yt, "ymax_lammps": ml, "ymax_tribodem": mt})
+    if ensure_mcap():
+        run_tribodem(ron, 2, a.steps, work, record=True)
+        ours = tribodem_thermo(os.path.join(work, "tribodem.mcap"))
+        print("\nstep    ycm LAMMPS  ycm tribodem   ymax LAMMPS  ymax tribodem")
+        for step in sorted(thermo_lammps):
+            if step in ours:
+                (yl, ml), (yt, mt) = thermo_lammps[step], ours[step]
+                print(f"{step:6d} {yl:11.4f} {yt:13.4f} {ml:13.4f} {mt:14.4f}")
+                physics.append({"step": step, "ycm_lammps": yl, "ycm_tribodem": yt, "ymax_lammps": ml, "ymax_tribodem": mt})
+    else:
+        print("\nphysics check skipped: Python's mcap could not be installed (pip install mcap)")
     result["physics"] = physics
 
     if not a.skip_scaling:
