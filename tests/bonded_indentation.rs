@@ -100,6 +100,9 @@ struct LineErrors {
     /// Relative error of the half-width from the forces' second moment
     /// (`measured_contact_radius_moment`, no fit).
     b_moment: f64,
+    /// Relative error of the peak pressure from the most loaded disc
+    /// (`measured_max_pressure_peak`, no fit).
+    p0_peak: f64,
 }
 
 fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> LineErrors {
@@ -127,13 +130,15 @@ fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> LineE
         b_fit: get("measured_contact_radius") / b - 1.0,
         p0_fit: get("measured_max_pressure") / p0 - 1.0,
         b_moment: get("measured_contact_radius_moment") / b - 1.0,
+        p0_peak: get("measured_max_pressure_peak") / p0 - 1.0,
     };
     eprintln!(
-        "{}: P' = {load:.1} N/m, Hertz b = {b:.4e} m, p0 = {p0:.4e} Pa; DEM: b fitted {:+.2} %, p0 fitted {:+.2} %, b from the second moment {:+.2} %",
+        "{}: P' = {load:.1} N/m, Hertz b = {b:.4e} m, p0 = {p0:.4e} Pa; DEM: b fitted {:+.2} %, p0 fitted {:+.2} %, b from the second moment {:+.2} %, p0 from the most loaded disc {:+.2} %",
         scenario.display(),
         100.0 * errors.b_fit,
         100.0 * errors.p0_fit,
-        100.0 * errors.b_moment
+        100.0 * errors.b_moment,
+        100.0 * errors.p0_peak
     );
     assert!(
         (1.5e4..2.0e4).contains(&load),
@@ -147,12 +152,14 @@ fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> LineE
 /// gap halved, twice the steps; the continuum is the same, since Kn = Ē* t does not depend
 /// on the disc size): the DEM's contact converges to Hertz's as the spacing s shrinks.
 ///
-/// Tolerances. Bundled lattice: b and p0 fitted within 4 % (measured −2.93 %, +2.91 %), b
-/// from the forces' second moment within 3 % (measured −2.39 %). Twice as fine: fitted b
-/// and p0 within 1.5 % (−0.71 %, +1.08 %); the moment's b is closer by at least a third
-/// (−1.26 %: first order in s, as a surface sampled at spacing s is), and the first-order
-/// Richardson extrapolation to s → 0, 2 e(s/2) − e(s), is within SPEC.md's DEM tolerance of
-/// 0.5 % (HZ-2; measured −0.13 %). A lattice three times as fine gives −0.93 % (README).
+/// Tolerances. Bundled lattice: b and p0 fitted within 4 % (measured −2.93 %, +2.91 %); b
+/// from the forces' second moment and p0 from the most loaded disc, which need no fit,
+/// within 3 % (measured −2.39 %, +1.57 %). Twice as fine: fitted b and p0 within 1.5 %
+/// (−0.71 %, +1.08 %); the fit-free b and p0 closer to Hertz by at least a third (−1.26 %,
+/// +0.84 %: first order in s, as a surface sampled at spacing s is), and their first-order
+/// Richardson extrapolation to s → 0, 2 e(s/2) − e(s), within SPEC.md's DEM tolerance of
+/// 0.5 % (HZ-2; measured −0.13 %, +0.11 %). A lattice three times as fine gives −0.93 % and
+/// +0.67 % (README).
 #[test]
 fn issue_hertz_line_contact_on_a_bonded_lattice_converges_to_hertz() {
     let dir = common::scratch("hertz-line");
@@ -165,6 +172,7 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_converges_to_hertz() {
     assert!(coarse.b_fit.abs() < 0.04, "b {}", pct(coarse.b_fit));
     assert!(coarse.p0_fit.abs() < 0.04, "p0 {}", pct(coarse.p0_fit));
     assert!(coarse.b_moment.abs() < 0.03, "b {}", pct(coarse.b_moment));
+    assert!(coarse.p0_peak.abs() < 0.03, "p0 {}", pct(coarse.p0_peak));
 
     let mut text = std::fs::read_to_string(bundled).unwrap();
     // the top of the finer lattice: 2 r + 95 rows × spacing × √3/2, and the same 20 nm gap
@@ -196,16 +204,21 @@ fn issue_hertz_line_contact_on_a_bonded_lattice_converges_to_hertz() {
     let fine = hertz_line_errors(&scenario, &dir.join("hertz-line-fine.mcap"));
     assert!(fine.b_fit.abs() < 0.015, "b {}", pct(fine.b_fit));
     assert!(fine.p0_fit.abs() < 0.015, "p0 {}", pct(fine.p0_fit));
-    assert!(
-        fine.b_moment.abs() < 0.67 * coarse.b_moment.abs(),
-        "b {} on the finer lattice against {} on the bundled one",
-        pct(fine.b_moment),
-        pct(coarse.b_moment)
-    );
-    let extrapolated = 2.0 * fine.b_moment - coarse.b_moment;
-    assert!(
-        extrapolated.abs() < 0.005,
-        "b extrapolated to zero spacing: {}",
-        pct(extrapolated)
-    );
+    for (what, c, f) in [
+        ("b (second moment)", coarse.b_moment, fine.b_moment),
+        ("p0 (most loaded disc)", coarse.p0_peak, fine.p0_peak),
+    ] {
+        assert!(
+            f.abs() < 0.67 * c.abs(),
+            "{what}: {} on the finer lattice against {} on the bundled one",
+            pct(f),
+            pct(c)
+        );
+        let extrapolated = 2.0 * f - c;
+        assert!(
+            extrapolated.abs() < 0.005,
+            "{what} extrapolated to zero spacing: {}",
+            pct(extrapolated)
+        );
+    }
 }

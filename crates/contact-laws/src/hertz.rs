@@ -170,6 +170,11 @@ pub struct LineProfile {
     /// the force-weighted variance of the contact positions and s²/12 Sheppard's correction
     /// for sampling at spacing s (tributary widths; within 0.05 % of b for b ≥ 5 s).
     pub moment_half_width: f64,
+    /// Peak pressure p0 (Pa) from the most loaded contact alone, no fit: its force over its
+    /// tributary area s·t, divided by the mean of the Hertz shape √(1 − x²/b²) over its
+    /// width (at the fitted centre, with `moment_half_width`; a correction of 0.14 % at
+    /// b = 5.4 s, less on finer samplings).
+    pub peak_max_pressure: f64,
 }
 
 /// The minimum of `f` on [lo, hi] by golden section (`iterations` steps).
@@ -269,12 +274,19 @@ pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LinePro
         .map(|p| p.1 * (p.0 - mean).powi(2))
         .sum::<f64>()
         / total;
+    let moment_half_width = 2.0 * (variance - spacing * spacing / 12.0).max(0.0).sqrt();
+    let peak = loaded
+        .iter()
+        .copied()
+        .fold((0.0, 0.0), |best, p| if p.1 > best.1 { p } else { best });
+    let peak_shape = tributary_mean(peak.0 - centre, moment_half_width, spacing);
     Some(LineProfile {
         centre,
         half_width,
         max_pressure: fit(centre, half_width).1 / (spacing * thickness),
         load: total / thickness,
-        moment_half_width: 2.0 * (variance - spacing * spacing / 12.0).max(0.0).sqrt(),
+        moment_half_width,
+        peak_max_pressure: peak.1 / (spacing * thickness * peak_shape.max(1e-300)),
     })
 }
 
@@ -311,6 +323,7 @@ mod tests {
         assert!((fit.half_width - b).abs() < 1e-3 * b, "{fit:?}");
         assert!((fit.max_pressure - p0).abs() < 1e-3 * p0, "{fit:?}");
         assert!((fit.moment_half_width - b).abs() < 1e-3 * b, "{fit:?}");
+        assert!((fit.peak_max_pressure - p0).abs() < 1e-3 * p0, "{fit:?}");
         // Hertz's P' = π p0 b / 2: the widths tile the contact, so the sum is exact
         assert!((fit.load - std::f64::consts::PI * p0 * b / 2.0).abs() < 1e-9 * fit.load);
         assert!(fit_line_profile(&points[..2], t).is_none());

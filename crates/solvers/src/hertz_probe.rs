@@ -4,8 +4,9 @@
 //! half-width and peak pressure are recorded beside them (`measured_contact_radius`,
 //! `measured_max_pressure`): the Hertz profile fitted to the normal forces of the contacts
 //! that carry the body ([`tribodem_contact_laws::hertz::fit_line_profile`]), and the
-//! half-width from the second moment of those forces, no fit
-//! (`measured_contact_radius_moment`, [`LineProfile::moment_half_width`]).
+//! half-width from the second moment of those forces and the peak pressure from the most
+//! loaded contact, no fit (`measured_contact_radius_moment`, `measured_max_pressure_peak`:
+//! [`LineProfile::moment_half_width`], [`LineProfile::peak_max_pressure`]).
 
 use bevy_ecs::prelude::*;
 use tribodem_contact_laws::hertz::{analyse, fit_line_profile, HertzGeometry, LineProfile};
@@ -93,6 +94,10 @@ pub fn record_hertz_predictions(
                 (
                     "measured_contact_radius_moment",
                     measured.map_or(f64::NAN, |m| m.moment_half_width),
+                ),
+                (
+                    "measured_max_pressure_peak",
+                    measured.map_or(f64::NAN, |m| m.peak_max_pressure),
                 ),
             ],
         );
