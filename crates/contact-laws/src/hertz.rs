@@ -216,7 +216,9 @@ fn tributary_mean(x: f64, b: f64, s: f64) -> f64 {
 /// its tributary width (the mean spacing s of the loaded contacts): the amplitude is linear for each
 /// (x_c, b); b is searched over [d/2, d + 2s] (d: the farthest loaded contact from x_c, s:
 /// the mean spacing) on a grid and by golden section, x_c by golden section within half a
-/// spacing of the force-weighted mean. None with fewer than 3 contacts.
+/// spacing of the force-weighted mean. Beside the fit, the half-width from the forces'
+/// second moment and the peak pressure from the most loaded contact, which need none.
+/// None with fewer than 3 contacts.
 pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LineProfile> {
     let loaded: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.1 > 0.0).collect();
     if loaded.len() < 3 || thickness <= 0.0 {
@@ -278,7 +280,8 @@ pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LinePro
     let peak = loaded
         .iter()
         .copied()
-        .fold((0.0, 0.0), |best, p| if p.1 > best.1 { p } else { best });
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or_default();
     let peak_shape = tributary_mean(peak.0 - centre, moment_half_width, spacing);
     Some(LineProfile {
         centre,
