@@ -87,8 +87,8 @@ fn restore(
     {
         let mut store = world.resource_mut::<ParticleStore>();
         for (i, (f, t)) in loads.into_iter().enumerate().take(store.len()) {
-            store.total_force[i] = f;
-            store.total_torque[i] = t;
+            store.force[i] = f;
+            store.torque[i] = t;
         }
     }
     // drives as the stage plan had them at this step, with their start and last reaction

@@ -169,11 +169,7 @@ fn contact_reactions_balance_across_the_kernels_work_items() {
             )
             .unwrap();
             e.simulation.run(3, |_| {});
-            e.simulation
-                .world
-                .resource::<ParticleStore>()
-                .total_force
-                .clone()
+            e.simulation.world.resource::<ParticleStore>().force.clone()
         })
         .collect();
     assert_eq!(forces[0], forces[1], "1 and 2 threads");

@@ -2,7 +2,7 @@
 //! a rigid body (indenter, bead, ball) is a particle with a [`RigidBody`] and a [`Drive`];
 //! a wall is an entity with a [`Wall`]; a bond is an entity with a [`Bond`]. Forces and
 //! torques are solver output and stay in the solver's arrays
-//! ([`crate::ParticleStore::total_force`], `total_torque`, indexed by [`ParticleId`]), not
+//! ([`crate::ParticleStore::force`], `torque`, indexed by [`ParticleId`]), not
 //! in components: two components cost 40 B per particle, a tenth of the memory budget.
 
 use bevy_ecs::prelude::*;

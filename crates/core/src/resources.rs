@@ -133,6 +133,14 @@ impl PairTable {
         }
     }
 
+    /// The index of the law that acts between every pair of particles, where one does (a
+    /// single pair law and no per-group laws: most scenarios); the contact kernel then looks
+    /// up no materials per pair.
+    pub fn uniform_law(&self) -> Option<usize> {
+        let first = *self.table.first()?;
+        (!self.has_groups() && self.table.iter().all(|&k| k == first)).then_some(first as usize)
+    }
+
     /// The law between materials a and b (particles of different groups, or a wall).
     #[inline]
     pub fn law(&self, a: u16, b: u16) -> &dyn ContactLaw {
@@ -193,19 +201,22 @@ pub struct ParticleStore {
     /// has had one (most runs: 16 B per particle saved). Read with [`Self::applied`] or
     /// `applied.get(i)`, written with [`Self::set_applied`].
     pub applied: Vec<Vector>,
-    /// Total force at the end of the last step: contacts, bonds, gravity, applied and
-    /// damping (N); what the first half-kick uses, and what the particle frames record.
-    pub total_force: Vec<Vector>,
-    /// Total torque at the end of the last step (N·m).
-    pub total_torque: Vec<f64>,
     /// 1 / the mass seen by contacts (1/kg): 1 / mass for free particles, 0 for fixed and
     /// kinematic ones (an infinite mass).
     pub inverse_mass: Vec<f64>,
+    /// 1 / the moment of inertia (1/(kg·m²)) of free particles, 0 for the others: the
+    /// half-kicks multiply by it (a division per particle and half-kick saved).
+    pub inverse_inertia: Vec<f64>,
     /// Material indices.
     pub material: Vec<u16>,
-    /// Contact + bond force this step (N).
+    /// Force on each particle (N). Between steps: the total of the last step (contacts,
+    /// bonds, gravity, applied and damping), which the first half-kick uses and the particle
+    /// frames record. During a step, from the first half-kick (which zeroes it) to the
+    /// second: the contact and bond forces summed so far. One array for both saves 16 B per
+    /// particle and a stream of memory in both half-kicks.
     pub force: Vec<Vector>,
-    /// Contact + bond torque this step (N·m).
+    /// Torque on each particle (N·m), as `force`: the total between steps, the contact and
+    /// bond torques during one.
     pub torque: Vec<f64>,
 }
 
@@ -215,6 +226,7 @@ impl ParticleStore {
         self.motion[i] = motion;
         let free = motion.is_free();
         self.inverse_mass[i] = if free { 1.0 / self.mass[i] } else { 0.0 };
+        self.inverse_inertia[i] = if free { 1.0 / self.inertia[i] } else { 0.0 };
     }
 
     /// The applied force on particle i (N).
@@ -256,9 +268,8 @@ impl ParticleStore {
         if !self.applied.is_empty() {
             self.applied.resize(n, Vector::ZERO);
         }
-        self.total_force.resize(n, Vector::ZERO);
-        self.total_torque.resize(n, 0.0);
         self.inverse_mass.resize(n, 0.0);
+        self.inverse_inertia.resize(n, 0.0);
         self.material.resize(n, 0);
         self.force.resize(n, Vector::ZERO);
         self.torque.resize(n, 0.0);

@@ -118,7 +118,20 @@ impl Simulation {
         steps: u64,
         progress: &mut impl FnMut(&SimulationClock),
     ) -> RunOutcome {
+        let awake = KeepAwake::new(&self.pool);
+        let outcome = self.steps_in_pool(steps, progress, &awake);
+        awake.stop();
+        outcome
+    }
+
+    fn steps_in_pool(
+        &mut self,
+        steps: u64,
+        progress: &mut impl FnMut(&SimulationClock),
+        awake: &KeepAwake,
+    ) -> RunOutcome {
         for k in 0..steps {
+            awake.arm(&self.pool);
             self.mirror_this_step(k == 0 || k + 1 == steps);
             self.run_schedule();
             let clock = self.clock();
@@ -159,4 +172,87 @@ impl Simulation {
             None => Ok(()),
         }
     }
+}
+
+/// Keeps the pool's other workers looking for work through a run, so that each parallel loop
+/// of a step finds them awake. A step runs several short parallel loops with serial work in
+/// between; left alone, rayon puts an idle worker to sleep within microseconds, and waking it
+/// for the next loop took about a quarter of a 20,000-disc step on two threads (BENCHMARKS.md,
+/// "Where the second thread's time goes"). Only the timing changes: the work items, and so
+/// the results, stay the same.
+///
+/// Each other worker runs a spinner that executes whatever parallel work appears
+/// (`rayon::yield_now`). A spinner gives up after [`KeepAwake::IDLE`] without work (a long
+/// serial stretch, such as writing a recording chunk, or a spinner that a busy worker picked
+/// up while it waited inside a loop: there it would hold up that loop), and the next step
+/// starts new ones.
+struct KeepAwake {
+    state: std::sync::Arc<AwakeState>,
+    others: usize,
+}
+
+#[derive(Default)]
+struct AwakeState {
+    stop: std::sync::atomic::AtomicBool,
+    /// Spinners started (or about to start) and not yet finished.
+    live: std::sync::atomic::AtomicUsize,
+}
+
+thread_local! {
+    static SPINNING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+impl KeepAwake {
+    /// How long a spinner waits for work before it lets its worker sleep.
+    const IDLE: std::time::Duration = std::time::Duration::from_micros(500);
+
+    fn new(pool: &rayon::ThreadPool) -> Self {
+        Self {
+            state: Default::default(),
+            others: pool.current_num_threads().saturating_sub(1),
+        }
+    }
+
+    /// Start a spinner on every other worker, unless they still have theirs.
+    fn arm(&self, pool: &rayon::ThreadPool) {
+        use std::sync::atomic::Ordering::SeqCst;
+        if self.others == 0 || self.state.live.load(SeqCst) != 0 {
+            return;
+        }
+        self.state.live.store(self.others, SeqCst);
+        let state = std::sync::Arc::clone(&self.state);
+        let caller = rayon::current_thread_index();
+        pool.spawn_broadcast(move |ctx| {
+            if Some(ctx.index()) != caller {
+                spin(&state);
+                state.live.fetch_sub(1, SeqCst);
+            }
+        });
+    }
+
+    /// End the spinners and wait until they have.
+    fn stop(&self) {
+        use std::sync::atomic::Ordering::SeqCst;
+        self.state.stop.store(true, SeqCst);
+        while self.state.live.load(SeqCst) != 0 {
+            std::thread::yield_now();
+        }
+    }
+}
+
+/// Execute the pool's work as it appears, until told to stop or idle for [`KeepAwake::IDLE`].
+fn spin(state: &AwakeState) {
+    use std::sync::atomic::Ordering::Relaxed;
+    if SPINNING.with(|s| s.replace(true)) {
+        return; // never one spinner inside another
+    }
+    let mut idle_since = std::time::Instant::now();
+    while !state.stop.load(Relaxed) {
+        match rayon::yield_now() {
+            Some(rayon::Yield::Executed) => idle_since = std::time::Instant::now(),
+            _ if idle_since.elapsed() > KeepAwake::IDLE => break,
+            _ => std::hint::spin_loop(),
+        }
+    }
+    SPINNING.with(|s| s.set(false));
 }

@@ -103,9 +103,11 @@ impl NeighbourList {
             .par_chunks(BUILD_BLOCK)
             .zip(self.reference.par_chunks(BUILD_BLOCK))
             .any(|(p, r)| {
-                p.iter()
-                    .zip(r)
-                    .any(|(a, b)| moved_beyond((*a - *b).length_squared(), limit2))
+                // no early exit inside a block: the branch-free scan vectorises, and a
+                // rebuild is rare
+                p.iter().zip(r).fold(false, |moved, (a, b)| {
+                    moved | moved_beyond((*a - *b).length_squared(), limit2)
+                })
             })
     }
 
@@ -268,7 +270,8 @@ fn merge_row<T: Copy>(partners: &[u32], values: &mut [T], old_partners: &[u32], 
 /// non-finite state forces a rebuild instead of hiding).
 #[inline]
 pub fn moved_beyond(displacement2: f64, limit2: f64) -> bool {
-    displacement2.is_nan() || displacement2 > limit2
+    // `|`, not `||`: no branch, so that scans over many particles vectorise
+    displacement2.is_nan() | (displacement2 > limit2)
 }
 
 /// Whether particle i owns the pair with j (see the module docs): between ordinary grains

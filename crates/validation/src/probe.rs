@@ -45,7 +45,7 @@ pub fn particle(sim: &mut Simulation, id: u32) -> ParticleState {
     let force = sim
         .world
         .resource::<ParticleStore>()
-        .total_force
+        .force
         .get(id as usize)
         .copied()
         .unwrap_or_default();

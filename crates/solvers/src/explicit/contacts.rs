@@ -158,7 +158,7 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
 
 #[allow(
     clippy::needless_range_loop,
-    reason = "k indexes the partner list and the per-contact arrays together"
+    reason = "local_i indexes the chunk's accumulators and, offset by the chunk start, the particle arrays"
 )]
 /// Particle–particle contact forces: parallel over chunks of owners (each owner's contacts
 /// are contiguous). A contact's reaction goes straight to its partner when the partner is in
@@ -212,6 +212,8 @@ pub fn particle_contact_forces(
     let offsets = &neighbours.offsets;
     let partners = &neighbours.partners;
     let table = &*table;
+    // one law for every pair (most scenarios): no material lookup per pair
+    let uniform = table.uniform_law().map(|k| (k, table.ranges[k]));
     let sums: Vec<Sums> = work
         .into_par_iter()
         .with_min_len(super::min_split(n))
@@ -231,19 +233,27 @@ pub fn particle_contact_forces(
                 let mat_i = material[i];
                 let mut fi = Vector::ZERO;
                 let mut ti = 0.0;
-                for k in offsets[i] as usize..offsets[i + 1] as usize {
-                    let j = partners[k] as usize;
-                    let lk = k - k0;
+                let (ka, kb) = (offsets[i] as usize, offsets[i + 1] as usize);
+                let own = partners[ka..kb]
+                    .iter()
+                    .zip(&mut hist[ka - k0..kb - k0])
+                    .zip(&mut pf[ka - k0..kb - k0])
+                    .zip(&mut pt[ka - k0..kb - k0]);
+                for (((&j, hist), pf), pt) in own {
+                    let j = j as usize;
                     let rj = radius[j];
                     let d = xi - position[j];
                     let dist2 = d.length_squared();
-                    let same = grouped && groups.same(i, j);
-                    let law = table.law_index(mat_i, material[j], same);
-                    let reach = ri + rj + table.ranges[law];
+                    let (law, range) = uniform.unwrap_or_else(|| {
+                        let same = grouped && groups.same(i, j);
+                        let law = table.law_index(mat_i, material[j], same);
+                        (law, table.ranges[law])
+                    });
+                    let reach = ri + rj + range;
                     if dist2 >= reach * reach || dist2 == 0.0 {
-                        hist[lk] = ContactHistory::default();
-                        pf[lk] = Vector::ZERO;
-                        pt[lk] = 0.0;
+                        *hist = ContactHistory::default();
+                        *pf = Vector::ZERO;
+                        *pt = 0.0;
                         continue;
                     }
                     let dist = dist2.sqrt();
@@ -265,12 +275,12 @@ pub fn particle_contact_forces(
                         effective_mass: 1.0 / (inv_i + inverse_mass[j]),
                         dt,
                     };
-                    let r = table.respond(law, &state, &mut hist[lk]);
+                    let r = table.respond(law, &state, hist);
                     fi += r.force;
                     ti += cross(bi, r.force) + r.rolling_torque;
                     let tj = cross(bj, -r.force) - r.rolling_torque;
-                    pf[lk] = r.force;
-                    pt[lk] = tj;
+                    *pf = r.force;
+                    *pt = tj;
                     if let Some(lj) = j.checked_sub(p0).filter(|&lj| lj < f_out.len()) {
                         f_out[lj] -= r.force;
                         t_out[lj] += tj;

@@ -131,11 +131,10 @@ pub fn integrate_first_half(
         angle,
         angular_velocity,
         mass,
-        inertia,
+        inverse_mass,
+        inverse_inertia,
         motion,
         applied,
-        total_force,
-        total_torque,
         force,
         torque,
         ..
@@ -154,15 +153,17 @@ pub fn integrate_first_half(
         .with_min_len(split)
         .enumerate()
         .map(|(c, ((((xs, vs), angles), ws), (fs, ts)))| {
-            fs.fill(Vector::ZERO);
-            ts.fill(0.0);
             let mut work = 0.0;
-            for (k, (((x, v), a), w)) in xs.iter_mut().zip(vs).zip(angles).zip(ws).enumerate() {
+            let particles = xs.iter_mut().zip(vs).zip(angles).zip(ws);
+            for (k, ((((x, v), a), w), (f, t))) in particles.zip(fs.iter_mut().zip(ts)).enumerate()
+            {
                 let i = c * CHUNK + k;
+                // the last step's total, read and zeroed for this step's sums
+                let (total_force, total_torque) = (std::mem::take(f), std::mem::take(t));
                 match motion[i] {
                     Motion::Free => {
-                        *v += total_force[i] * (0.5 * h / mass[i]);
-                        *w += total_torque[i] * (0.5 * h / inertia[i]);
+                        *v += total_force * (0.5 * h * inverse_mass[i]);
+                        *w += total_torque * (0.5 * h * inverse_inertia[i]);
                         let dx = *v * h;
                         *x += dx;
                         *a += *w * h;
@@ -300,44 +301,35 @@ pub fn integrate_second_half(
         angular_velocity,
         mass,
         inertia,
+        inverse_mass,
+        inverse_inertia,
         motion,
         applied,
         force,
         torque,
-        total_force,
-        total_torque,
         ..
     } = &mut *store;
     let results: Vec<ChunkResult> = velocity
         .par_chunks_mut(CHUNK)
         .zip(angular_velocity.par_chunks_mut(CHUNK))
-        .zip(total_force.par_chunks_mut(CHUNK))
-        .zip(total_torque.par_chunks_mut(CHUNK))
-        .zip(
-            force
-                .par_chunks_mut(CHUNK)
-                .zip(torque.par_chunks_mut(CHUNK)),
-        )
+        .zip(force.par_chunks_mut(CHUNK))
+        .zip(torque.par_chunks_mut(CHUNK))
         .with_min_len(min_split(position.len()))
         .enumerate()
-        .map(|(ci, ((((vs, ws), fs), ts), (cfs, cts)))| {
+        .map(|(ci, (((vs, ws), fs), ts))| {
             let mut out = ChunkResult::default();
-            let chunk = vs
-                .iter_mut()
-                .zip(ws)
-                .zip(fs)
-                .zip(ts)
-                .zip(cfs.iter_mut().zip(cts.iter_mut()));
-            for (k, ((((v, w), f_out), t_out), (contact_f, contact_t))) in chunk.enumerate() {
+            let chunk = vs.iter_mut().zip(ws).zip(fs).zip(ts);
+            // f_out, t_out: this step's contact and bond sums in, the total out
+            for (k, (((v, w), f_out), t_out)) in chunk.enumerate() {
                 let i = ci * CHUNK + k;
                 let (fin, tin) = super::contacts::remote_contact_force(contacts, i);
-                *contact_f += fin;
-                *contact_t += tin;
+                let contact_f = *f_out + fin;
+                let contact_t = *t_out + tin;
                 if motion[i].is_free() {
                     let m = mass[i];
                     let applied = applied.get(i).copied().unwrap_or_default();
-                    let mut total = *contact_f + g * m + applied;
-                    let mut t = *contact_t;
+                    let mut total = contact_f + g * m + applied;
+                    let mut t = contact_t;
                     if alpha > 0.0 || c > 0.0 {
                         let fd = local_damping(total, *v, alpha) - *v * (c * m);
                         let td = if *w == 0.0 {
@@ -349,16 +341,16 @@ pub fn integrate_second_half(
                         total += fd;
                         t += td;
                     }
-                    *v += total * (0.5 * h / m);
-                    *w += t * (0.5 * h / inertia[i]);
+                    *v += total * (0.5 * h * inverse_mass[i]);
+                    *w += t * (0.5 * h * inverse_inertia[i]);
                     *f_out = total;
                     *t_out = t;
                     let rot = 0.5 * inertia[i] * *w * *w;
                     out.kinetic += 0.5 * m * v.length_squared() + rot;
                     out.rotational += rot;
                 } else {
-                    *f_out = *contact_f;
-                    *t_out = *contact_t;
+                    *f_out = contact_f;
+                    *t_out = contact_t;
                 }
                 let x = position[i];
                 if out.non_finite.is_none()

@@ -36,8 +36,8 @@ pub fn particle_frame(
     let mut rows = vec![[0.0; 13]; n];
     for (id, x, v, a, w, r, m) in particles {
         let i = id.0 as usize;
-        let f = store.total_force.get(i).copied().unwrap_or_default();
-        let t = store.total_torque.get(i).copied().unwrap_or_default();
+        let f = store.force.get(i).copied().unwrap_or_default();
+        let t = store.torque.get(i).copied().unwrap_or_default();
         rows[i] = [
             id.0 as f64,
             x.0.x,

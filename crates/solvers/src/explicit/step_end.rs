@@ -29,7 +29,7 @@ pub fn check_health(
         halt.stop(format!(
             "blow-up at step {}: particle {i} has a non-finite state (x = {:?}, v = {:?}, F = {:?}); \
              the time step is probably too large for the stiffest contact or a law produced NaN",
-            clock.step, s.position[i], s.velocity[i], s.total_force[i]
+            clock.step, s.position[i], s.velocity[i], s.force[i]
         ));
         return;
     }

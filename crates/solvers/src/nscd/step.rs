@@ -439,16 +439,16 @@ pub fn nscd_reactions(
         let (f, t) = incoming_contact_force(&contacts, i);
         s.force[i] += f;
         s.torque[i] += t;
-        let body = if s.motion[i].is_free() {
-            g * s.mass[i] + s.applied(i)
-        } else {
-            Vector::ZERO
-        };
-        s.total_force[i] = s.force[i] + body;
-        s.total_torque[i] = s.torque[i];
     }
+    // the reactions are the contact forces alone, before gravity and the applied force
     for (id, mut r) in &mut bodies {
         r.0 = s.force[id.0 as usize];
+    }
+    for i in 0..s.len() {
+        if s.motion[i].is_free() {
+            let body = g * s.mass[i] + s.applied(i);
+            s.force[i] += body;
+        }
     }
     for (wall, mut r) in &mut walls {
         r.0 = walls_store
