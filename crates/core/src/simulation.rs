@@ -216,14 +216,17 @@ impl KeepAwake {
     /// Start a spinner on every other worker, unless they still have theirs.
     fn arm(&self, pool: &rayon::ThreadPool) {
         use std::sync::atomic::Ordering::SeqCst;
+        // only from inside the pool: the caller's worker must be the one without a spinner
+        let Some(caller) = rayon::current_thread_index() else {
+            return;
+        };
         if self.others == 0 || self.state.live.load(SeqCst) != 0 {
             return;
         }
         self.state.live.store(self.others, SeqCst);
         let state = std::sync::Arc::clone(&self.state);
-        let caller = rayon::current_thread_index();
         pool.spawn_broadcast(move |ctx| {
-            if Some(ctx.index()) != caller {
+            if ctx.index() != caller {
                 spin(&state);
                 state.live.fetch_sub(1, SeqCst);
             }
@@ -255,4 +258,48 @@ fn spin(state: &AwakeState) {
         }
     }
     SPINNING.with(|s| s.set(false));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rayon::prelude::*;
+
+    #[test]
+    fn spinners_do_the_pools_work_and_end_when_stopped() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let awake = KeepAwake::new(&pool);
+            for _ in 0..200 {
+                awake.arm(&pool);
+                let sum: usize = (0..10_000usize).into_par_iter().with_min_len(100).sum();
+                assert_eq!(sum, 10_000 * 9_999 / 2);
+            }
+            awake.stop();
+            assert_eq!(
+                awake.state.live.load(std::sync::atomic::Ordering::SeqCst),
+                0
+            );
+        });
+    }
+
+    #[test]
+    fn a_one_thread_pool_starts_no_spinner() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let awake = KeepAwake::new(&pool);
+            awake.arm(&pool);
+            assert_eq!(
+                awake.state.live.load(std::sync::atomic::Ordering::SeqCst),
+                0
+            );
+            awake.stop();
+        });
+    }
 }
