@@ -212,8 +212,8 @@ pub struct ParticleStore {
     /// Force on each particle (N). Between steps: the total of the last step (contacts,
     /// bonds, gravity, applied and damping), which the first half-kick uses and the particle
     /// frames record. During a step, from the first half-kick (which zeroes it) to the
-    /// second: the contact and bond forces summed so far. One array for both saves 16 B per
-    /// particle and a stream of memory in both half-kicks.
+    /// second: the contact and bond forces summed so far. One array for both (and one for
+    /// the torques) saves 24 B per particle and a stream of memory in both half-kicks.
     pub force: Vec<Vector>,
     /// Torque on each particle (N·m), as `force`: the total between steps, the contact and
     /// bond torques during one.

@@ -198,10 +198,6 @@ struct AwakeState {
     live: std::sync::atomic::AtomicUsize,
 }
 
-thread_local! {
-    static SPINNING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
 impl KeepAwake {
     /// How long a spinner waits for work before it lets its worker sleep.
     const IDLE: std::time::Duration = std::time::Duration::from_micros(500);
@@ -213,7 +209,9 @@ impl KeepAwake {
         }
     }
 
-    /// Start a spinner on every other worker, unless they still have theirs.
+    /// Start a spinner on every other worker, unless they still have theirs. New ones start
+    /// only once every earlier one has ended, so a worker never runs one inside another
+    /// (its spinner could otherwise pick up the next broadcast while it looks for work).
     fn arm(&self, pool: &rayon::ThreadPool) {
         use std::sync::atomic::Ordering::SeqCst;
         // only from inside the pool: the caller's worker must be the one without a spinner
@@ -246,9 +244,6 @@ impl KeepAwake {
 /// Execute the pool's work as it appears, until told to stop or idle for [`KeepAwake::IDLE`].
 fn spin(state: &AwakeState) {
     use std::sync::atomic::Ordering::Relaxed;
-    if SPINNING.with(|s| s.replace(true)) {
-        return; // never one spinner inside another
-    }
     let mut idle_since = std::time::Instant::now();
     while !state.stop.load(Relaxed) {
         match rayon::yield_now() {
@@ -257,7 +252,6 @@ fn spin(state: &AwakeState) {
             _ => std::hint::spin_loop(),
         }
     }
-    SPINNING.with(|s| s.set(false));
 }
 
 #[cfg(test)]
@@ -265,41 +259,41 @@ mod tests {
     use super::*;
     use rayon::prelude::*;
 
-    #[test]
-    fn spinners_do_the_pools_work_and_end_when_stopped() {
+    /// Run `f` inside a pool of `threads` with its `KeepAwake`, stop the spinners, and
+    /// return how many are still live (0 expected).
+    fn in_pool(threads: usize, f: impl Fn(&rayon::ThreadPool, &KeepAwake) + Send + Sync) -> usize {
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
+            .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
             let awake = KeepAwake::new(&pool);
+            f(&pool, &awake);
+            awake.stop();
+            awake.state.live.load(std::sync::atomic::Ordering::SeqCst)
+        })
+    }
+
+    #[test]
+    fn spinners_do_the_pools_work_and_end_when_stopped() {
+        let live = in_pool(2, |pool, awake| {
             for _ in 0..200 {
-                awake.arm(&pool);
+                awake.arm(pool);
                 let sum: usize = (0..10_000usize).into_par_iter().with_min_len(100).sum();
                 assert_eq!(sum, 10_000 * 9_999 / 2);
             }
-            awake.stop();
-            assert_eq!(
-                awake.state.live.load(std::sync::atomic::Ordering::SeqCst),
-                0
-            );
         });
+        assert_eq!(live, 0);
     }
 
     #[test]
     fn a_one_thread_pool_starts_no_spinner() {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let awake = KeepAwake::new(&pool);
-            awake.arm(&pool);
+        in_pool(1, |pool, awake| {
+            awake.arm(pool);
             assert_eq!(
                 awake.state.live.load(std::sync::atomic::Ordering::SeqCst),
                 0
             );
-            awake.stop();
         });
     }
 }
