@@ -10,8 +10,8 @@ use tribodem_geometry::Vector;
 
 /// Particles per parallel work item; fixed so sums do not depend on the thread count. Small,
 /// so that the threads finish a pass at most a few microseconds apart: the one that waits
-/// longer falls asleep and wakes late (1,024 left a 5,000-disc run with 3.5 context switches
-/// per step on two threads; 256 with 1.2).
+/// longer falls asleep and wakes late (1,024 left a 5,000-disc run with 1.0–1.2 context
+/// switches per step on two threads; 256 with 0.3–0.4).
 pub(crate) const CHUNK: usize = 256;
 
 type Synced<'a> = (
