@@ -133,12 +133,15 @@ impl PairTable {
         }
     }
 
-    /// The index of the law that acts between every pair of particles, where one does (a
-    /// single pair law and no per-group laws: most scenarios); the contact kernel then looks
-    /// up no materials per pair.
-    pub fn uniform_law(&self) -> Option<usize> {
-        let first = *self.table.first()?;
-        (!self.has_groups() && self.table.iter().all(|&k| k == first)).then_some(first as usize)
+    /// The index of the law that acts between every pair of particles, where one does: all
+    /// the particles are of one material (`material` holds each particle's) and there are no
+    /// per-group laws, as in most scenarios. Walls' materials do not count. The contact kernel
+    /// then looks up no materials per pair. The scan costs about a microsecond per 20,000
+    /// particles, next to milliseconds for the step.
+    pub fn uniform_law(&self, material: &[u16]) -> Option<usize> {
+        let first = *material.first()?;
+        let one_material = material.iter().fold(true, |same, &m| same & (m == first));
+        (one_material && !self.has_groups()).then(|| self.law_index(first, first, false))
     }
 
     /// The law between materials a and b (particles of different groups, or a wall).
@@ -523,5 +526,37 @@ impl ComponentSync {
             builtin_systems,
             this_step: true,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two materials: grain–grain law 0, grain–wall law 1, wall–wall law 1.
+    fn table() -> PairTable {
+        PairTable {
+            count: 2,
+            table: vec![0, 1, 1, 1],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn one_particle_material_has_one_law_whatever_the_walls() {
+        // the walls' material (1) has laws of its own, but no particle is made of it
+        assert_eq!(table().uniform_law(&[0, 0, 0]), Some(0));
+        assert_eq!(table().uniform_law(&[1, 1]), Some(1));
+    }
+
+    #[test]
+    fn mixed_materials_groups_or_no_particles_have_no_uniform_law() {
+        assert_eq!(table().uniform_law(&[0, 1, 0]), None);
+        assert_eq!(table().uniform_law(&[]), None);
+        let grouped = PairTable {
+            same_group: vec![0, 1, 1, 1],
+            ..table()
+        };
+        assert_eq!(grouped.uniform_law(&[0, 0]), None);
     }
 }

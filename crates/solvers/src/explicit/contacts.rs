@@ -213,7 +213,7 @@ pub fn particle_contact_forces(
     let partners = &neighbours.partners;
     let table = &*table;
     // one law for every pair (most scenarios): no material lookup per pair
-    let uniform = table.uniform_law().map(|k| (k, table.ranges[k]));
+    let uniform = table.uniform_law(material).map(|k| (k, table.ranges[k]));
     let sums: Vec<Sums> = work
         .into_par_iter()
         .with_min_len(super::min_split(n))
