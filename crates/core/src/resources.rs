@@ -136,8 +136,8 @@ impl PairTable {
     /// The index of the law that acts between every pair of particles, where one does: all
     /// the particles are of one material (`material` holds each particle's) and there are no
     /// per-group laws, as in most scenarios. Walls' materials do not count. The contact kernel
-    /// then looks up no materials per pair. The scan costs about a microsecond per 20,000
-    /// particles, next to milliseconds for the step.
+    /// then looks up no materials per pair. The scan reads 2 B per particle, once per step
+    /// (the kernel reads hundreds per particle).
     pub fn uniform_law(&self, material: &[u16]) -> Option<usize> {
         let first = *material.first()?;
         let one_material = material.iter().fold(true, |same, &m| same & (m == first));
