@@ -140,7 +140,7 @@ impl PairTable {
     /// (the kernel reads hundreds per particle).
     pub fn uniform_law(&self, material: &[u16]) -> Option<usize> {
         let first = *material.first()?;
-        let one_material = material.iter().fold(true, |same, &m| same & (m == first));
+        let one_material = material.iter().all(|&m| m == first);
         (one_material && !self.has_groups()).then(|| self.law_index(first, first, false))
     }
 
