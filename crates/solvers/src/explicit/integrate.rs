@@ -142,7 +142,7 @@ pub fn integrate_first_half(
         torque,
         ..
     } = &mut *store;
-    let split = min_split(position.len());
+    let n = position.len();
     let work: Vec<f64> = position
         .par_chunks_mut(CHUNK)
         .zip(velocity.par_chunks_mut(CHUNK))
@@ -153,40 +153,73 @@ pub fn integrate_first_half(
                 .par_chunks_mut(CHUNK)
                 .zip(torque.par_chunks_mut(CHUNK)),
         )
-        .with_min_len(split)
+        .with_min_len(min_split(n))
         .enumerate()
         .map(|(c, ((((xs, vs), angles), ws), (fs, ts)))| {
-            let mut work = 0.0;
-            let particles = xs.iter_mut().zip(vs).zip(angles).zip(ws);
-            for (k, ((((x, v), a), w), (f, t))) in particles.zip(fs.iter_mut().zip(ts)).enumerate()
-            {
-                let i = c * CHUNK + k;
-                // the last step's total, read and zeroed for this step's sums
-                let (total_force, total_torque) = (std::mem::take(f), std::mem::take(t));
-                match motion[i] {
-                    Motion::Free => {
-                        *v += total_force * (0.5 * h * inverse_mass[i]);
-                        *w += total_torque * (0.5 * h * inverse_inertia[i]);
-                        let dx = *v * h;
-                        *x += dx;
-                        *a += *w * h;
-                        let applied = applied.get(i).copied().unwrap_or_default();
-                        work += (g * mass[i] + applied).dot(dx);
-                    }
-                    Motion::Fixed => {
-                        *v = Vector::ZERO;
-                        *w = 0.0;
-                    }
-                    Motion::Prescribed => {
-                        *x += *v * h;
-                        *a += *w * h;
-                    }
-                }
-            }
-            work
+            let range = c * CHUNK..c * CHUNK + xs.len();
+            let read = DriftInputs {
+                mass: &mass[range.clone()],
+                inverse_mass: &inverse_mass[range.clone()],
+                inverse_inertia: &inverse_inertia[range.clone()],
+                motion: &motion[range.clone()],
+                applied: applied.get(range),
+            };
+            first_half_kick(h, g, &read, xs, vs, angles, ws, fs, ts)
         })
         .collect();
     ledger.external_work += work.iter().sum::<f64>();
+}
+
+/// The read-only arrays of one first-half-kick work item, sliced to its particles.
+struct DriftInputs<'a> {
+    mass: &'a [f64],
+    inverse_mass: &'a [f64],
+    inverse_inertia: &'a [f64],
+    motion: &'a [Motion],
+    /// `None` while no particle has an applied force.
+    applied: Option<&'a [Vector]>,
+}
+
+/// The first half-kick and drift of one work item; returns the work of gravity and the
+/// applied forces (J). `fs`, `ts`: the last step's total in, zero out (this step's sums start
+/// from it).
+#[allow(clippy::too_many_arguments)]
+fn first_half_kick(
+    h: f64,
+    g: Vector,
+    read: &DriftInputs,
+    xs: &mut [Vector],
+    vs: &mut [Vector],
+    angles: &mut [f64],
+    ws: &mut [f64],
+    fs: &mut [Vector],
+    ts: &mut [f64],
+) -> f64 {
+    let mut work = 0.0;
+    let particles = xs.iter_mut().zip(vs).zip(angles).zip(ws);
+    for (p, ((((x, v), a), w), (f, t))) in particles.zip(fs.iter_mut().zip(ts)).enumerate() {
+        let (total_force, total_torque) = (std::mem::take(f), std::mem::take(t));
+        match read.motion[p] {
+            Motion::Free => {
+                *v += total_force * (0.5 * h * read.inverse_mass[p]);
+                *w += total_torque * (0.5 * h * read.inverse_inertia[p]);
+                let dx = *v * h;
+                *x += dx;
+                *a += *w * h;
+                let applied = read.applied.map_or(Vector::ZERO, |f| f[p]);
+                work += (g * read.mass[p] + applied).dot(dx);
+            }
+            Motion::Fixed => {
+                *v = Vector::ZERO;
+                *w = 0.0;
+            }
+            Motion::Prescribed => {
+                *x += *v * h;
+                *a += *w * h;
+            }
+        }
+    }
+    work
 }
 
 /// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
@@ -282,6 +315,90 @@ struct ChunkResult {
     escaped: Option<usize>,
 }
 
+/// The step's constants of the second half-kick.
+struct KickConstants {
+    h: f64,
+    gravity: Vector,
+    local_damping: f64,
+    viscous_damping: f64,
+    /// The health check's domain (lower, upper corner; m).
+    domain: (Vector, Vector),
+}
+
+/// The read-only arrays of one work item's particles, sliced to them: indexed by the
+/// particle's place in the item, with `first` the index of the item's first particle. (Sliced
+/// once per item, the loop needs no bounds check per array and particle.)
+struct KickInputs<'a> {
+    first: usize,
+    position: &'a [Vector],
+    mass: &'a [f64],
+    inertia: &'a [f64],
+    inverse_mass: &'a [f64],
+    inverse_inertia: &'a [f64],
+    motion: &'a [Motion],
+    /// `None` while no particle has an applied force.
+    applied: Option<&'a [Vector]>,
+}
+
+/// The second half-kick of one work item. `fs`, `ts`: this step's contact and bond sums in,
+/// the total force and torque out.
+fn second_half_kick(
+    k: &KickConstants,
+    contacts: &ContactStore,
+    read: &KickInputs,
+    vs: &mut [Vector],
+    ws: &mut [f64],
+    fs: &mut [Vector],
+    ts: &mut [f64],
+) -> ChunkResult {
+    let (h, alpha, c) = (k.h, k.local_damping, k.viscous_damping);
+    let (lo, hi) = k.domain;
+    let mut out = ChunkResult::default();
+    let len = vs.len().min(ws.len()).min(fs.len()).min(ts.len());
+    for p in 0..len.min(read.position.len()) {
+        let i = read.first + p;
+        let (v, w) = (&mut vs[p], &mut ws[p]);
+        let (fin, tin) = super::contacts::remote_contact_force(contacts, i);
+        let contact_f = fs[p] + fin;
+        let contact_t = ts[p] + tin;
+        if read.motion[p].is_free() {
+            let m = read.mass[p];
+            let applied = read.applied.map_or(Vector::ZERO, |a| a[p]);
+            let mut total = contact_f + k.gravity * m + applied;
+            let mut t = contact_t;
+            if alpha > 0.0 || c > 0.0 {
+                let fd = local_damping(total, *v, alpha) - *v * (c * m);
+                let td = if *w == 0.0 {
+                    0.0
+                } else {
+                    -alpha * t.abs() * w.signum()
+                } - c * read.inertia[p] * *w;
+                out.dissipated -= (fd.dot(*v) + td * *w) * h;
+                total += fd;
+                t += td;
+            }
+            *v += total * (0.5 * h * read.inverse_mass[p]);
+            *w += t * (0.5 * h * read.inverse_inertia[p]);
+            fs[p] = total;
+            ts[p] = t;
+            let rot = 0.5 * read.inertia[p] * *w * *w;
+            out.kinetic += 0.5 * m * v.length_squared() + rot;
+            out.rotational += rot;
+        } else {
+            fs[p] = contact_f;
+            ts[p] = contact_t;
+        }
+        let x = read.position[p];
+        if out.non_finite.is_none() && !(x.is_finite() && v.is_finite() && fs[p].is_finite()) {
+            out.non_finite = Some(i);
+        }
+        if out.escaped.is_none() && (x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y) {
+            out.escaped = Some(i);
+        }
+    }
+    out
+}
+
 /// Second half, in one pass per particle: add the incoming contacts, total force (contacts +
 /// gravity + applied − damping), v ← v + F/m·h/2, kinetic energy of free particles, and the
 /// NaN / escape flags for the health check.
@@ -312,60 +429,34 @@ pub fn integrate_second_half(
         torque,
         ..
     } = &mut *store;
+    let constants = KickConstants {
+        h,
+        gravity: g,
+        local_damping: alpha,
+        viscous_damping: c,
+        domain: (lo, hi),
+    };
+    let n = position.len();
     let results: Vec<ChunkResult> = velocity
         .par_chunks_mut(CHUNK)
         .zip(angular_velocity.par_chunks_mut(CHUNK))
         .zip(force.par_chunks_mut(CHUNK))
         .zip(torque.par_chunks_mut(CHUNK))
-        .with_min_len(min_split(position.len()))
+        .with_min_len(min_split(n))
         .enumerate()
         .map(|(ci, (((vs, ws), fs), ts))| {
-            let mut out = ChunkResult::default();
-            let chunk = vs.iter_mut().zip(ws).zip(fs).zip(ts);
-            // f_out, t_out: this step's contact and bond sums in, the total out
-            for (k, (((v, w), f_out), t_out)) in chunk.enumerate() {
-                let i = ci * CHUNK + k;
-                let (fin, tin) = super::contacts::remote_contact_force(contacts, i);
-                let contact_f = *f_out + fin;
-                let contact_t = *t_out + tin;
-                if motion[i].is_free() {
-                    let m = mass[i];
-                    let applied = applied.get(i).copied().unwrap_or_default();
-                    let mut total = contact_f + g * m + applied;
-                    let mut t = contact_t;
-                    if alpha > 0.0 || c > 0.0 {
-                        let fd = local_damping(total, *v, alpha) - *v * (c * m);
-                        let td = if *w == 0.0 {
-                            0.0
-                        } else {
-                            -alpha * t.abs() * w.signum()
-                        } - c * inertia[i] * *w;
-                        out.dissipated -= (fd.dot(*v) + td * *w) * h;
-                        total += fd;
-                        t += td;
-                    }
-                    *v += total * (0.5 * h * inverse_mass[i]);
-                    *w += t * (0.5 * h * inverse_inertia[i]);
-                    *f_out = total;
-                    *t_out = t;
-                    let rot = 0.5 * inertia[i] * *w * *w;
-                    out.kinetic += 0.5 * m * v.length_squared() + rot;
-                    out.rotational += rot;
-                } else {
-                    *f_out = contact_f;
-                    *t_out = contact_t;
-                }
-                let x = position[i];
-                if out.non_finite.is_none()
-                    && !(x.is_finite() && v.is_finite() && f_out.is_finite())
-                {
-                    out.non_finite = Some(i);
-                }
-                if out.escaped.is_none() && (x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y) {
-                    out.escaped = Some(i);
-                }
-            }
-            out
+            let range = ci * CHUNK..ci * CHUNK + vs.len();
+            let read = KickInputs {
+                first: range.start,
+                position: &position[range.clone()],
+                mass: &mass[range.clone()],
+                inertia: &inertia[range.clone()],
+                inverse_mass: &inverse_mass[range.clone()],
+                inverse_inertia: &inverse_inertia[range.clone()],
+                motion: &motion[range.clone()],
+                applied: applied.get(range),
+            };
+            second_half_kick(&constants, contacts, &read, vs, ws, fs, ts)
         })
         .collect();
     let (mut kinetic, mut rotational, mut dissipated) = (0.0, 0.0, 0.0);
