@@ -2,7 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
-use tribodem_contact_laws::{ContactHistory, ContactState};
+use tribodem_contact_laws::{ContactHistory, ContactResponse, ContactState};
 use tribodem_core::*;
 use tribodem_geometry::{
     cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate,
@@ -156,10 +156,6 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
     out
 }
 
-#[allow(
-    clippy::needless_range_loop,
-    reason = "local_i indexes the chunk's accumulators and, offset by the chunk start, the particle arrays"
-)]
 /// Particle–particle contact forces: parallel over chunks of owners (each owner's contacts
 /// are contiguous). A contact's reaction goes straight to its partner when the partner is in
 /// the owner's chunk, and otherwise is added by the partner's second half-kick
@@ -209,91 +205,54 @@ pub fn particle_contact_forces(
         .zip(split_at_bounds(partner_torque, &contact_bounds))
         .enumerate()
         .collect();
-    let offsets = &neighbours.offsets;
-    let partners = &neighbours.partners;
+    let input = KernelInputs {
+        position,
+        velocity,
+        angular_velocity,
+        radius,
+        inverse_mass,
+        offsets: &neighbours.offsets,
+        partners: &neighbours.partners,
+        dt,
+    };
     let table = &*table;
     // one law for every pair (most scenarios): no material lookup per pair
     let uniform = table.uniform_law(material).map(|k| (k, table.ranges[k]));
+    let builtin = uniform.and_then(|(k, range)| table.composed[k].as_ref().map(|l| (l, range)));
+    let lookup = |i: usize, j: usize| {
+        uniform.unwrap_or_else(|| {
+            let same = grouped && groups.same(i, j);
+            let law = table.law_index(material[i], material[j], same);
+            (law, table.ranges[law])
+        })
+    };
     let sums: Vec<Sums> = work
         .into_par_iter()
         .with_min_len(super::min_split(n))
         .map(|(c, ((((f_out, t_out), hist), pf), pt))| {
-            let p0 = particle_bounds[c];
-            let k0 = contact_bounds[c];
-            let mut sums = Sums::default();
-            for local_i in 0..f_out.len() {
-                let i = p0 + local_i;
-                let (xi, vi, wi, ri, inv_i) = (
-                    position[i],
-                    velocity[i],
-                    angular_velocity[i],
-                    radius[i],
-                    inverse_mass[i],
-                );
-                let mat_i = material[i];
-                let mut fi = Vector::ZERO;
-                let mut ti = 0.0;
-                let (ka, kb) = (offsets[i] as usize, offsets[i + 1] as usize);
-                let own = partners[ka..kb]
-                    .iter()
-                    .zip(&mut hist[ka - k0..kb - k0])
-                    .zip(&mut pf[ka - k0..kb - k0])
-                    .zip(&mut pt[ka - k0..kb - k0]);
-                for (((&j, hist), pf), pt) in own {
-                    let j = j as usize;
-                    let rj = radius[j];
-                    let d = xi - position[j];
-                    let dist2 = d.length_squared();
-                    let (law, range) = uniform.unwrap_or_else(|| {
-                        let same = grouped && groups.same(i, j);
-                        let law = table.law_index(mat_i, material[j], same);
-                        (law, table.ranges[law])
-                    });
-                    let reach = ri + rj + range;
-                    if dist2 >= reach * reach || dist2 == 0.0 {
-                        *hist = ContactHistory::default();
-                        *pf = Vector::ZERO;
-                        *pt = 0.0;
-                        continue;
-                    }
-                    let dist = dist2.sqrt();
-                    let normal = d / dist;
-                    let overlap = ri + rj - dist;
-                    // Branch vectors of full radius, as LAMMPS `gran/*` (torque arm and ω × r):
-                    // with the overlap-midpoint arm (R − δ/2) the CO-4 rebound angle at 35°
-                    // is 0.8 % off the rigid-body limit; with R it is within 0.5 %.
-                    let bi = -normal * ri;
-                    let bj = normal * rj;
-                    let vrel = (vi + cross_scalar(wi, bi))
-                        - (velocity[j] + cross_scalar(angular_velocity[j], bj));
-                    let state = ContactState {
-                        normal,
-                        overlap,
-                        relative_velocity: vrel,
-                        relative_angular_velocity: wi - angular_velocity[j],
-                        effective_radius: ri * rj / (ri + rj),
-                        effective_mass: 1.0 / (inv_i + inverse_mass[j]),
-                        dt,
-                    };
-                    let r = table.respond(law, &state, hist);
-                    fi += r.force;
-                    ti += cross(bi, r.force) + r.rolling_torque;
-                    let tj = cross(bj, -r.force) - r.rolling_torque;
-                    *pf = r.force;
-                    *pt = tj;
-                    if let Some(lj) = j.checked_sub(p0).filter(|&lj| lj < f_out.len()) {
-                        f_out[lj] -= r.force;
-                        t_out[lj] += tj;
-                    }
-                    sums.stored += r.energy.stored;
-                    sums.friction += r.energy.friction;
-                    sums.damping += r.energy.damping;
-                    sums.contacts += (r.normal_force != 0.0 || overlap > 0.0) as u64;
-                }
-                f_out[local_i] += fi;
-                t_out[local_i] += ti;
+            let out = KernelOutputs {
+                first_particle: particle_bounds[c],
+                first_contact: contact_bounds[c],
+                force: f_out,
+                torque: t_out,
+                history: hist,
+                pair_force: pf,
+                partner_torque: pt,
+            };
+            // two copies of the loop: with one built-in law it is called directly, so that
+            // its response stays in registers (through the general `respond`, which may call
+            // a user law's trait object, it went through memory)
+            match builtin {
+                Some((law, range)) => contact_kernel(
+                    &input,
+                    out,
+                    |_, _| (0, range),
+                    |_, state, hist| law.respond(state, hist),
+                ),
+                None => contact_kernel(&input, out, lookup, |k, state, hist| {
+                    table.respond(k, state, hist)
+                }),
             }
-            sums
         })
         .collect();
 
@@ -304,6 +263,128 @@ pub fn particle_contact_forces(
     ledger.friction += total.friction;
     ledger.damping += total.damping;
     ledger.contacts = total.contacts;
+}
+
+/// The whole-run arrays the contact kernel reads, indexed by particle (and the list's rows).
+struct KernelInputs<'a> {
+    position: &'a [Vector],
+    velocity: &'a [Vector],
+    angular_velocity: &'a [f64],
+    radius: &'a [f64],
+    inverse_mass: &'a [f64],
+    offsets: &'a [u32],
+    partners: &'a [u32],
+    /// Time step (s).
+    dt: f64,
+}
+
+/// One work item of the contact kernel: its owners' force and torque sums, and its contacts'
+/// histories, pair forces and partner torques.
+struct KernelOutputs<'a> {
+    first_particle: usize,
+    first_contact: usize,
+    force: &'a mut [Vector],
+    torque: &'a mut [f64],
+    history: &'a mut [ContactHistory],
+    pair_force: &'a mut [Vector],
+    partner_torque: &'a mut [f64],
+}
+
+/// The contact kernel over one work item's owners. `law_of(i, j)` gives the pair's law index
+/// and range (m), `respond(law, state, history)` its response.
+#[allow(
+    clippy::needless_range_loop,
+    reason = "local_i indexes the item's accumulators and, offset by its start, the particle arrays"
+)]
+#[inline(always)]
+fn contact_kernel(
+    input: &KernelInputs,
+    out: KernelOutputs,
+    law_of: impl Fn(usize, usize) -> (usize, f64),
+    respond: impl Fn(usize, &ContactState, &mut ContactHistory) -> ContactResponse,
+) -> Sums {
+    let KernelInputs {
+        position,
+        velocity,
+        angular_velocity,
+        radius,
+        inverse_mass,
+        offsets,
+        partners,
+        dt,
+    } = *input;
+    let (p0, k0) = (out.first_particle, out.first_contact);
+    let (f_out, t_out) = (out.force, out.torque);
+    let (hist, pf, pt) = (out.history, out.pair_force, out.partner_torque);
+    let mut sums = Sums::default();
+    for local_i in 0..f_out.len() {
+        let i = p0 + local_i;
+        let (xi, vi, wi, ri, inv_i) = (
+            position[i],
+            velocity[i],
+            angular_velocity[i],
+            radius[i],
+            inverse_mass[i],
+        );
+        let mut fi = Vector::ZERO;
+        let mut ti = 0.0;
+        let (ka, kb) = (offsets[i] as usize, offsets[i + 1] as usize);
+        let own = partners[ka..kb]
+            .iter()
+            .zip(&mut hist[ka - k0..kb - k0])
+            .zip(&mut pf[ka - k0..kb - k0])
+            .zip(&mut pt[ka - k0..kb - k0]);
+        for (((&j, hist), pf), pt) in own {
+            let j = j as usize;
+            let rj = radius[j];
+            let d = xi - position[j];
+            let dist2 = d.length_squared();
+            let (law, range) = law_of(i, j);
+            let reach = ri + rj + range;
+            if dist2 >= reach * reach || dist2 == 0.0 {
+                *hist = ContactHistory::default();
+                *pf = Vector::ZERO;
+                *pt = 0.0;
+                continue;
+            }
+            let dist = dist2.sqrt();
+            let normal = d / dist;
+            let overlap = ri + rj - dist;
+            // Branch vectors of full radius, as LAMMPS `gran/*` (torque arm and ω × r):
+            // with the overlap-midpoint arm (R − δ/2) the CO-4 rebound angle at 35°
+            // is 0.8 % off the rigid-body limit; with R it is within 0.5 %.
+            let bi = -normal * ri;
+            let bj = normal * rj;
+            let vrel =
+                (vi + cross_scalar(wi, bi)) - (velocity[j] + cross_scalar(angular_velocity[j], bj));
+            let state = ContactState {
+                normal,
+                overlap,
+                relative_velocity: vrel,
+                relative_angular_velocity: wi - angular_velocity[j],
+                effective_radius: ri * rj / (ri + rj),
+                effective_mass: 1.0 / (inv_i + inverse_mass[j]),
+                dt,
+            };
+            let r = respond(law, &state, hist);
+            fi += r.force;
+            ti += cross(bi, r.force) + r.rolling_torque;
+            let tj = cross(bj, -r.force) - r.rolling_torque;
+            *pf = r.force;
+            *pt = tj;
+            if let Some(lj) = j.checked_sub(p0).filter(|&lj| lj < f_out.len()) {
+                f_out[lj] -= r.force;
+                t_out[lj] += tj;
+            }
+            sums.stored += r.energy.stored;
+            sums.friction += r.energy.friction;
+            sums.damping += r.energy.damping;
+            sums.contacts += (r.normal_force != 0.0 || overlap > 0.0) as u64;
+        }
+        f_out[local_i] += fi;
+        t_out[local_i] += ti;
+    }
+    sums
 }
 
 /// Force and torque (N, N·m) on particle p from the contacts in which it is the partner,
