@@ -75,7 +75,10 @@ struct CellGrid {
     ordinary: f64,
     nx: usize,
     ny: usize,
+    /// `items[start[c]..start[c + 1]]` are the particles in cell c, in ascending index (the
+    /// owned-partner search relies on the order).
     start: Vec<u32>,
+    /// See `start`.
     items: Vec<u32>,
 }
 
@@ -102,6 +105,7 @@ impl NeighbourList {
         positions
             .par_chunks(BUILD_BLOCK)
             .zip(self.reference.par_chunks(BUILD_BLOCK))
+            .with_max_len(1)
             .any(|(p, r)| {
                 // no early exit inside a block: the branch-free scan vectorises, and a
                 // rebuild is rare
@@ -133,6 +137,7 @@ impl NeighbourList {
         let skin = self.skin;
         let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BUILD_BLOCK))
             .into_par_iter()
+            .with_max_len(1)
             .map(|b| {
                 let lo = b * BUILD_BLOCK;
                 let hi = (lo + BUILD_BLOCK).min(n);
@@ -228,23 +233,27 @@ impl NeighbourList {
             blocks.push(block);
             rest = tail;
         }
-        blocks.par_iter_mut().enumerate().for_each(|(b, block)| {
-            let lo = b * BUILD_BLOCK;
-            let base = self.offsets[lo] as usize;
-            for i in lo..(lo + BUILD_BLOCK).min(n) {
-                let (nlo, nhi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-                let (olo, ohi) = (
-                    self.previous_offsets[i] as usize,
-                    self.previous_offsets[i + 1] as usize,
-                );
-                merge_row(
-                    &self.partners[nlo..nhi],
-                    &mut block[nlo - base..nhi - base],
-                    &self.previous_partners[olo..ohi],
-                    &old[olo..ohi],
-                );
-            }
-        });
+        blocks
+            .par_iter_mut()
+            .with_max_len(1)
+            .enumerate()
+            .for_each(|(b, block)| {
+                let lo = b * BUILD_BLOCK;
+                let base = self.offsets[lo] as usize;
+                for i in lo..(lo + BUILD_BLOCK).min(n) {
+                    let (nlo, nhi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+                    let (olo, ohi) = (
+                        self.previous_offsets[i] as usize,
+                        self.previous_offsets[i + 1] as usize,
+                    );
+                    merge_row(
+                        &self.partners[nlo..nhi],
+                        &mut block[nlo - base..nhi - base],
+                        &self.previous_partners[olo..ohi],
+                        &old[olo..ohi],
+                    );
+                }
+            });
         new
     }
 }
@@ -369,17 +378,29 @@ impl CellGrid {
         };
         let (cx0, cy0) = self.cell_coords(xi - Vector::splat(reach));
         let (cx1, cy1) = self.cell_coords(xi + Vector::splat(reach));
+        let within = |j: usize| {
+            let range = ri + radii[j] + skin;
+            (positions[j] - xi).length_squared() < range * range
+        };
         for cy in cy0..=cy1 {
             let row = cy * self.nx;
             for cx in cx0..=cx1 {
                 let c = row + cx;
-                for &j in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
-                    let j = j as usize;
-                    if !owns(i, j, radii, ordinary) {
-                        continue;
+                let cell = &self.items[self.start[c] as usize..self.start[c + 1] as usize];
+                if ri > ordinary {
+                    for &j in cell {
+                        let j = j as usize;
+                        if owns(i, j, radii, ordinary) && within(j) {
+                            out.push(j as u32);
+                        }
                     }
-                    let range = ri + radii[j] + skin;
-                    if (positions[j] - xi).length_squared() < range * range {
+                    continue;
+                }
+                // an ordinary grain owns the ordinary grains of smaller index, and a cell
+                // lists its particles in ascending index: the rest of the cell is not its own
+                for &j in cell.iter().take_while(|&&j| (j as usize) < i) {
+                    let j = j as usize;
+                    if radii[j] <= ordinary && within(j) {
                         out.push(j as u32);
                     }
                 }

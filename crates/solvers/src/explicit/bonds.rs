@@ -134,6 +134,7 @@ pub fn bond_forces(
         .par_chunks_mut(CHUNK)
         .zip(states.par_chunks_mut(CHUNK))
         .with_min_len(super::min_split(pairs.len()))
+        .with_max_len(1)
         .enumerate()
         .for_each(|(c, (outs, chunk))| {
             let base = c * CHUNK;

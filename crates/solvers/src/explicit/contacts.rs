@@ -229,6 +229,7 @@ pub fn particle_contact_forces(
     let sums: Vec<Sums> = work
         .into_par_iter()
         .with_min_len(super::min_split(n))
+        .with_max_len(1)
         .map(|(c, ((((f_out, t_out), hist), pf), pt))| {
             let out = KernelOutputs {
                 first_particle: particle_bounds[c],

@@ -154,6 +154,7 @@ pub fn integrate_first_half(
                 .zip(torque.par_chunks_mut(CHUNK)),
         )
         .with_min_len(min_split(n))
+        .with_max_len(1)
         .enumerate()
         .map(|(c, ((((xs, vs), angles), ws), (fs, ts)))| {
             let range = c * CHUNK..c * CHUNK + xs.len();
@@ -443,6 +444,7 @@ pub fn integrate_second_half(
         .zip(force.par_chunks_mut(CHUNK))
         .zip(torque.par_chunks_mut(CHUNK))
         .with_min_len(min_split(n))
+        .with_max_len(1)
         .enumerate()
         .map(|(ci, (((vs, ws), fs), ts))| {
             let range = ci * CHUNK..ci * CHUNK + vs.len();

@@ -41,6 +41,12 @@ const PARALLEL_FROM: usize = 4096;
 
 /// The `with_min_len` of a parallel loop over `count` elements: no split below
 /// [`PARALLEL_FROM`]. The work items stay the same, so the results do not change.
+///
+/// The loops also set `with_max_len(1)`, so that rayon splits them down to single work items:
+/// otherwise the thread that starts a loop keeps its last quarter of the items as one job,
+/// which the other thread cannot take a piece of when it runs out (on two threads, 20,000
+/// settling discs, the second thread was idle in 44 % of its samples over the first 8,000
+/// steps; with single items, 24 %).
 pub(crate) fn min_split(count: usize) -> usize {
     if count < PARALLEL_FROM {
         usize::MAX
