@@ -355,6 +355,7 @@ fn second_half_kick(
     let (h, alpha, c) = (k.h, k.local_damping, k.viscous_damping);
     let (lo, hi) = k.domain;
     let mut out = ChunkResult::default();
+    // every slice has the item's length; their minimum lets the compiler drop the checks
     let len = vs.len().min(ws.len()).min(fs.len()).min(ts.len());
     for p in 0..len.min(read.position.len()) {
         let i = read.first + p;
