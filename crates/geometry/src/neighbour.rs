@@ -83,7 +83,8 @@ struct CellGrid {
 }
 
 /// Particles are processed in blocks of this many for parallel builds; the result does not
-/// depend on it or on the thread count.
+/// depend on it or on the thread count. The loops over blocks split down to single blocks
+/// (`with_max_len(1)`), so that a thread that runs out of work can take one from the other.
 const BUILD_BLOCK: usize = 2048;
 
 impl NeighbourList {
