@@ -383,30 +383,42 @@ impl CellGrid {
             let range = ri + radii[j] + skin;
             (positions[j] - xi).length_squared() < range * range
         };
-        for cy in cy0..=cy1 {
-            let row = cy * self.nx;
-            for cx in cx0..=cx1 {
-                let c = row + cx;
-                let cell = &self.items[self.start[c] as usize..self.start[c + 1] as usize];
-                if ri > ordinary {
-                    for &j in cell {
-                        let j = j as usize;
-                        if owns(i, j, radii, ordinary) && within(j) {
-                            out.push(j as u32);
-                        }
-                    }
-                    continue;
-                }
-                // an ordinary grain owns the ordinary grains of smaller index, and a cell
-                // lists its particles in ascending index: the rest of the cell is not its own
-                for &j in cell.iter().take_while(|&&j| (j as usize) < i) {
+        if ri > ordinary {
+            for cy in cy0..=cy1 {
+                let row = cy * self.nx;
+                for &j in self.span(row + cx0, row + cx1) {
                     let j = j as usize;
-                    if radii[j] <= ordinary && within(j) {
+                    if owns(i, j, radii, ordinary) && within(j) {
                         out.push(j as u32);
                     }
                 }
             }
+            return;
         }
+        // An ordinary grain owns the ordinary grains of smaller index. Whether a candidate
+        // is kept is close to a coin toss, so it is decided without a branch: each candidate
+        // is written at the cursor, which moves on only if it is kept (a branch per
+        // candidate mispredicted about half the time, some 15 cycles each).
+        for cy in cy0..=cy1 {
+            let row = cy * self.nx;
+            let span = self.span(row + cx0, row + cx1);
+            let mut kept = out.len();
+            out.extend_from_slice(span);
+            for &j in span {
+                let ju = j as usize;
+                let keep = (ju < i) & (radii[ju] <= ordinary) & within(ju);
+                out[kept] = j;
+                kept += keep as usize;
+            }
+            out.truncate(kept);
+        }
+    }
+
+    /// The particles of cells `first..=last` of one row: consecutive cells of a row hold
+    /// consecutive runs of `items`.
+    #[inline]
+    fn span(&self, first: usize, last: usize) -> &[u32] {
+        &self.items[self.start[first] as usize..self.start[last + 1] as usize]
     }
 }
 
