@@ -153,39 +153,14 @@ fn loaded_check(name: &str, scenario: &str) -> serde_json::Value {
 
 #[test]
 fn issue_wear_hertz_depth_at_25_newtons() {
-    // The study's top coat (σ̄c = 56.6 MPa) does not carry 25 N/mm intact (Hertz p0 =
-    // 2.8 GPa, 50 times its strength): the servo reaches the load only by crushing the top
-    // coat under the ball, so there is no Hertz field to compare with, and the check shows it
-    // by its cracks and by how far the ball has sunk (more than a coating radius).
-    let crushed = loaded_check("wear-25", &case_at_25_newtons());
-    let get = |k: &str| crushed[k].as_f64().unwrap_or(f64::NAN);
-    let sink = get("depth") - get("depth_below_contact");
-    println!("25 N, breakable: {crushed} (the ball sank {sink:e} m)");
-    assert!(crushed["cracks"].as_u64().unwrap() > 100, "{crushed}");
-    assert!(sink > 8e-6, "{crushed}");
-
-    // the same coating with unbreakable bonds holds 25 N, and its depth agrees with Hertz
-    let mut elastic = case_at_25_newtons();
-    for key in ["tensile_strength", "cohesion", "shear_strength"] {
-        let mut out = String::new();
-        let mut rest = elastic.as_str();
-        while let Some(at) = rest.find(&format!("{key}: ")) {
-            let value_start = at + key.len() + 2;
-            let value_end = value_start
-                + rest[value_start..]
-                    .find([',', ')'])
-                    .expect("a value after the key");
-            out.push_str(&rest[..value_start]);
-            out.push_str("1.0e15");
-            rest = &rest[value_end..];
-        }
-        out.push_str(rest);
-        elastic = out;
-    }
-    let intact = loaded_check("wear-25-elastic", &elastic);
-    assert_eq!(intact["target_reached"], true, "{intact}");
-    assert_eq!(intact["cracks"], 0, "{intact}");
-    assert_hertz_depth(&intact, "25 N, unbreakable bonds");
+    // 25 N on the 5 mm thick model is 5 N/mm of line load (Hertz p0 = 1.3 GPa, 0.786 b =
+    // 2.0 µm): the top coat cracks at the contact edges but carries the load, and the depth
+    // of the largest lateral force lies within a particle diameter of Hertz's (the issue's
+    // criterion, with breakable bonds)
+    let loaded = loaded_check("wear-25", &case_at_25_newtons());
+    println!("25 N: {loaded}");
+    assert_eq!(loaded["target_reached"], true, "{loaded}");
+    assert_hertz_depth(&loaded, "25 N");
 }
 
 #[test]
