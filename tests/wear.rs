@@ -153,7 +153,7 @@ fn loaded_check(name: &str, scenario: &str) -> serde_json::Value {
 
 #[test]
 fn issue_wear_hertz_depth_at_25_newtons() {
-    // 25 N on the 5 mm thick model is 5 N/mm of line load (Hertz p0 = 1.3 GPa, 0.786 b =
+    // 25 N on the 5 mm thick model is 5 N/mm of line load (Hertz p0 = 1.2 GPa, 0.786 b =
     // 2.0 µm): the top coat cracks at the contact edges but carries the load, and the depth
     // of the largest lateral force lies within a particle diameter of Hertz's (the issue's
     // criterion, with breakable bonds)
