@@ -355,6 +355,11 @@ fn second_half_kick(
     let (h, alpha, c) = (k.h, k.local_damping, k.viscous_damping);
     let (lo, hi) = k.domain;
     let mut out = ChunkResult::default();
+    let mut probe = Vector::ZERO;
+    let (mut low, mut high) = (
+        Vector::splat(f64::INFINITY),
+        Vector::splat(f64::NEG_INFINITY),
+    );
     // every slice has the item's length; their minimum lets the compiler drop the checks
     let len = vs.len().min(ws.len()).min(fs.len()).min(ts.len());
     for p in 0..len.min(read.position.len()) {
@@ -390,15 +395,37 @@ fn second_half_kick(
             fs[p] = contact_f;
             ts[p] = contact_t;
         }
+        // the health flags, without a branch per particle: the sum of `zero_if_finite`
+        // is NaN once any value is infinite or NaN, and the item's bounding box tells whether any particle escaped;
+        // the (rare) item that trips either is scanned again for its first culprit
         let x = read.position[p];
-        if out.non_finite.is_none() && !(x.is_finite() && v.is_finite() && fs[p].is_finite()) {
-            out.non_finite = Some(i);
-        }
-        if out.escaped.is_none() && (x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y) {
-            out.escaped = Some(i);
-        }
+        probe += zero_if_finite(x) + zero_if_finite(*v) + zero_if_finite(fs[p]);
+        low = low.min(x);
+        high = high.max(x);
+    }
+    if !probe.is_finite() {
+        out.non_finite = (0..len.min(read.position.len()))
+            .find(|&p| !(read.position[p].is_finite() && vs[p].is_finite() && fs[p].is_finite()))
+            .map(|p| read.first + p);
+    }
+    if low.x < lo.x || low.y < lo.y || high.x > hi.x || high.y > hi.y {
+        out.escaped = read
+            .position
+            .iter()
+            .position(|x| x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y)
+            .map(|p| read.first + p);
     }
     out
+}
+
+/// a − a: zero where a is finite, NaN where it is infinite or NaN.
+#[inline]
+#[allow(
+    clippy::eq_op,
+    reason = "the difference is the point: it is NaN for an infinite a"
+)]
+fn zero_if_finite(a: Vector) -> Vector {
+    a - a
 }
 
 /// Second half, in one pass per particle: add the incoming contacts, total force (contacts +
@@ -535,3 +562,64 @@ type WriteBackItem<'a> = (
     Mut<'a, AngularVelocity>,
     Mut<'a, Motion>,
 );
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Runs the second half-kick over one work item of `n` resting unit discs at x = p (m),
+    /// starting at particle 100, after `edit` changed its arrays.
+    fn kick(n: usize, edit: impl Fn(&mut [Vector], &mut [Vector], &mut [Vector])) -> ChunkResult {
+        let mut position: Vec<Vector> = (0..n).map(|p| Vector::new(p as f64, 1.0)).collect();
+        let (mut v, mut f) = (vec![Vector::ZERO; n], vec![Vector::ZERO; n]);
+        edit(&mut position, &mut v, &mut f);
+        let (ones, motion) = (vec![1.0; n], vec![Motion::Free; n]);
+        let read = KickInputs {
+            first: 100,
+            position: &position,
+            mass: &ones,
+            inertia: &ones,
+            inverse_mass: &ones,
+            inverse_inertia: &ones,
+            motion: &motion,
+            applied: None,
+        };
+        let k = KickConstants {
+            h: 1e-3,
+            gravity: Vector::ZERO,
+            local_damping: 0.0,
+            viscous_damping: 0.0,
+            domain: (Vector::new(-1.0, -1.0), Vector::new(n as f64, 2.0)),
+        };
+        let (mut w, mut t) = (vec![0.0; n], vec![0.0; n]);
+        second_half_kick(
+            &k,
+            &ContactStore::default(),
+            &read,
+            &mut v,
+            &mut w,
+            &mut f,
+            &mut t,
+        )
+    }
+
+    #[test]
+    fn health_flags_name_the_first_culprit_of_the_item() {
+        let clean = kick(8, |_, _, _| {});
+        assert_eq!((clean.non_finite, clean.escaped), (None, None));
+
+        let bad = kick(8, |x, v, f| {
+            f[6] = Vector::new(f64::NAN, 0.0);
+            v[4] = Vector::new(0.0, f64::INFINITY);
+            x[5].y = 3.0; // above the domain
+            x[7].x = -2.0; // left of it
+        });
+        // the NaN force also makes velocity 6 NaN; the infinite velocity comes first
+        assert_eq!(bad.non_finite, Some(104));
+        assert_eq!(bad.escaped, Some(105));
+
+        // an infinite position is both
+        let inf = kick(8, |x, _, _| x[2].x = f64::INFINITY);
+        assert_eq!((inf.non_finite, inf.escaped), (Some(102), Some(102)));
+    }
+}
