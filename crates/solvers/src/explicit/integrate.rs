@@ -307,6 +307,13 @@ pub struct StepFlags {
     pub first_escaped: Option<usize>,
 }
 
+/// Whether position x (m) lies outside the health check's domain, lower corner `lo`, upper
+/// corner `hi` (m); a NaN position does not (the non-finite flag takes it).
+#[inline]
+pub fn outside_domain(x: Vector, lo: Vector, hi: Vector) -> bool {
+    x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y
+}
+
 #[derive(Clone, Copy, Default)]
 struct ChunkResult {
     kinetic: f64,
@@ -409,11 +416,11 @@ fn second_half_kick(
             .find(|&p| !(read.position[p].is_finite() && vs[p].is_finite() && fs[p].is_finite()))
             .map(|p| read.first + p);
     }
-    if low.x < lo.x || low.y < lo.y || high.x > hi.x || high.y > hi.y {
+    if outside_domain(low, lo, hi) || outside_domain(high, lo, hi) {
         out.escaped = read
             .position
             .iter()
-            .position(|x| x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y)
+            .position(|&x| outside_domain(x, lo, hi))
             .map(|p| read.first + p);
     }
     out

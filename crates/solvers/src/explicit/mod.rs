@@ -22,7 +22,7 @@ mod step_end;
 
 pub use contacts::{rebuild_wall_candidates, WallRebuild};
 pub use drives::{drive_velocity, StageChange, StagePlan};
-pub use integrate::StepFlags;
+pub use integrate::{outside_domain, StepFlags};
 pub use record::{particle_frame, record_initial_state, RunPlan};
 
 use bevy_ecs::prelude::*;

@@ -3,7 +3,7 @@
 use super::nlgs::{self, Contact, Increments, Inverse, NlgsReport, NO_BODY};
 use super::{NscdConfig, NscdLawTable};
 use crate::explicit::systems::incoming_contact_force;
-use crate::explicit::StepFlags;
+use crate::explicit::{outside_domain, StepFlags};
 use bevy_ecs::prelude::*;
 use tribodem_contact_laws::{ContactHistory, ImpulseLaw, Local, LocalStatus};
 use tribodem_core::*;
@@ -413,7 +413,7 @@ fn update_motion(
             out.first_non_finite = Some(i);
         }
         let (lo, hi) = (health.domain_min, health.domain_max);
-        if out.first_escaped.is_none() && (x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y) {
+        if out.first_escaped.is_none() && outside_domain(x, lo, hi) {
             out.first_escaped = Some(i);
         }
     }
