@@ -368,8 +368,13 @@ fn second_half_kick(
         Vector::splat(f64::NEG_INFINITY),
     );
     // every slice has the item's length; their minimum lets the compiler drop the checks
-    let len = vs.len().min(ws.len()).min(fs.len()).min(ts.len());
-    for p in 0..len.min(read.position.len()) {
+    let len = vs
+        .len()
+        .min(ws.len())
+        .min(fs.len())
+        .min(ts.len())
+        .min(read.position.len());
+    for p in 0..len {
         let i = read.first + p;
         let (v, w) = (&mut vs[p], &mut ws[p]);
         let (fin, tin) = super::contacts::remote_contact_force(contacts, i);
@@ -412,7 +417,7 @@ fn second_half_kick(
         high = high.max(x);
     }
     if !probe.is_finite() {
-        out.non_finite = (0..len.min(read.position.len()))
+        out.non_finite = (0..len)
             .find(|&p| !(read.position[p].is_finite() && vs[p].is_finite() && fs[p].is_finite()))
             .map(|p| read.first + p);
     }
