@@ -137,10 +137,14 @@ impl PairTable {
     /// the particles are of one material (`material` holds each particle's) and there are no
     /// per-group laws, as in most scenarios. Walls' materials do not count. The contact kernel
     /// then looks up no materials per pair. The scan reads 2 B per particle, once per step
-    /// (the kernel reads hundreds per particle).
+    /// (the kernel reads hundreds per particle); it tests blocks of 256 without a branch per
+    /// particle, so that it vectorises (with an early exit per particle it took 1.5 % of a
+    /// two-thread settling run, on one thread while the other waited).
     pub fn uniform_law(&self, material: &[u16]) -> Option<usize> {
         let first = *material.first()?;
-        let one_material = material.iter().all(|&m| m == first);
+        let one_material = material
+            .chunks(256)
+            .all(|block| block.iter().fold(0, |differ, &m| differ | (m ^ first)) == 0);
         (one_material && !self.has_groups()).then(|| self.law_index(first, first, false))
     }
 
@@ -290,46 +294,114 @@ pub struct ContactStore {
     pub force: Vec<Vector>,
     /// Torque on the partner of each pair this step (N·m).
     pub partner_torque: Vec<f64>,
+    /// Particle bounds of the explicit contact kernel's work items for the current list:
+    /// item c owns particles `kernel_bounds[c]..kernel_bounds[c + 1]` (see
+    /// [`ContactStore::balanced_bounds`]).
+    pub kernel_bounds: Vec<usize>,
     /// `remote[remote_offsets[p]..remote_offsets[p + 1]]` are the contacts, ascending, in
-    /// which p is the partner and the owner lies in another [`ContactStore::kernel_chunk`]:
-    /// the explicit kernel adds a contact's reaction to a partner in the owner's own chunk
-    /// directly, and these later, per particle (see [`ContactStore::rebuild_list`]).
+    /// which p is the partner and the owner lies in another kernel work item: the explicit
+    /// kernel adds a contact's reaction to a partner in the owner's own item directly, and
+    /// these later, per particle (see [`ContactStore::rebuild_list`]).
     pub remote_offsets: Vec<u32>,
     /// See `remote_offsets`.
     pub remote: Vec<u32>,
 }
 
 impl ContactStore {
-    /// Particles per parallel work item of the explicit contact kernel for n particles. It
-    /// depends on n alone, so the sums do not depend on the thread count; 16 items keep two
-    /// threads busy, and long items keep most partners in their owner's item.
-    pub fn kernel_chunk(n: usize) -> usize {
-        n.div_ceil(16).max(512)
+    /// At most this many work items in the explicit contact kernel: 16 keep two threads busy
+    /// to the end of the loop, and long items keep most partners in their owner's item.
+    const KERNEL_ITEMS: usize = 16;
+    /// The share of each of the kernel's work items (when it has all of them): smallest in
+    /// the middle, where the calling thread, which takes items from the front, meets the
+    /// others, which take them from the back ([`tribodem_geometry::parallel::run_items`]),
+    /// so that the loop ends on short items.
+    const KERNEL_SHARES: [u32; 16] = [4, 4, 3, 3, 2, 2, 1, 1, 1, 1, 2, 2, 3, 3, 4, 4];
+    /// At least this many particles per work item (fewer items for small systems).
+    const KERNEL_MIN_PARTICLES: usize = 512;
+
+    /// Particle bounds of the explicit kernel's work items for n particles whose candidate
+    /// pairs start at `offsets` (the list's row offsets, n + 1 of them): consecutive
+    /// particles, split so that each item has about the same particles plus candidate
+    /// pairs. A settling pile has its contacts at the bottom, in the low indices: split by
+    /// particles alone, the first items carried up to 3.4 times the mean's pairs, and one
+    /// thread ran the last of them while the other waited. The bounds depend on the list
+    /// alone, so the sums do not depend on the thread count.
+    pub fn balanced_bounds(offsets: &[u32], n: usize) -> Vec<usize> {
+        let items = n
+            .div_ceil(Self::KERNEL_MIN_PARTICLES)
+            .clamp(1, Self::KERNEL_ITEMS);
+        let shares: Vec<u128> = if items == Self::KERNEL_ITEMS {
+            Self::KERNEL_SHARES.iter().map(|&s| s as u128).collect()
+        } else {
+            vec![1; items]
+        };
+        let all_shares: u128 = shares.iter().sum();
+        let pairs = |p: usize| {
+            if offsets.len() == n + 1 {
+                offsets[p] as usize
+            } else {
+                0
+            }
+        };
+        let weight = |p: usize| (p + pairs(p)) as u128;
+        let total = weight(n);
+        let mut bounds: Vec<usize> = (0..items)
+            .map(|c| {
+                let before: u128 = shares[..c].iter().sum();
+                let target = total * before / all_shares;
+                // weight(p) increases strictly with p
+                let (mut lo, mut hi) = (0, n);
+                while lo < hi {
+                    let mid = (lo + hi) / 2;
+                    if weight(mid) < target {
+                        lo = mid + 1;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                lo
+            })
+            .collect();
+        bounds.push(n);
+        bounds
     }
 
-    /// Rebuild the Verlet list at these positions and the remote-contact index that goes with
-    /// it (histories, forces and torques are the caller's).
+    /// The kernel's work-item bounds for n particles: those of the last rebuild, or (before
+    /// any, or if n changed since) the same split computed now.
+    pub fn item_bounds(&self, n: usize) -> Vec<usize> {
+        match self.kernel_bounds.last() {
+            Some(&last) if last == n => self.kernel_bounds.clone(),
+            _ => Self::balanced_bounds(&self.neighbours.offsets, n),
+        }
+    }
+
+    /// Rebuild the Verlet list at these positions, the kernel's work items and the
+    /// remote-contact index that go with it (histories, forces and torques are the caller's).
     pub fn rebuild_list(&mut self, position: &[Vector], radius: &[f64]) {
+        let n = position.len();
         self.neighbours.build(position, radius);
-        self.rebuild_remote(position.len());
+        self.kernel_bounds = Self::balanced_bounds(&self.neighbours.offsets, n);
+        self.rebuild_remote(n);
     }
 
-    /// A counting sort by partner of the contacts whose owner lies in another chunk:
+    /// A counting sort by partner of the contacts whose owner lies in another work item:
     /// ascending contact index within each partner.
     fn rebuild_remote(&mut self, n: usize) {
-        let chunk = Self::kernel_chunk(n);
         let list = &self.neighbours;
+        let bounds = &self.kernel_bounds;
         let remote_pairs = || {
-            list.owners
-                .iter()
-                .zip(&list.partners)
-                .enumerate()
-                .filter(move |(_, (&o, &p))| o as usize / chunk != p as usize / chunk)
+            bounds.windows(2).flat_map(move |item| {
+                let (lo, hi) = (item[0], item[1]);
+                let (ka, kb) = (list.offsets[lo] as usize, list.offsets[hi] as usize);
+                (ka..kb)
+                    .map(move |k| (k, list.partners[k] as usize))
+                    .filter(move |&(_, p)| p < lo || p >= hi)
+            })
         };
         self.remote_offsets.clear();
         self.remote_offsets.resize(n + 1, 0);
-        for (_, (_, &p)) in remote_pairs() {
-            self.remote_offsets[p as usize + 1] += 1;
+        for (_, p) in remote_pairs() {
+            self.remote_offsets[p + 1] += 1;
         }
         for p in 0..n {
             self.remote_offsets[p + 1] += self.remote_offsets[p];
@@ -337,8 +409,8 @@ impl ContactStore {
         let mut cursor: Vec<u32> = self.remote_offsets[..n].to_vec();
         self.remote.clear();
         self.remote.resize(self.remote_offsets[n] as usize, 0);
-        for (k, (_, &p)) in remote_pairs() {
-            let slot = &mut cursor[p as usize];
+        for (k, p) in remote_pairs() {
+            let slot = &mut cursor[p];
             self.remote[*slot as usize] = k as u32;
             *slot += 1;
         }
@@ -558,5 +630,82 @@ mod tests {
             ..table()
         };
         assert_eq!(grouped.uniform_law(&[0, 0]), None);
+        // one odd particle past the first block of the scan
+        let mut many = vec![0u16; 1000];
+        many[777] = 1;
+        assert_eq!(table().uniform_law(&many), None);
+    }
+
+    /// Row offsets of n particles, the first `dense` of which own `pairs` candidates each.
+    fn offsets(n: usize, dense: usize, pairs: u32) -> Vec<u32> {
+        let mut out = vec![0u32];
+        for p in 0..n {
+            let own = if p < dense { pairs } else { 0 };
+            out.push(out[p] + own);
+        }
+        out
+    }
+
+    #[test]
+    fn kernel_items_tile_the_particles_and_share_the_pairs() {
+        // a settling pile: the low indices (the bottom) hold all the pairs
+        let n = 20_000;
+        let off = offsets(n, 5_000, 6);
+        let bounds = ContactStore::balanced_bounds(&off, n);
+        assert_eq!(bounds.len(), 17);
+        assert_eq!((bounds[0], bounds[16]), (0, n));
+        assert!(bounds.windows(2).all(|w| w[0] < w[1]));
+        // weight = particles + pairs, split by the shares 4, 4, 3, 3, ... (sum 40)
+        let weight = |c: usize| {
+            let (lo, hi) = (bounds[c], bounds[c + 1]);
+            (hi - lo) + (off[hi] - off[lo]) as usize
+        };
+        let total = n + 30_000;
+        for (c, &share) in ContactStore::KERNEL_SHARES.iter().enumerate() {
+            let expected = total * share as usize / 40;
+            assert!(weight(c).abs_diff(expected) <= 7, "item {c}: {}", weight(c));
+        }
+        // split by particles alone, the first item would have held 4 times the mean
+        assert!(bounds[4] < 5_000);
+    }
+
+    #[test]
+    fn small_systems_and_stale_lists_get_even_items() {
+        assert_eq!(ContactStore::balanced_bounds(&[], 1000), vec![0, 500, 1000]);
+        assert_eq!(ContactStore::balanced_bounds(&[0], 0), vec![0, 0]);
+        let store = ContactStore::default();
+        assert_eq!(store.item_bounds(100), vec![0, 100]);
+    }
+
+    #[test]
+    fn remote_index_holds_exactly_the_contacts_that_cross_an_item() {
+        // a lattice of 100 × 60 touching discs: each owns its left and lower neighbours
+        let (nx, ny) = (100, 60);
+        let position: Vec<Vector> = (0..nx * ny)
+            .map(|i| Vector::new((i % nx) as f64, (i / nx) as f64))
+            .collect();
+        let radius = vec![0.5; nx * ny];
+        let mut store = ContactStore {
+            neighbours: NeighbourList::new(tribodem_geometry::NeighbourSettings { skin: 0.1 }),
+            ..Default::default()
+        };
+        store.rebuild_list(&position, &radius);
+        let bounds = store.kernel_bounds.clone();
+        assert_eq!(bounds.len(), 13);
+        let item = |p: usize| bounds.partition_point(|&b| b <= p) - 1;
+        let list = &store.neighbours;
+        let mut remote = 0;
+        for (k, (&o, &p)) in list.owners.iter().zip(&list.partners).enumerate() {
+            let (o, p) = (o as usize, p as usize);
+            let (lo, hi) = (
+                store.remote_offsets[p] as usize,
+                store.remote_offsets[p + 1] as usize,
+            );
+            let listed = store.remote[lo..hi].contains(&(k as u32));
+            assert_eq!(listed, item(o) != item(p), "contact {k}: {o} owns {p}");
+            remote += listed as usize;
+        }
+        assert_eq!(remote, store.remote.len());
+        assert!(store.remote_offsets.windows(2).all(|w| w[0] <= w[1]));
     }
 }

@@ -8,6 +8,7 @@ pub mod clusters;
 pub mod contact;
 pub mod math;
 pub mod neighbour;
+pub mod parallel;
 pub mod random;
 
 pub use clusters::{cluster_labels, largest_cluster};

@@ -4,6 +4,7 @@ use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use tribodem_contact_laws::{ContactHistory, ContactResponse, ContactState};
 use tribodem_core::*;
+use tribodem_geometry::parallel::run_items;
 use tribodem_geometry::{
     cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate,
 };
@@ -156,10 +157,12 @@ fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [
     out
 }
 
-/// Particle–particle contact forces: parallel over chunks of owners (each owner's contacts
-/// are contiguous). A contact's reaction goes straight to its partner when the partner is in
-/// the owner's chunk, and otherwise is added by the partner's second half-kick
-/// ([`remote_contact_force`]); either way in a fixed order, whatever the thread count.
+/// Particle–particle contact forces: parallel over work items of consecutive owners (each
+/// owner's contacts are contiguous; [`ContactStore::balanced_bounds`] gives the items about
+/// equal work, [`run_items`] shares them out). A contact's reaction goes straight to its
+/// partner when the partner is in the owner's item, and otherwise is added by the partner's
+/// second half-kick ([`remote_contact_force`]); either way in a fixed order, whatever the
+/// thread count.
 pub fn particle_contact_forces(
     config: Res<IntegratorConfig>,
     table: Res<PairTable>,
@@ -183,6 +186,7 @@ pub fn particle_contact_forces(
         torque,
         ..
     } = &mut *store;
+    let particle_bounds = contacts.item_bounds(n);
     let ContactStore {
         neighbours,
         history,
@@ -190,9 +194,6 @@ pub fn particle_contact_forces(
         partner_torque,
         ..
     } = &mut *contacts;
-    let chunk = ContactStore::kernel_chunk(n);
-    let chunks = n.div_ceil(chunk);
-    let particle_bounds: Vec<usize> = (0..=chunks).map(|c| (c * chunk).min(n)).collect();
     let contact_bounds: Vec<usize> = particle_bounds
         .iter()
         .map(|&p| neighbours.offsets.get(p).copied().unwrap_or(0) as usize)
@@ -226,11 +227,10 @@ pub fn particle_contact_forces(
             (law, table.ranges[law])
         })
     };
-    let sums: Vec<Sums> = work
-        .into_par_iter()
-        .with_min_len(super::min_split(n))
-        .with_max_len(1)
-        .map(|(c, ((((f_out, t_out), hist), pf), pt))| {
+    let sums: Vec<Sums> = run_items(
+        work,
+        super::parallel(n),
+        |(c, ((((f_out, t_out), hist), pf), pt))| {
             let out = KernelOutputs {
                 first_particle: particle_bounds[c],
                 first_contact: contact_bounds[c],
@@ -254,10 +254,10 @@ pub fn particle_contact_forces(
                     table.respond(k, state, hist)
                 }),
             }
-        })
-        .collect();
+        },
+    );
 
-    // the remote contacts (partner in another chunk) are added per particle, in index
+    // the remote contacts (partner in another item) are added per particle, in index
     // order, by the second half-kick (`remote_contact_force`), in the same pass
     let total = sums.into_iter().fold(Sums::default(), Sums::add);
     ledger.stored = total.stored;
@@ -402,7 +402,7 @@ pub fn incoming_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64
     sum_reactions(contacts, &n.incoming_offsets, &n.incoming, p)
 }
 
-/// Force and torque (N, N·m) on particle p from the contacts whose owner is in another chunk
+/// Force and torque (N, N·m) on particle p from the contacts whose owner is in another item
 /// of [`particle_contact_forces`] (which added the others already), in contact-index order.
 #[inline]
 pub fn remote_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64) {

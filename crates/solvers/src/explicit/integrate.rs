@@ -2,10 +2,10 @@
 //! damping; and the synchronisation of the arrays with the components.
 
 use super::drives::drive_velocity;
-use super::{min_split, SERIAL_BELOW};
+use super::{parallel, SERIAL_BELOW};
 use bevy_ecs::prelude::*;
-use rayon::prelude::*;
 use tribodem_core::*;
+use tribodem_geometry::parallel::run_items;
 use tribodem_geometry::Vector;
 
 /// Particles per parallel work item; fixed so sums do not depend on the thread count. Small,
@@ -143,20 +143,18 @@ pub fn integrate_first_half(
         ..
     } = &mut *store;
     let n = position.len();
-    let work: Vec<f64> = position
-        .par_chunks_mut(CHUNK)
-        .zip(velocity.par_chunks_mut(CHUNK))
-        .zip(angle.par_chunks_mut(CHUNK))
-        .zip(angular_velocity.par_chunks_mut(CHUNK))
-        .zip(
-            force
-                .par_chunks_mut(CHUNK)
-                .zip(torque.par_chunks_mut(CHUNK)),
-        )
-        .with_min_len(min_split(n))
-        .with_max_len(1)
+    let items: Vec<_> = position
+        .chunks_mut(CHUNK)
+        .zip(velocity.chunks_mut(CHUNK))
+        .zip(angle.chunks_mut(CHUNK))
+        .zip(angular_velocity.chunks_mut(CHUNK))
+        .zip(force.chunks_mut(CHUNK).zip(torque.chunks_mut(CHUNK)))
         .enumerate()
-        .map(|(c, ((((xs, vs), angles), ws), (fs, ts)))| {
+        .collect();
+    let work: Vec<f64> = run_items(
+        items,
+        parallel(n),
+        |(c, ((((xs, vs), angles), ws), (fs, ts)))| {
             let range = c * CHUNK..c * CHUNK + xs.len();
             let read = DriftInputs {
                 mass: &mass[range.clone()],
@@ -166,8 +164,8 @@ pub fn integrate_first_half(
                 applied: applied.get(range),
             };
             first_half_kick(h, g, &read, xs, vs, angles, ws, fs, ts)
-        })
-        .collect();
+        },
+    );
     ledger.external_work += work.iter().sum::<f64>();
 }
 
@@ -479,29 +477,27 @@ pub fn integrate_second_half(
         domain: (lo, hi),
     };
     let n = position.len();
-    let results: Vec<ChunkResult> = velocity
-        .par_chunks_mut(CHUNK)
-        .zip(angular_velocity.par_chunks_mut(CHUNK))
-        .zip(force.par_chunks_mut(CHUNK))
-        .zip(torque.par_chunks_mut(CHUNK))
-        .with_min_len(min_split(n))
-        .with_max_len(1)
+    let items: Vec<_> = velocity
+        .chunks_mut(CHUNK)
+        .zip(angular_velocity.chunks_mut(CHUNK))
+        .zip(force.chunks_mut(CHUNK))
+        .zip(torque.chunks_mut(CHUNK))
         .enumerate()
-        .map(|(ci, (((vs, ws), fs), ts))| {
-            let range = ci * CHUNK..ci * CHUNK + vs.len();
-            let read = KickInputs {
-                first: range.start,
-                position: &position[range.clone()],
-                mass: &mass[range.clone()],
-                inertia: &inertia[range.clone()],
-                inverse_mass: &inverse_mass[range.clone()],
-                inverse_inertia: &inverse_inertia[range.clone()],
-                motion: &motion[range.clone()],
-                applied: applied.get(range),
-            };
-            second_half_kick(&constants, contacts, &read, vs, ws, fs, ts)
-        })
         .collect();
+    let results: Vec<ChunkResult> = run_items(items, parallel(n), |(ci, (((vs, ws), fs), ts))| {
+        let range = ci * CHUNK..ci * CHUNK + vs.len();
+        let read = KickInputs {
+            first: range.start,
+            position: &position[range.clone()],
+            mass: &mass[range.clone()],
+            inertia: &inertia[range.clone()],
+            inverse_mass: &inverse_mass[range.clone()],
+            inverse_inertia: &inverse_inertia[range.clone()],
+            motion: &motion[range.clone()],
+            applied: applied.get(range),
+        };
+        second_half_kick(&constants, contacts, &read, vs, ws, fs, ts)
+    });
     let (mut kinetic, mut rotational, mut dissipated) = (0.0, 0.0, 0.0);
     let mut step_flags = StepFlags::default();
     for r in results {

@@ -39,6 +39,14 @@ pub(crate) const SERIAL_BELOW: usize = 8192;
 /// on it pays (5,000 settling discs: 15.7 M particle-steps/s on two threads, 11.8 M on one).
 const PARALLEL_FROM: usize = 4096;
 
+/// Whether a per-step loop over `count` elements runs on more than one thread (see
+/// [`PARALLEL_FROM`]). The hot loops (the half-kicks and the contact kernel) share their work
+/// items out with [`tribodem_geometry::parallel::run_items`], where no helper thread waits
+/// inside a loop; the others are rayon iterators, with [`min_split`].
+pub(crate) fn parallel(count: usize) -> bool {
+    count >= PARALLEL_FROM
+}
+
 /// The `with_min_len` of a parallel loop over `count` elements: no split below
 /// [`PARALLEL_FROM`]. The work items stay the same, so the results do not change.
 ///
