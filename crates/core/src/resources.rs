@@ -318,6 +318,9 @@ impl ContactStore {
     const KERNEL_SHARES: [u32; 16] = [4, 4, 3, 3, 2, 2, 1, 1, 1, 1, 2, 2, 3, 3, 4, 4];
     /// At least this many particles per work item (fewer items for small systems).
     const KERNEL_MIN_PARTICLES: usize = 512;
+    /// From this many particles on, the items find their remote contacts in parallel (the
+    /// explicit solver's per-step loops start at the same count).
+    const REMOTE_PARALLEL_FROM: usize = 4096;
 
     /// Particle bounds of the explicit kernel's work items for n particles whose candidate
     /// pairs start at `offsets` (the list's row offsets, n + 1 of them): consecutive
@@ -385,23 +388,33 @@ impl ContactStore {
     }
 
     /// A counting sort by partner of the contacts whose owner lies in another work item:
-    /// ascending contact index within each partner.
+    /// ascending contact index within each partner. Each item finds its own remote contacts
+    /// on the pool's threads; only the sort of those (a sixth of the list) is serial.
     fn rebuild_remote(&mut self, n: usize) {
         let list = &self.neighbours;
-        let bounds = &self.kernel_bounds;
-        let remote_pairs = || {
-            bounds.windows(2).flat_map(move |item| {
-                let (lo, hi) = (item[0], item[1]);
+        let items: Vec<(usize, usize)> = self
+            .kernel_bounds
+            .windows(2)
+            .map(|w| (w[0], w[1]))
+            .collect();
+        let found: Vec<Vec<(u32, u32)>> = tribodem_geometry::parallel::run_items(
+            items,
+            n >= Self::REMOTE_PARALLEL_FROM,
+            |(lo, hi)| {
                 let (ka, kb) = (list.offsets[lo] as usize, list.offsets[hi] as usize);
                 (ka..kb)
-                    .map(move |k| (k, list.partners[k] as usize))
-                    .filter(move |&(_, p)| p < lo || p >= hi)
-            })
-        };
+                    .filter_map(|k| {
+                        let p = list.partners[k] as usize;
+                        (p < lo || p >= hi).then_some((k as u32, p as u32))
+                    })
+                    .collect()
+            },
+        );
+        let remote_pairs = || found.iter().flatten();
         self.remote_offsets.clear();
         self.remote_offsets.resize(n + 1, 0);
-        for (_, p) in remote_pairs() {
-            self.remote_offsets[p + 1] += 1;
+        for &(_, p) in remote_pairs() {
+            self.remote_offsets[p as usize + 1] += 1;
         }
         for p in 0..n {
             self.remote_offsets[p + 1] += self.remote_offsets[p];
@@ -409,9 +422,9 @@ impl ContactStore {
         let mut cursor: Vec<u32> = self.remote_offsets[..n].to_vec();
         self.remote.clear();
         self.remote.resize(self.remote_offsets[n] as usize, 0);
-        for (k, p) in remote_pairs() {
-            let slot = &mut cursor[p];
-            self.remote[*slot as usize] = k as u32;
+        for &(k, p) in remote_pairs() {
+            let slot = &mut cursor[p as usize];
+            self.remote[*slot as usize] = k;
             *slot += 1;
         }
     }

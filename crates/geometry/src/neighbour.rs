@@ -18,7 +18,7 @@
 //! on the thread count.
 
 use crate::math::Vector;
-use rayon::prelude::*;
+use crate::parallel::run_items;
 
 /// User settings of the neighbour search.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,8 +83,8 @@ struct CellGrid {
 }
 
 /// Particles are processed in blocks of this many for parallel builds; the result does not
-/// depend on it or on the thread count. The loops over blocks split down to single blocks
-/// (`with_max_len(1)`), so that a thread that runs out of work can take one from the other.
+/// depend on it or on the thread count. The blocks are shared out by
+/// [`run_items`], so that a thread that runs out of work takes the next one.
 const BUILD_BLOCK: usize = 2048;
 
 impl NeighbourList {
@@ -103,17 +103,17 @@ impl NeighbourList {
             return true;
         }
         let limit2 = 0.25 * self.skin * self.skin;
-        positions
-            .par_chunks(BUILD_BLOCK)
-            .zip(self.reference.par_chunks(BUILD_BLOCK))
-            .with_max_len(1)
-            .any(|(p, r)| {
-                // no early exit inside a block: the branch-free scan vectorises, and a
-                // rebuild is rare
-                p.iter().zip(r).fold(false, |moved, (a, b)| {
-                    moved | moved_beyond((*a - *b).length_squared(), limit2)
-                })
+        let blocks: Vec<_> = positions
+            .chunks(BUILD_BLOCK)
+            .zip(self.reference.chunks(BUILD_BLOCK))
+            .collect();
+        let moved = run_items(blocks, true, |(p, r)| {
+            // no early exit: the branch-free scan vectorises, and a rebuild is rare
+            p.iter().zip(r).fold(false, |moved, (a, b)| {
+                moved | moved_beyond((*a - *b).length_squared(), limit2)
             })
+        });
+        moved.contains(&true)
     }
 
     /// Number of candidate pairs.
@@ -128,6 +128,10 @@ impl NeighbourList {
 
     /// Rebuild from the current positions (m) and radii (m). The previous lists are kept in
     /// `previous_*` so per-contact history can be carried over with [`Self::carry_over`].
+    ///
+    /// Every pass but the cell grid's counting sort runs in blocks of [`BUILD_BLOCK`]
+    /// particles on the pool's threads: the search, then the blocks' rows joined into one
+    /// list (each block knows where its rows start from the blocks before it).
     pub fn build(&mut self, positions: &[Vector], radii: &[f64]) {
         let n = positions.len();
         self.cells.rebuild(positions, radii, self.skin);
@@ -136,54 +140,75 @@ impl NeighbourList {
 
         let cells = &self.cells;
         let skin = self.skin;
-        let blocks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(BUILD_BLOCK))
-            .into_par_iter()
-            .with_max_len(1)
-            .map(|b| {
-                let lo = b * BUILD_BLOCK;
-                let hi = (lo + BUILD_BLOCK).min(n);
-                let mut counts = Vec::with_capacity(hi - lo);
-                let mut partners = Vec::with_capacity(4 * (hi - lo));
-                for i in lo..hi {
-                    let before = partners.len();
-                    cells.owned_partners(i, positions, radii, skin, &mut partners);
-                    partners[before..].sort_unstable();
-                    counts.push((partners.len() - before) as u32);
-                }
-                (counts, partners)
-            })
-            .collect();
-
-        self.offsets.clear();
-        self.offsets.reserve(n + 1);
-        self.offsets.push(0);
-        self.partners.clear();
-        for (counts, partners) in &blocks {
-            let mut last = *self.offsets.last().unwrap();
-            for c in counts {
-                last += c;
-                self.offsets.push(last);
+        let block_starts: Vec<usize> = (0..n).step_by(BUILD_BLOCK).collect();
+        let blocks: Vec<(Vec<u32>, Vec<u32>)> = run_items(block_starts, true, |lo| {
+            let hi = (lo + BUILD_BLOCK).min(n);
+            let mut counts = Vec::with_capacity(hi - lo);
+            let mut partners = Vec::with_capacity(4 * (hi - lo));
+            for i in lo..hi {
+                let before = partners.len();
+                cells.owned_partners(i, positions, radii, skin, &mut partners);
+                partners[before..].sort_unstable();
+                counts.push((partners.len() - before) as u32);
             }
-            self.partners.extend_from_slice(partners);
-        }
+            (counts, partners)
+        });
         // the grid is needed again only at the next build: freed now, it is not held
         // through the history carry-over, the moment of peak memory
         self.cells.start = Vec::new();
         self.cells.items = Vec::new();
+        self.join_blocks(n, &blocks);
         drop(blocks);
-        self.rebuild_owners_and_incoming(n);
+        self.rebuild_incoming(n);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
         self.builds += 1;
     }
 
-    fn rebuild_owners_and_incoming(&mut self, n: usize) {
-        self.owners.clear();
-        self.owners.resize(self.partners.len(), 0);
-        for i in 0..n {
-            let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-            self.owners[lo..hi].fill(i as u32);
+    /// Join the blocks' rows (each block's row lengths and partners) into `offsets`,
+    /// `partners` and `owners`, every block writing its own part.
+    fn join_blocks(&mut self, n: usize, blocks: &[(Vec<u32>, Vec<u32>)]) {
+        let mut first_pair = Vec::with_capacity(blocks.len() + 1);
+        first_pair.push(0usize);
+        for (_, partners) in blocks {
+            first_pair.push(first_pair[first_pair.len() - 1] + partners.len());
         }
+        let total = first_pair[blocks.len()];
+        self.offsets.clear();
+        self.offsets.resize(n + 1, 0);
+        // zeroed allocations: their pages are first touched by the block that fills them
+        // (the old owners go first, so that the two are never held together)
+        self.owners = Vec::new();
+        self.partners = vec![0; total];
+        self.owners = vec![0; total];
+        let pieces: Vec<_> = self.offsets[1..]
+            .chunks_mut(BUILD_BLOCK)
+            .zip(split_at(&mut self.partners, &first_pair))
+            .zip(split_at(&mut self.owners, &first_pair))
+            .zip(blocks)
+            .enumerate()
+            .collect();
+        run_items(
+            pieces,
+            true,
+            |(b, (((offsets, partners), owners), block))| {
+                let (counts, found) = block;
+                let mut end = first_pair[b] as u32;
+                let mut row_start = 0;
+                for (i, (offset, &count)) in offsets.iter_mut().zip(counts).enumerate() {
+                    end += count;
+                    *offset = end;
+                    let row = row_start..row_start + count as usize;
+                    owners[row].fill((b * BUILD_BLOCK + i) as u32);
+                    row_start += count as usize;
+                }
+                partners.copy_from_slice(found);
+            },
+        );
+    }
+
+    /// The reverse index, when asked for ([`Self::keep_incoming`]).
+    fn rebuild_incoming(&mut self, n: usize) {
         if !self.keep_incoming {
             self.incoming_offsets = Vec::new();
             self.incoming = Vec::new();
@@ -226,37 +251,46 @@ impl NeighbourList {
         }
         // one slice per block of particles (not per particle: that index would cost 16 B
         // per particle at the rebuild, the moment of peak memory)
-        let mut blocks: Vec<&mut [T]> = Vec::with_capacity(n.div_ceil(BUILD_BLOCK));
-        let mut rest = new.as_mut_slice();
-        for lo in (0..n).step_by(BUILD_BLOCK) {
-            let hi = (lo + BUILD_BLOCK).min(n);
-            let (block, tail) = rest.split_at_mut((self.offsets[hi] - self.offsets[lo]) as usize);
-            blocks.push(block);
-            rest = tail;
-        }
-        blocks
-            .par_iter_mut()
-            .with_max_len(1)
+        let bounds: Vec<usize> = (0..n)
+            .step_by(BUILD_BLOCK)
+            .chain([n])
+            .map(|p| self.offsets[p] as usize)
+            .collect();
+        let blocks: Vec<_> = split_at(&mut new, &bounds)
+            .into_iter()
             .enumerate()
-            .for_each(|(b, block)| {
-                let lo = b * BUILD_BLOCK;
-                let base = self.offsets[lo] as usize;
-                for i in lo..(lo + BUILD_BLOCK).min(n) {
-                    let (nlo, nhi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-                    let (olo, ohi) = (
-                        self.previous_offsets[i] as usize,
-                        self.previous_offsets[i + 1] as usize,
-                    );
-                    merge_row(
-                        &self.partners[nlo..nhi],
-                        &mut block[nlo - base..nhi - base],
-                        &self.previous_partners[olo..ohi],
-                        &old[olo..ohi],
-                    );
-                }
-            });
+            .collect();
+        run_items(blocks, true, |(b, block)| {
+            let lo = b * BUILD_BLOCK;
+            let base = self.offsets[lo] as usize;
+            for i in lo..(lo + BUILD_BLOCK).min(n) {
+                let (nlo, nhi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+                let (olo, ohi) = (
+                    self.previous_offsets[i] as usize,
+                    self.previous_offsets[i + 1] as usize,
+                );
+                merge_row(
+                    &self.partners[nlo..nhi],
+                    &mut block[nlo - base..nhi - base],
+                    &self.previous_partners[olo..ohi],
+                    &old[olo..ohi],
+                );
+            }
+        });
         new
     }
+}
+
+/// Split `v` into consecutive pieces at the given ascending boundaries (the first is 0, the
+/// last `v.len()`).
+fn split_at<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (head, tail) = v.split_at_mut(w[1] - w[0]);
+        out.push(head);
+        v = tail;
+    }
+    out
 }
 
 /// Copy into `values` (aligned with the sorted `partners`) the value of each partner found
@@ -301,12 +335,22 @@ fn owns(i: usize, j: usize, radii: &[f64], ordinary: f64) -> bool {
 impl CellGrid {
     fn rebuild(&mut self, positions: &[Vector], radii: &[f64], skin: f64) {
         let n = positions.len();
-        let mut lo = Vector::splat(f64::INFINITY);
-        let mut hi = Vector::splat(f64::NEG_INFINITY);
-        for p in positions {
-            lo = lo.min(*p);
-            hi = hi.max(*p);
-        }
+        let boxes = run_items(positions.chunks(BUILD_BLOCK).collect(), true, |block| {
+            block.iter().fold(
+                (
+                    Vector::splat(f64::INFINITY),
+                    Vector::splat(f64::NEG_INFINITY),
+                ),
+                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            )
+        });
+        let (mut lo, mut hi) = boxes.into_iter().fold(
+            (
+                Vector::splat(f64::INFINITY),
+                Vector::splat(f64::NEG_INFINITY),
+            ),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        );
         if n == 0 {
             lo = Vector::ZERO;
             hi = Vector::ZERO;
@@ -324,12 +368,19 @@ impl CellGrid {
         self.nx = ((extent.x / size) as usize + 1).max(1);
         self.ny = ((extent.y / size) as usize + 1).max(1);
         let ncells = self.nx * self.ny;
+        let mut cell_of = vec![0u32; n];
+        let pieces: Vec<_> = cell_of
+            .chunks_mut(BUILD_BLOCK)
+            .zip(positions.chunks(BUILD_BLOCK))
+            .collect();
+        run_items(pieces, true, |(cells, block)| {
+            for (c, p) in cells.iter_mut().zip(block) {
+                *c = self.cell_index(*p) as u32;
+            }
+        });
+        // the counting sort by cell: serial (a scatter), about a tenth of the build
         self.start.clear();
         self.start.resize(ncells + 1, 0);
-        let cell_of: Vec<u32> = positions
-            .iter()
-            .map(|p| self.cell_index(*p) as u32)
-            .collect();
         for &c in &cell_of {
             self.start[c as usize + 1] += 1;
         }
