@@ -305,6 +305,10 @@ pub struct ContactStore {
     pub remote_offsets: Vec<u32>,
     /// See `remote_offsets`.
     pub remote: Vec<u32>,
+    /// Whether some particle moved more than half the skin since the list's last build, as
+    /// a solver's drift found this step while it moved them (the explicit first half-kick);
+    /// `None`: not tested, the neighbour search tests itself. Taken by the search.
+    pub drift_moved: Option<bool>,
 }
 
 impl ContactStore {

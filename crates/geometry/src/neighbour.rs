@@ -116,6 +116,14 @@ impl NeighbourList {
         moved.contains(&true)
     }
 
+    /// The positions at the last build (m) and the squared half skin (m²), for a drift that
+    /// does the test of [`Self::needs_rebuild`] in its own pass over n particles; `None`
+    /// where the list must be built whatever the positions (never built, or n changed).
+    pub fn drift_reference(&self, n: usize) -> Option<(&[Vector], f64)> {
+        (self.builds > 0 && self.reference.len() == n)
+            .then(|| (self.reference.as_slice(), 0.25 * self.skin * self.skin))
+    }
+
     /// Number of candidate pairs.
     pub fn len(&self) -> usize {
         self.partners.len()

@@ -102,7 +102,11 @@ pub fn update_neighbours(
         .any(|(d, d0)| {
             tribodem_geometry::neighbour::moved_beyond((*d - *d0).length_squared(), half_skin2)
         });
-    let particles_moved = contacts.neighbours.needs_rebuild(&store.position);
+    // the explicit first half-kick tests the drifted positions in its own pass
+    let particles_moved = match contacts.drift_moved.take() {
+        Some(moved) => moved,
+        None => contacts.neighbours.needs_rebuild(&store.position),
+    };
     if !(particles_moved || walls_moved) {
         return;
     }

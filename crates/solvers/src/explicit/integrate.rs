@@ -5,6 +5,7 @@ use super::drives::drive_velocity;
 use super::{parallel, SERIAL_BELOW};
 use bevy_ecs::prelude::*;
 use tribodem_core::*;
+use tribodem_geometry::neighbour::moved_beyond;
 use tribodem_geometry::parallel::run_items;
 use tribodem_geometry::Vector;
 
@@ -125,6 +126,7 @@ pub fn sync_into_store(
 pub fn integrate_first_half(
     config: Res<IntegratorConfig>,
     mut store: ResMut<ParticleStore>,
+    mut contacts: ResMut<ContactStore>,
     mut ledger: ResMut<EnergyLedger>,
 ) {
     let (h, g) = (config.dt, config.gravity);
@@ -143,6 +145,8 @@ pub fn integrate_first_half(
         ..
     } = &mut *store;
     let n = position.len();
+    // the neighbour list's skin test, in the same pass (it read every position again)
+    let reference = contacts.neighbours.drift_reference(n);
     let items: Vec<_> = position
         .chunks_mut(CHUNK)
         .zip(velocity.chunks_mut(CHUNK))
@@ -151,7 +155,7 @@ pub fn integrate_first_half(
         .zip(force.chunks_mut(CHUNK).zip(torque.chunks_mut(CHUNK)))
         .enumerate()
         .collect();
-    let work: Vec<f64> = run_items(
+    let work: Vec<DriftResult> = run_items(
         items,
         parallel(n),
         |(c, ((((xs, vs), angles), ws), (fs, ts)))| {
@@ -161,12 +165,15 @@ pub fn integrate_first_half(
                 inverse_mass: &inverse_mass[range.clone()],
                 inverse_inertia: &inverse_inertia[range.clone()],
                 motion: &motion[range.clone()],
-                applied: applied.get(range),
+                applied: applied.get(range.clone()),
+                reference: reference.map(|(x0, limit2)| (&x0[range], limit2)),
             };
             first_half_kick(h, g, &read, xs, vs, angles, ws, fs, ts)
         },
     );
-    ledger.external_work += work.iter().sum::<f64>();
+    ledger.external_work += work.iter().map(|r| r.work).sum::<f64>();
+    let moved = reference.map(|_| work.iter().any(|r| r.moved));
+    contacts.drift_moved = moved;
 }
 
 /// The read-only arrays of one first-half-kick work item, sliced to its particles.
@@ -177,11 +184,14 @@ struct DriftInputs<'a> {
     motion: &'a [Motion],
     /// `None` while no particle has an applied force.
     applied: Option<&'a [Vector]>,
+    /// The neighbour list's positions at its last build (m) and the squared half skin (m²),
+    /// to test the drifted positions against; `None` when the list has to be built anyway.
+    reference: Option<(&'a [Vector], f64)>,
 }
 
 /// The first half-kick and drift of one work item; returns the work of gravity and the
-/// applied forces (J). `fs`, `ts`: the last step's total in, zero out (this step's sums start
-/// from it).
+/// applied forces (J), and whether a particle used up half the skin. `fs`, `ts`: the last
+/// step's total in, zero out (this step's sums start from it).
 #[allow(clippy::too_many_arguments)]
 fn first_half_kick(
     h: f64,
@@ -193,8 +203,9 @@ fn first_half_kick(
     ws: &mut [f64],
     fs: &mut [Vector],
     ts: &mut [f64],
-) -> f64 {
+) -> DriftResult {
     let mut work = 0.0;
+    let mut moved = false;
     let particles = xs.iter_mut().zip(vs).zip(angles).zip(ws);
     for (p, ((((x, v), a), w), (f, t))) in particles.zip(fs.iter_mut().zip(ts)).enumerate() {
         let (total_force, total_torque) = (std::mem::take(f), std::mem::take(t));
@@ -217,8 +228,19 @@ fn first_half_kick(
                 *a += *w * h;
             }
         }
+        if let Some((reference, limit2)) = read.reference {
+            moved |= moved_beyond((*x - reference[p]).length_squared(), limit2);
+        }
     }
-    work
+    DriftResult { work, moved }
+}
+
+/// What one work item of the first half-kick returns.
+struct DriftResult {
+    /// Work of gravity and the applied forces (J).
+    work: f64,
+    /// Whether a particle moved beyond half the skin since the list's last build.
+    moved: bool,
 }
 
 /// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
@@ -227,6 +249,7 @@ pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
     mut store: ResMut<ParticleStore>,
+    mut contacts: ResMut<ContactStore>,
     mut bodies: Query<(&ParticleId, &Drive, &mut DriveStart, &Reaction), With<RigidBody>>,
 ) {
     let h = config.dt;
@@ -251,6 +274,8 @@ pub fn move_kinematic_bodies(
                 store.velocity[i] = velocity;
                 store.angular_velocity[i] = angular_velocity;
                 store.position[i] = before + velocity * h;
+                // moved after the first half-kick's skin test: the list tests again
+                contacts.drift_moved = None;
             }
             None => {
                 if !store.motion[i].is_free() {
@@ -630,5 +655,46 @@ mod tests {
         // an infinite position is both
         let inf = kick(8, |x, _, _| x[2].x = f64::INFINITY);
         assert_eq!((inf.non_finite, inf.escaped), (Some(102), Some(102)));
+    }
+
+    /// The first half-kick's skin test over 4 discs at rest at the list's reference, one of
+    /// which moves at `speed` (m/s) for one step of 1 ms; half the skin is 0.05 m.
+    fn drift_moved(speed: f64) -> bool {
+        let reference: Vec<Vector> = (0..4).map(|p| Vector::new(p as f64, 0.0)).collect();
+        let mut x = reference.clone();
+        let mut v = vec![Vector::ZERO; 4];
+        v[2].x = speed;
+        let (ones, motion) = (vec![1.0; 4], vec![Motion::Free; 4]);
+        let read = DriftInputs {
+            mass: &ones,
+            inverse_mass: &ones,
+            inverse_inertia: &ones,
+            motion: &motion,
+            applied: None,
+            reference: Some((&reference, 0.05 * 0.05)),
+        };
+        let (mut a, mut w) = (vec![0.0; 4], vec![0.0; 4]);
+        let (mut f, mut t) = (vec![Vector::ZERO; 4], vec![0.0; 4]);
+        let out = first_half_kick(
+            1e-3,
+            Vector::ZERO,
+            &read,
+            &mut x,
+            &mut v,
+            &mut a,
+            &mut w,
+            &mut f,
+            &mut t,
+        );
+        out.moved
+    }
+
+    #[test]
+    fn first_half_kick_finds_a_particle_past_half_the_skin() {
+        // 49 mm and 51 mm in one step (v·h, no force)
+        assert!(!drift_moved(49.0));
+        assert!(drift_moved(51.0));
+        // a NaN position counts as moved, as in `NeighbourList::needs_rebuild`
+        assert!(drift_moved(f64::NAN));
     }
 }
