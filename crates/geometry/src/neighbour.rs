@@ -121,7 +121,7 @@ impl NeighbourList {
     /// where the list must be built whatever the positions (never built, or n changed).
     pub fn drift_reference(&self, n: usize) -> Option<(&[Vector], f64)> {
         (self.builds > 0 && self.reference.len() == n)
-            .then(|| (self.reference.as_slice(), 0.25 * self.skin * self.skin))
+            .then_some((self.reference.as_slice(), 0.25 * self.skin * self.skin))
     }
 
     /// Number of candidate pairs.
