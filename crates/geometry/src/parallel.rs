@@ -3,9 +3,9 @@
 //!
 //! Rayon's parallel iterators split a loop in halves by `join`: a thread that has finished
 //! its half waits on the latch of a piece that the other thread took from it, and after a
-//! few rounds without work it goes to sleep; the next loop must then wake it (a futex call,
-//! tens of microseconds on a VM). In a 20,000-disc settling run on two threads, the second
-//! thread was off its core in 12 % of the run and idle on it in another 17 %. Here no thread
+//! few rounds without work it goes to sleep; the next loop must then wake it with a system
+//! call. In a 20,000-disc settling run on two threads, the second
+//! thread was off its core for 13 % of the run and idle on it for another 18 %. Here no thread
 //! ever waits inside a loop but the one that called it: each takes the next item until none
 //! is left, and the caller alone waits for the last item to end.
 //!

@@ -1,8 +1,9 @@
 //! The explicit (soft-contact) solver: velocity Verlet over the step timeline.
 //!
 //! Per step (h = time step):
-//! 1. `IntegrateFirstHalf`: v ← v + F/m·h/2, x ← x + v·h (free particles); kinematic bodies
-//!    and walls move with their drive's velocity;
+//! 1. `IntegrateFirstHalf`: v ← v + F/m·h/2, x ← x + v·h (free particles), testing in the
+//!    same pass whether a particle moved more than skin/2 since the list's build; kinematic
+//!    bodies and walls move with their drive's velocity;
 //! 2. `NeighbourSearch`: gather the solver arrays, rebuild the Verlet list when a particle
 //!    moved more than skin/2 (history carried over);
 //! 3. `ContactForces`: per candidate pair, geometry + law (fused: one pass over memory),
