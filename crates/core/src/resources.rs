@@ -393,7 +393,7 @@ impl ContactStore {
 
     /// A counting sort by partner of the contacts whose owner lies in another work item:
     /// ascending contact index within each partner. Each item finds its own remote contacts
-    /// on the pool's threads; only the sort of those (a sixth of the list) is serial.
+    /// on the pool's threads; only the sort of those (the remote contacts alone) is serial.
     fn rebuild_remote(&mut self, n: usize) {
         let list = &self.neighbours;
         let items: Vec<(usize, usize)> = self
