@@ -18,7 +18,7 @@
 //! on the thread count.
 
 use crate::math::Vector;
-use crate::parallel::run_items;
+use crate::parallel::{run_items, split_at_bounds};
 
 /// User settings of the neighbour search.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -191,8 +191,8 @@ impl NeighbourList {
         self.owners = vec![0; total];
         let pieces: Vec<_> = self.offsets[1..]
             .chunks_mut(BUILD_BLOCK)
-            .zip(split_at(&mut self.partners, &first_pair))
-            .zip(split_at(&mut self.owners, &first_pair))
+            .zip(split_at_bounds(&mut self.partners, &first_pair))
+            .zip(split_at_bounds(&mut self.owners, &first_pair))
             .zip(blocks)
             .enumerate()
             .collect();
@@ -264,7 +264,7 @@ impl NeighbourList {
             .chain([n])
             .map(|p| self.offsets[p] as usize)
             .collect();
-        let blocks: Vec<_> = split_at(&mut new, &bounds)
+        let blocks: Vec<_> = split_at_bounds(&mut new, &bounds)
             .into_iter()
             .enumerate()
             .collect();
@@ -287,18 +287,6 @@ impl NeighbourList {
         });
         new
     }
-}
-
-/// Split `v` into consecutive pieces at the given ascending boundaries (the first is 0, the
-/// last `v.len()`).
-fn split_at<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
-    for w in bounds.windows(2) {
-        let (head, tail) = v.split_at_mut(w[1] - w[0]);
-        out.push(head);
-        v = tail;
-    }
-    out
 }
 
 /// Copy into `values` (aligned with the sorted `partners`) the value of each partner found

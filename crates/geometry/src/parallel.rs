@@ -63,6 +63,18 @@ where
         .collect()
 }
 
+/// Split `v` into consecutive pieces at the given ascending boundaries (the first is 0, the
+/// last `v.len()`): the mutable pieces of a loop's work items.
+pub fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (head, tail) = v.split_at_mut(w[1] - w[0]);
+        out.push(head);
+        v = tail;
+    }
+    out
+}
+
 /// The items not yet handed out, `front..back`, packed in one word so that both ends move
 /// by compare-and-swap.
 struct ItemQueue(AtomicU64);

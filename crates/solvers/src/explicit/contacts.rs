@@ -4,7 +4,7 @@ use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use tribodem_contact_laws::{ContactHistory, ContactResponse, ContactState};
 use tribodem_core::*;
-use tribodem_geometry::parallel::run_items;
+use tribodem_geometry::parallel::{run_items, split_at_bounds};
 use tribodem_geometry::{
     cross, cross_scalar, disc_half_plane, disc_segment, Vector, WallCandidate,
 };
@@ -148,17 +148,6 @@ impl Sums {
             contacts: self.contacts + o.contacts,
         }
     }
-}
-
-/// Split `v` into consecutive pieces at the given boundaries.
-fn split_at_bounds<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
-    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
-    for w in bounds.windows(2) {
-        let (head, tail) = v.split_at_mut(w[1] - w[0]);
-        out.push(head);
-        v = tail;
-    }
-    out
 }
 
 /// Particle–particle contact forces: parallel over work items of consecutive owners (each
