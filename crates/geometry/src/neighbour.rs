@@ -137,7 +137,7 @@ impl NeighbourList {
     /// Rebuild from the current positions (m) and radii (m). The previous lists are kept in
     /// `previous_*` so per-contact history can be carried over with [`Self::carry_over`].
     ///
-    /// Every pass but the cell grid's counting sort runs in blocks of [`BUILD_BLOCK`]
+    /// Every pass but the cell grid's counting sort runs in blocks of `BUILD_BLOCK` (2,048)
     /// particles on the pool's threads: the search, then the blocks' rows joined into one
     /// list (each block knows where its rows start from the blocks before it).
     pub fn build(&mut self, positions: &[Vector], radii: &[f64]) {

@@ -137,19 +137,19 @@ pub enum SolverSpec {
         /// θ of the scheme, ½ ≤ θ ≤ 1.
         #[serde(default = "half")]
         theta: f64,
-        /// Tolerance of the convergence norm [`tol`].
+        /// Tolerance of the convergence norm (LMGC90 `tol`).
         #[serde(default = "nscd_tolerance")]
         tolerance: f64,
         /// Convergence norm: `quad`, `maxm` or `quad_maxm16` [`norm`: Quad, Maxm, QM/16].
         #[serde(default)]
         norm: tribodem_solvers::nscd::ConvergenceNorm,
-        /// Relaxation ω, 0 < ω ≤ 1 [`relax`].
+        /// Relaxation ω, 0 < ω ≤ 1 (LMGC90 `relax`).
         #[serde(default = "one")]
         relaxation: f64,
-        /// Sweeps between convergence checks [`gs_it1`].
+        /// Sweeps between convergence checks (LMGC90 `gs_it1`).
         #[serde(default = "fifty")]
         check_every: u32,
-        /// Checks at most [`gs_it2`]; a step that reaches the cap is counted and reported.
+        /// Checks at most (LMGC90 `gs_it2`); a step that reaches the cap is counted and reported.
         #[serde(default = "thousand")]
         max_checks: u32,
         /// Contact order in a sweep: `detection` or `random`.
@@ -403,21 +403,21 @@ pub enum BondModelSpec {
     /// Parallel bond (PFC `linearpbond`): force and moment, breaks in tension (peak stress
     /// σ̄ = F̄n/Ā + β̄|M̄|R̄/Ī ≥ σ̄c) or shear (τ̄ = |F̄s|/Ā ≥ c̄ − σ̄n tan φ̄).
     Parallel {
-        /// Bond effective modulus Ē* (Pa) [`pb_emod`]: k̄n = Ē*/(R_a + R_b) (Pa/m).
+        /// Bond effective modulus Ē* (Pa) (PFC `pb_emod`): k̄n = Ē*/(R_a + R_b) (Pa/m).
         bond_modulus: f64,
-        /// Bond normal-to-shear stiffness ratio k̄* = k̄n/k̄s [`pb_kratio`].
+        /// Bond normal-to-shear stiffness ratio k̄* = k̄n/k̄s (PFC `pb_kratio`).
         stiffness_ratio: f64,
-        /// Tensile strength σ̄c (Pa) [`pb_ten`].
+        /// Tensile strength σ̄c (Pa) (PFC `pb_ten`).
         tensile_strength: f64,
-        /// Cohesion c̄ (Pa) [`pb_coh`].
+        /// Cohesion c̄ (Pa) (PFC `pb_coh`).
         cohesion: f64,
-        /// Friction angle φ̄ (degrees) [`pb_fa`].
+        /// Friction angle φ̄ (degrees) (PFC `pb_fa`).
         #[serde(default)]
         friction_angle: f64,
-        /// Moment contribution factor β̄ (0…1) [`pb_mcf`].
+        /// Moment contribution factor β̄ (0…1) (PFC `pb_mcf`).
         #[serde(default = "one")]
         moment_contribution: f64,
-        /// Radius multiplier λ̄: R̄ = λ̄ min(R_a, R_b) [`pb_rmul`].
+        /// Radius multiplier λ̄: R̄ = λ̄ min(R_a, R_b) (PFC `pb_rmul`).
         #[serde(default = "one")]
         radius_multiplier: f64,
     },

@@ -4,7 +4,7 @@
 //! Every step, on `/indentation/BODY`: the bead's displacement into the coating
 //! d = y₀ − y (m, positive down), the normal force F = R_y (N, the coating pushing the bead
 //! up is positive, an adhesive pull negative), the tangential force R_x (N), the bead's
-//! velocity, its touching contacts and the sum of their reduced radii ΣR*. At the end ([`IndentationProbe::finish`], also `/indentation/BODY/summary`): the
+//! velocity, its touching contacts and the sum of their reduced radii ΣR*. At the last step ([`IndentationProbe::summary`], also `/indentation/BODY/summary`): the
 //! largest force, the adhesive force (the most negative F while the bead moves away from the
 //! coating), and the particles transferred to the bead: coating particles whose centre ends
 //! above the highest point of the initial coating and that hang on the bead through a chain

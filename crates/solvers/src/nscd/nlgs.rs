@@ -364,7 +364,7 @@ fn sweep(
 
 /// Solve the impulses of all contacts by NLGS. `dv` must hold M⁻¹ Σ H r of the warm start
 /// (see [`Increments::apply`]). `seed` draws the random order. The sweep visits the
-/// contacts colour group by colour group ([`colour_groups`]); large groups are solved in
+/// contacts colour group by colour group (`colour_groups`); large groups are solved in
 /// parallel, with results independent of the thread count.
 pub fn solve(
     contacts: &mut [Contact],
