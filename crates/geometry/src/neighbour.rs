@@ -99,13 +99,12 @@ impl NeighbourList {
     /// Whether the list must be rebuilt: never built, particle count changed, or some particle
     /// moved more than skin/2 since the last build.
     pub fn needs_rebuild(&self, positions: &[Vector]) -> bool {
-        if self.builds == 0 || positions.len() != self.reference.len() {
+        let Some((reference, limit2)) = self.drift_reference(positions.len()) else {
             return true;
-        }
-        let limit2 = 0.25 * self.skin * self.skin;
+        };
         let blocks: Vec<_> = positions
             .chunks(BUILD_BLOCK)
-            .zip(self.reference.chunks(BUILD_BLOCK))
+            .zip(reference.chunks(BUILD_BLOCK))
             .collect();
         let moved = run_items(blocks, true, |(p, r)| {
             // no early exit: the branch-free scan vectorises, and a rebuild is rare
@@ -331,22 +330,15 @@ fn owns(i: usize, j: usize, radii: &[f64], ordinary: f64) -> bool {
 impl CellGrid {
     fn rebuild(&mut self, positions: &[Vector], radii: &[f64], skin: f64) {
         let n = positions.len();
-        let boxes = run_items(positions.chunks(BUILD_BLOCK).collect(), true, |block| {
-            block.iter().fold(
-                (
-                    Vector::splat(f64::INFINITY),
-                    Vector::splat(f64::NEG_INFINITY),
-                ),
-                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-            )
-        });
-        let (mut lo, mut hi) = boxes.into_iter().fold(
-            (
-                Vector::splat(f64::INFINITY),
-                Vector::splat(f64::NEG_INFINITY),
-            ),
-            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        let empty = (
+            Vector::splat(f64::INFINITY),
+            Vector::splat(f64::NEG_INFINITY),
         );
+        let join = |(lo, hi): (Vector, Vector), (a, b): (Vector, Vector)| (lo.min(a), hi.max(b));
+        let boxes = run_items(positions.chunks(BUILD_BLOCK).collect(), true, |block| {
+            block.iter().fold(empty, |bounds, &p| join(bounds, (p, p)))
+        });
+        let (mut lo, mut hi) = boxes.into_iter().fold(empty, join);
         if n == 0 {
             lo = Vector::ZERO;
             hi = Vector::ZERO;
