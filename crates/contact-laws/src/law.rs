@@ -27,8 +27,11 @@ pub struct ContactState {
 }
 
 /// Per-contact history, carried over neighbour-list rebuilds. One fixed layout for every law
-/// so the contact store needs no hashing or boxing; each law documents what it keeps.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// so the contact store needs no hashing or boxing; each law documents what it keeps. A new
+/// contact starts from all zeros (`Default`), which is also its bit pattern (`Zeroable`): the
+/// list's rebuilds allocate the histories zeroed, and the pages of the new contacts are
+/// written only where a contact starts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Zeroable)]
 pub struct ContactHistory {
     /// Tangential history: spring elongation ξ (m) for `linear_history`, tangential force
     /// (N) for `mindlin`.
@@ -547,6 +550,14 @@ mod tests {
     use super::*;
     use crate::LawRegistry;
     use tribodem_materials::Material;
+
+    #[test]
+    fn a_new_contact_history_is_all_zero_bits() {
+        // the list's rebuilds allocate new histories zeroed and count on this
+        let zeroed: ContactHistory = bytemuck::Zeroable::zeroed();
+        assert_eq!(ContactHistory::default(), zeroed);
+        assert!(zeroed.tangential.x.to_bits() == 0 && zeroed.extra.to_bits() == 0);
+    }
 
     fn hooke_law(kn: f64, gamma_n: f64, mu: f64) -> ComposedLaw {
         let m = Material::new("grain", 1e9, 0.3, 1000.0);

@@ -18,6 +18,8 @@ pub struct Recorder {
     /// Write the full state a run restarts from (`/state`) every this many steps (0 = only
     /// at the last step).
     pub restart_interval: u64,
+    /// The last scalar message's bytes (its allocation reused by the next).
+    buffer: Vec<u8>,
 }
 
 impl Recorder {
@@ -29,6 +31,7 @@ impl Recorder {
             error: None,
             frames_written: 0,
             restart_interval: 0,
+            buffer: Vec::new(),
         }
     }
 
@@ -58,17 +61,10 @@ impl Recorder {
         let Some(w) = self.writer.as_mut() else {
             return;
         };
-        let map: serde_json::Map<String, serde_json::Value> = values
-            .iter()
-            .map(|(k, v)| {
-                let json = serde_json::Number::from_f64(*v)
-                    .map(serde_json::Value::Number)
-                    .unwrap_or(serde_json::Value::Null);
-                (k.to_string(), json)
-            })
-            .collect();
-        let bytes = serde_json::to_vec(&map).unwrap_or_default();
+        let mut bytes = std::mem::take(&mut self.buffer);
+        scalars_json(values, &mut bytes);
         let r = w.write(topic, time, &bytes);
+        self.buffer = bytes;
         self.keep(r);
     }
 
@@ -115,6 +111,81 @@ impl Recorder {
         match &self.error {
             Some(e) => Err(e.clone()),
             None => Ok(()),
+        }
+    }
+}
+
+/// Write `values` into `out` as one JSON object, keys in sorted order, a non-finite value as
+/// `null`: the bytes `serde_json` writes for the same map, without building one (the scalars
+/// of every step went through a map of owned keys: 28 µs a step on the 20,000-disc bench).
+fn scalars_json(values: &[(&str, f64)], out: &mut Vec<u8>) {
+    out.clear();
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by_key(|&k| values[k].0);
+    // a key given twice keeps its last value, as in a map
+    order.dedup_by(|later, earlier| {
+        let same = values[*later].0 == values[*earlier].0;
+        if same {
+            *earlier = (*earlier).max(*later);
+        }
+        same
+    });
+    out.push(b'{');
+    for (n, &k) in order.iter().enumerate() {
+        if n > 0 {
+            out.push(b',');
+        }
+        let (key, value) = values[k];
+        // writing into a Vec cannot fail
+        let _ = serde_json::to_writer(&mut *out, key);
+        out.push(b':');
+        let _ = serde_json::to_writer(&mut *out, &value);
+    }
+    out.push(b'}');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the recorder wrote before: a `serde_json` map of the values.
+    fn as_map(values: &[(&str, f64)]) -> Vec<u8> {
+        let map: serde_json::Map<String, serde_json::Value> = values
+            .iter()
+            .map(|(k, v)| {
+                let json = serde_json::Number::from_f64(*v)
+                    .map(serde_json::Value::Number)
+                    .unwrap_or(serde_json::Value::Null);
+                (k.to_string(), json)
+            })
+            .collect();
+        serde_json::to_vec(&map).unwrap()
+    }
+
+    #[test]
+    fn scalars_are_the_bytes_of_a_json_map() {
+        let cases: [&[(&str, f64)]; 4] = [
+            &[],
+            &[
+                ("time", 1.5e-7),
+                ("step", 20_000.0),
+                ("kinetic_energy", 3.25e-12),
+            ],
+            &[
+                ("nan", f64::NAN),
+                ("inf", f64::NEG_INFINITY),
+                ("zero", -0.0),
+                ("a\"b", 1.0),
+            ],
+            &[("x", 1.0), ("y", 2.0), ("x", 3.0)],
+        ];
+        let mut out = Vec::new();
+        for values in cases {
+            scalars_json(values, &mut out);
+            assert_eq!(
+                String::from_utf8_lossy(&out),
+                String::from_utf8_lossy(&as_map(values))
+            );
         }
     }
 }

@@ -249,10 +249,14 @@ impl NeighbourList {
     }
 
     /// Carry per-contact data over the last rebuild: a pair present in both lists keeps its
-    /// value, a new pair starts from `T::default()`. A merge over the sorted rows, no hashing.
-    pub fn carry_over<T: Copy + Default + Send + Sync>(&self, old: &[T]) -> Vec<T> {
+    /// value, a new pair starts from zero. A merge over the sorted rows, no hashing.
+    ///
+    /// The new array is allocated zeroed (`calloc`, fresh pages from the system), not filled:
+    /// a fill is a serial pass over every page at the rebuild, where the zeroed pages are
+    /// first touched by the threads of the merge and the kernel.
+    pub fn carry_over<T: Copy + bytemuck::Zeroable + Send + Sync>(&self, old: &[T]) -> Vec<T> {
         let n = self.offsets.len().saturating_sub(1);
-        let mut new = vec![T::default(); self.partners.len()];
+        let mut new: Vec<T> = bytemuck::zeroed_vec(self.partners.len());
         if self.previous_offsets.len() != n + 1 || old.len() != self.previous_partners.len() {
             return new;
         }

@@ -70,6 +70,10 @@ impl RecordingWriter {
         let mut inner = mcap::WriteOptions::new()
             .compression(compression)
             .compression_threads(0)
+            // zstd's fastest level: on the 20,000-disc bench the recording took 0.80 s of the run
+            // at the default level (3) and 0.52 s at level 1, and the file came out smaller
+            // (19.9 MB against 20.4 MB: the frames are base64 text)
+            .compression_level(1)
             .chunk_size(Some(options.chunk_size))
             .profile("")
             .library(format!("tribodem {}", metadata.tool_version))

@@ -119,7 +119,8 @@ pub fn update_neighbours(
     c.history = c.neighbours.carry_over(&c.history);
     c.neighbours.release_previous();
     let m = c.neighbours.len();
-    c.force = vec![Vector::ZERO; m];
+    // zeroed allocations (no serial fill): the kernel's threads first touch their pages
+    c.force = bytemuck::zeroed_vec(m);
     c.partner_torque = vec![0.0; m];
     rebuild_wall_candidates(&store, &mut walls, settings.skin);
 }
