@@ -1,7 +1,6 @@
 //! Neighbour maintenance and contact forces of the explicit solver.
 
 use bevy_ecs::prelude::*;
-use rayon::prelude::*;
 use tribodem_contact_laws::{ContactHistory, ContactResponse, ContactState};
 use tribodem_core::*;
 use tribodem_geometry::parallel::{run_items, split_at_bounds};
@@ -157,12 +156,18 @@ impl Sums {
 /// partner when the partner is in the owner's item, and otherwise is added by the partner's
 /// second half-kick ([`remote_contact_force`]); either way in a fixed order, whatever the
 /// thread count.
+///
+/// Each work item then adds the particle–wall contacts of its particles ([`wall_kernel`]):
+/// on the item's threads, not in a serial pass of their own (about 460 wall candidates per
+/// step in the 20,000-disc bench took 19 µs a step on one thread). The walls' reactions are
+/// summed in candidate order.
 pub fn particle_contact_forces(
     config: Res<IntegratorConfig>,
     table: Res<PairTable>,
     groups: Res<ParticleGroups>,
     mut store: ResMut<ParticleStore>,
     mut contacts: ResMut<ContactStore>,
+    mut walls: ResMut<WallStore>,
     mut ledger: ResMut<EnergyLedger>,
 ) {
     let dt = config.dt;
@@ -175,12 +180,28 @@ pub fn particle_contact_forces(
         angular_velocity,
         radius,
         inverse_mass,
+        mass,
         material,
         force,
         torque,
         ..
     } = &mut *store;
     let particle_bounds = contacts.item_bounds(n);
+    let WallStore {
+        shapes,
+        velocities: wall_velocity,
+        materials: wall_material,
+        candidates,
+        history: wall_history,
+        force: wall_force,
+        reaction,
+        ..
+    } = &mut *walls;
+    // the candidates are sorted by particle: each item's are contiguous
+    let wall_bounds: Vec<usize> = particle_bounds
+        .iter()
+        .map(|&p| candidates.partition_point(|c| (c.particle as usize) < p))
+        .collect();
     let ContactStore {
         neighbours,
         history,
@@ -198,8 +219,28 @@ pub fn particle_contact_forces(
         .zip(split_at_bounds(history, &contact_bounds))
         .zip(split_at_bounds(pair_force, &contact_bounds))
         .zip(split_at_bounds(partner_torque, &contact_bounds))
+        .zip(
+            split_at_bounds(wall_history, &wall_bounds)
+                .into_iter()
+                .zip(split_at_bounds(wall_force, &wall_bounds)),
+        )
         .enumerate()
         .collect();
+    let table = &*table;
+    let wall_input = WallInputs {
+        shapes,
+        velocities: wall_velocity,
+        materials: wall_material,
+        candidates,
+        position,
+        velocity,
+        angular_velocity,
+        radius,
+        mass,
+        material,
+        table,
+        dt,
+    };
     let input = KernelInputs {
         position,
         velocity,
@@ -210,7 +251,6 @@ pub fn particle_contact_forces(
         partners: &neighbours.partners,
         dt,
     };
-    let table = &*table;
     // one law for every pair (most scenarios): no material lookup per pair
     let uniform = table.uniform_law(material).map(|k| (k, table.ranges[k]));
     let builtin = uniform.and_then(|(k, range)| table.composed[k].as_ref().map(|l| (l, range)));
@@ -221,15 +261,15 @@ pub fn particle_contact_forces(
             (law, table.ranges[law])
         })
     };
-    let sums: Vec<Sums> = run_items(
+    let sums: Vec<(Sums, Vec<Sums>)> = run_items(
         work,
         super::parallel(n),
-        |(c, ((((f_out, t_out), hist), pf), pt))| {
+        |(c, (((((f_out, t_out), hist), pf), pt), (wall_hist, wall_f)))| {
             let out = KernelOutputs {
                 first_particle: particle_bounds[c],
                 first_contact: contact_bounds[c],
-                force: f_out,
-                torque: t_out,
+                force: &mut *f_out,
+                torque: &mut *t_out,
                 history: hist,
                 pair_force: pf,
                 partner_torque: pt,
@@ -237,7 +277,7 @@ pub fn particle_contact_forces(
             // two copies of the loop: with one built-in law it is called directly, so that
             // its response stays in registers (through the general `respond`, which may call
             // a user law's trait object, it went through memory)
-            match builtin {
+            let pairs = match builtin {
                 Some((law, range)) => contact_kernel(
                     &input,
                     out,
@@ -247,17 +287,37 @@ pub fn particle_contact_forces(
                 None => contact_kernel(&input, out, lookup, |k, state, hist| {
                     table.respond(k, state, hist)
                 }),
-            }
+            };
+            let item_walls = WallItem {
+                first_candidate: wall_bounds[c],
+                first_particle: particle_bounds[c],
+                history: wall_hist,
+                wall_force: wall_f,
+                force: f_out,
+                torque: t_out,
+            };
+            (pairs, wall_kernel(&wall_input, item_walls))
         },
     );
 
     // the remote contacts (partner in another item) are added per particle, in index
     // order, by the second half-kick (`remote_contact_force`), in the same pass
-    let total = sums.into_iter().fold(Sums::default(), Sums::add);
-    ledger.stored = total.stored;
+    let mut total = Sums::default();
+    let mut wall_total = Sums::default();
+    for (pairs, walls) in &sums {
+        total = total.add(*pairs);
+        wall_total = walls.iter().fold(wall_total, |a, b| a.add(*b));
+    }
+    reaction.iter_mut().for_each(|r| *r = Vector::ZERO);
+    for (cand, f) in candidates.iter().zip(wall_force.iter()) {
+        reaction[cand.wall as usize] -= *f;
+    }
+    ledger.stored = total.stored + wall_total.stored;
     ledger.friction += total.friction;
+    ledger.friction += wall_total.friction;
     ledger.damping += total.damping;
-    ledger.contacts = total.contacts;
+    ledger.damping += wall_total.damping;
+    ledger.contacts = total.contacts + wall_total.contacts;
 }
 
 /// The whole-run arrays the contact kernel reads, indexed by particle (and the list's rows).
@@ -423,85 +483,101 @@ fn sum_reactions(
     (f, t)
 }
 
-/// Particle–wall contact forces; reactions summed per wall in candidate order.
-pub fn wall_contact_forces(
-    config: Res<IntegratorConfig>,
-    table: Res<PairTable>,
-    mut store: ResMut<ParticleStore>,
-    mut walls: ResMut<WallStore>,
-    mut ledger: ResMut<EnergyLedger>,
-) {
-    let dt = config.dt;
-    let WallStore {
-        shapes,
-        velocities,
-        materials,
-        candidates,
+/// What the wall contacts of a work item read: the walls, the candidates, the particles.
+struct WallInputs<'a> {
+    shapes: &'a [WallShape],
+    /// Wall velocities (m/s).
+    velocities: &'a [Vector],
+    materials: &'a [u16],
+    candidates: &'a [WallCandidate],
+    position: &'a [Vector],
+    velocity: &'a [Vector],
+    angular_velocity: &'a [f64],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    material: &'a [u16],
+    table: &'a PairTable,
+    /// Time step (s).
+    dt: f64,
+}
+
+/// One work item's wall candidates (those of its particles) and its particles' sums.
+struct WallItem<'a> {
+    first_candidate: usize,
+    first_particle: usize,
+    history: &'a mut [ContactHistory],
+    /// Force on the particle per candidate (N).
+    wall_force: &'a mut [Vector],
+    force: &'a mut [Vector],
+    torque: &'a mut [f64],
+}
+
+/// The particle–wall contacts of one work item, in candidate order: each adds its force
+/// and torque to its particle's sums; returns each candidate's energies (summed by the
+/// caller in candidate order, as one serial pass did).
+fn wall_kernel(input: &WallInputs, item: WallItem) -> Vec<Sums> {
+    let WallItem {
+        first_candidate,
+        first_particle,
         history,
-        force: wall_force,
-        reaction,
-        ..
-    } = &mut *walls;
-    let s = &*store;
-    let table = &*table;
-    let results: Vec<(Vector, f64, Sums)> = candidates
-        .par_iter()
-        .zip(history.par_iter_mut())
-        .with_min_len(super::min_split(candidates.len()))
-        .map(|(cand, hist)| {
-            let i = cand.particle as usize;
-            let w = cand.wall as usize;
-            let (x, r) = (s.position[i], s.radius[i]);
-            let geometry = match shapes[w] {
-                WallShape::HalfPlane { point, normal } => {
-                    Some(disc_half_plane(x, r, point, normal))
-                }
-                WallShape::Segment { start, end } => disc_segment(x, r, start, end),
-            };
-            let law = table.law_index(s.material[i], materials[w], false);
-            let Some(g) = geometry.filter(|g| g.overlap > -table.ranges[law]) else {
-                *hist = ContactHistory::default();
-                return (Vector::ZERO, 0.0, Sums::default());
-            };
-            let arm = -g.normal * r;
-            let vrel = s.velocity[i] + cross_scalar(s.angular_velocity[i], arm) - velocities[w];
-            let state = ContactState {
-                normal: g.normal,
-                overlap: g.overlap,
-                relative_velocity: vrel,
-                relative_angular_velocity: s.angular_velocity[i],
-                effective_radius: r,
-                // a fixed or driven body against a wall too: its own mass for the damping
-                // (its infinite contact mass would make a dashpot NaN)
-                effective_mass: s.mass[i],
-                dt,
-            };
-            let resp = table.respond(law, &state, hist);
-            let torque = cross(arm, resp.force) + resp.rolling_torque;
-            let sums = Sums {
-                stored: resp.energy.stored,
-                friction: resp.energy.friction,
-                damping: resp.energy.damping,
-                contacts: (resp.normal_force != 0.0 || g.overlap > 0.0) as u64,
-            };
-            (resp.force, torque, sums)
-        })
-        .collect();
-    reaction.iter_mut().for_each(|r| *r = Vector::ZERO);
-    let mut total = Sums::default();
-    let sm = &mut *store;
-    for ((cand, (f, t, sums)), wf) in candidates.iter().zip(results).zip(wall_force.iter_mut()) {
-        let i = cand.particle as usize;
-        sm.force[i] += f;
-        sm.torque[i] += t;
-        reaction[cand.wall as usize] -= f;
+        wall_force,
+        force,
+        torque,
+    } = item;
+    let candidates = &input.candidates[first_candidate..first_candidate + history.len()];
+    let mut sums = Vec::with_capacity(candidates.len());
+    for ((cand, hist), wf) in candidates.iter().zip(history).zip(wall_force) {
+        let (f, t, energy) = wall_contact(input, *cand, hist);
+        let local = cand.particle as usize - first_particle;
+        force[local] += f;
+        torque[local] += t;
         *wf = f;
-        total = total.add(sums);
+        sums.push(energy);
     }
-    ledger.stored += total.stored;
-    ledger.friction += total.friction;
-    ledger.damping += total.damping;
-    ledger.contacts += total.contacts;
+    sums
+}
+
+/// One particle–wall contact: force on the particle (N), torque (N·m) and energies.
+fn wall_contact(
+    input: &WallInputs,
+    cand: WallCandidate,
+    hist: &mut ContactHistory,
+) -> (Vector, f64, Sums) {
+    let (i, w) = (cand.particle as usize, cand.wall as usize);
+    let (x, r) = (input.position[i], input.radius[i]);
+    let geometry = match input.shapes[w] {
+        WallShape::HalfPlane { point, normal } => Some(disc_half_plane(x, r, point, normal)),
+        WallShape::Segment { start, end } => disc_segment(x, r, start, end),
+    };
+    let table = input.table;
+    let law = table.law_index(input.material[i], input.materials[w], false);
+    let Some(g) = geometry.filter(|g| g.overlap > -table.ranges[law]) else {
+        *hist = ContactHistory::default();
+        return (Vector::ZERO, 0.0, Sums::default());
+    };
+    let arm = -g.normal * r;
+    let w_i = input.angular_velocity[i];
+    let vrel = input.velocity[i] + cross_scalar(w_i, arm) - input.velocities[w];
+    let state = ContactState {
+        normal: g.normal,
+        overlap: g.overlap,
+        relative_velocity: vrel,
+        relative_angular_velocity: w_i,
+        effective_radius: r,
+        // a fixed or driven body against a wall too: its own mass for the damping
+        // (its infinite contact mass would make a dashpot NaN)
+        effective_mass: input.mass[i],
+        dt: input.dt,
+    };
+    let resp = table.respond(law, &state, hist);
+    let torque = cross(arm, resp.force) + resp.rolling_torque;
+    let sums = Sums {
+        stored: resp.energy.stored,
+        friction: resp.energy.friction,
+        damping: resp.energy.damping,
+        contacts: (resp.normal_force != 0.0 || g.overlap > 0.0) as u64,
+    };
+    (resp.force, torque, sums)
 }
 
 /// Reactions on rigid bodies (their contact force) and walls, for servos and the recording.

@@ -100,14 +100,7 @@ pub fn add_explicit_solver(schedule: &mut Schedule) {
             .in_set(StepSystems::NeighbourSearch),
     );
     // the first half-kick zeroes the force accumulators (no `clear_forces` pass)
-    schedule.add_systems(
-        (
-            contacts::particle_contact_forces,
-            contacts::wall_contact_forces,
-        )
-            .chain()
-            .in_set(StepSystems::ContactForces),
-    );
+    schedule.add_systems(contacts::particle_contact_forces.in_set(StepSystems::ContactForces));
     schedule.add_systems(bonds::bond_forces.in_set(StepSystems::Bonds));
     schedule.add_systems(contacts::measure_reactions.in_set(StepSystems::ExternalForces));
     schedule.add_systems(
