@@ -703,7 +703,10 @@ mod tests {
             .collect();
         let radius = vec![0.5; nx * ny];
         let mut store = ContactStore {
-            neighbours: NeighbourList::new(tribodem_geometry::NeighbourSettings { skin: 0.1 }),
+            neighbours: NeighbourList::new(tribodem_geometry::NeighbourSettings {
+                skin: 0.1,
+                range: 0.0,
+            }),
             ..Default::default()
         };
         store.rebuild_list(&position, &radius);

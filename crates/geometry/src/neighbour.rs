@@ -20,12 +20,16 @@
 use crate::math::Vector;
 use crate::parallel::{run_items, split_at_bounds};
 
-/// User settings of the neighbour search.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// User settings of the neighbour search (LAMMPS: the neighbour cutoff is the force cutoff
+/// plus the skin, and the list is rebuilt when a particle has moved half the skin).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct NeighbourSettings {
-    /// Skin distance added to the contact range (m). The list is rebuilt when any particle
-    /// has moved more than half of it since the last build.
+    /// Skin distance (m). The list is rebuilt when any particle has moved more than half of
+    /// it since the last build.
     pub skin: f64,
+    /// The longest reach of a law beyond contact (m; a cohesive law's range, 0 for
+    /// repulsive laws). A pair is a candidate while its gap is below `range + skin`.
+    pub range: f64,
 }
 
 /// A (particle, wall) pair within the skin, found at the last rebuild.
@@ -40,8 +44,10 @@ pub struct WallCandidate {
 /// Verlet list of candidate pairs, rebuilt from a cell list when the skin is used up.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    /// Skin distance (m).
+    /// Skin distance (m): half of it is the drift that calls for a rebuild.
     pub skin: f64,
+    /// The longest reach of a law beyond contact (m), searched in addition to the skin.
+    pub range: f64,
     /// `partners[offsets[i]..offsets[i + 1]]` are the partners owned by particle i, ascending.
     pub offsets: Vec<u32>,
     /// Partner index of each candidate pair (the pair's index is its contact index).
@@ -88,12 +94,19 @@ struct CellGrid {
 const BUILD_BLOCK: usize = 2048;
 
 impl NeighbourList {
-    /// An empty list with the given skin (m).
+    /// An empty list with the given skin and range (m).
     pub fn new(settings: NeighbourSettings) -> Self {
         Self {
             skin: settings.skin,
+            range: settings.range,
             ..Default::default()
         }
+    }
+
+    /// The gap (m) below which a pair is listed: range + skin. Each particle may then move
+    /// half the skin before a pair that was not listed could come within the range.
+    pub fn search_gap(&self) -> f64 {
+        self.range + self.skin
     }
 
     /// Whether the list must be rebuilt: never built, particle count changed, or some particle
@@ -141,12 +154,12 @@ impl NeighbourList {
     /// list (each block knows where its rows start from the blocks before it).
     pub fn build(&mut self, positions: &[Vector], radii: &[f64]) {
         let n = positions.len();
-        self.cells.rebuild(positions, radii, self.skin);
+        self.cells.rebuild(positions, radii, self.search_gap());
         std::mem::swap(&mut self.previous_offsets, &mut self.offsets);
         std::mem::swap(&mut self.previous_partners, &mut self.partners);
 
         let cells = &self.cells;
-        let skin = self.skin;
+        let skin = self.search_gap();
         let block_starts: Vec<usize> = (0..n).step_by(BUILD_BLOCK).collect();
         let blocks: Vec<(Vec<u32>, Vec<u32>)> = run_items(block_starts, true, |lo| {
             let hi = (lo + BUILD_BLOCK).min(n);
@@ -526,7 +539,10 @@ mod tests {
         // a large indenter among the grains
         p.push(Vector::new(10.0, 5.0));
         r.push(4.0);
-        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.1 });
+        let mut list = NeighbourList::new(NeighbourSettings {
+            skin: 0.1,
+            range: 0.0,
+        });
         list.build(&p, &r);
         let mut got: Vec<(u32, u32)> = list
             .owners
@@ -543,7 +559,10 @@ mod tests {
     #[test]
     fn incoming_index_lists_every_contact_once() {
         let (p, r) = lcg_points(300, 3);
-        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        let mut list = NeighbourList::new(NeighbourSettings {
+            skin: 0.2,
+            range: 0.0,
+        });
         list.keep_incoming = true;
         list.build(&p, &r);
         let mut seen = vec![0u32; list.len()];
@@ -558,10 +577,52 @@ mod tests {
         assert!(seen.iter().all(|&c| c == 1));
     }
 
+    /// Until the list asks for a rebuild, every pair within a law's range is listed, for a
+    /// range longer than the skin too. (Each particle is moved towards or away from its
+    /// neighbours in small random steps; the list is rebuilt whenever it asks.)
+    #[test]
+    fn every_pair_within_the_range_is_listed_until_a_rebuild_is_due() {
+        for (skin, range) in [(0.1, 0.0), (0.1, 0.05), (0.05, 0.4)] {
+            let (mut p, r) = lcg_points(150, 5);
+            let mut list = NeighbourList::new(NeighbourSettings { skin, range });
+            list.build(&p, &r);
+            let mut s = 99u64;
+            let mut next = || {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            for _ in 0..200 {
+                for x in p.iter_mut() {
+                    *x += Vector::new(next(), next()) * (0.2 * skin);
+                }
+                if list.needs_rebuild(&p) {
+                    list.build(&p, &r);
+                }
+                let listed: std::collections::HashSet<(u32, u32)> = list
+                    .owners
+                    .iter()
+                    .zip(&list.partners)
+                    .map(|(&a, &b)| (a.min(b), a.max(b)))
+                    .collect();
+                for (i, j) in brute_force(&p, &r, range) {
+                    assert!(
+                        listed.contains(&(i.min(j), i.max(j))),
+                        "skin {skin}, range {range}: pair ({i}, {j}) within the range is not listed"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn rebuild_triggers_after_half_skin_and_history_carries_over() {
         let (mut p, r) = lcg_points(200, 11);
-        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        let mut list = NeighbourList::new(NeighbourSettings {
+            skin: 0.2,
+            range: 0.0,
+        });
         list.build(&p, &r);
         assert!(!list.needs_rebuild(&p));
         let hist: Vec<u64> = (0..list.len() as u64).map(|k| k + 1).collect();
@@ -587,7 +648,10 @@ mod tests {
     #[test]
     fn nan_position_forces_rebuild() {
         let (mut p, r) = lcg_points(10, 1);
-        let mut list = NeighbourList::new(NeighbourSettings { skin: 0.2 });
+        let mut list = NeighbourList::new(NeighbourSettings {
+            skin: 0.2,
+            range: 0.0,
+        });
         list.build(&p, &r);
         p[3].x = f64::NAN;
         assert!(list.needs_rebuild(&p));

@@ -166,6 +166,7 @@ pub fn find_bonds(
     let widest = specs.iter().map(|s| s.gap).fold(0.0, f64::max);
     let mut list = NeighbourList::new(NeighbourSettings {
         skin: widest + 1e-6 * r_max,
+        range: 0.0,
     });
     list.build(positions, radii);
     let mut pairs: Vec<(u32, u32)> = list

@@ -751,7 +751,7 @@ fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
 fn check_initial_overlaps(seeds: &[Seed], ctx: &Ctx) -> Result<(), ScenarioError> {
     let positions: Vec<Vector> = seeds.iter().map(|s| s.position).collect();
     let radii: Vec<f64> = seeds.iter().map(|s| s.radius).collect();
-    let mut list = NeighbourList::new(NeighbourSettings { skin: 0.0 });
+    let mut list = NeighbourList::new(NeighbourSettings::default());
     list.build(&positions, &radii);
     for (&i, &j) in list.owners.iter().zip(&list.partners) {
         let (i, j) = (i as usize, j as usize);
@@ -1191,7 +1191,8 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         first += st.steps;
     }
     let total_steps = options.steps.unwrap_or(first);
-    let skin_total = s.skin + pairs.max_range() + nscd.as_ref().map_or(0.0, |t| t.max_range());
+    // the longest reach of a law beyond contact: searched on top of the skin
+    let range = pairs.max_range() + nscd.as_ref().map_or(0.0, |t| t.max_range());
     let (domain_min, domain_max) = domain(s, &seeds);
     world.insert_resource(IntegratorConfig {
         dt: s.time_step,
@@ -1205,7 +1206,10 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     world.insert_resource(table);
     world.insert_resource(pairs);
     world.insert_resource(ParticleStore::default());
-    let mut neighbours = NeighbourList::new(NeighbourSettings { skin: skin_total });
+    let mut neighbours = NeighbourList::new(NeighbourSettings {
+        skin: s.skin,
+        range,
+    });
     // the non-smooth solver gathers every contact through the reverse index
     neighbours.keep_incoming = matches!(s.solver, SolverSpec::Nscd { .. });
     world.insert_resource(ContactStore {
@@ -1213,7 +1217,10 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         ..Default::default()
     });
     world.insert_resource(WallStore::default());
-    world.insert_resource(WallRebuild { skin: skin_total });
+    world.insert_resource(WallRebuild {
+        skin: s.skin,
+        range,
+    });
     world.insert_resource(EnergyLedger::default());
     let r_min = seeds.iter().map(|s| s.radius).fold(f64::INFINITY, f64::min);
     let m_min = masses.iter().copied().fold(f64::INFINITY, f64::min);
@@ -1283,7 +1290,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
                 let table = world.resource::<MaterialTable>();
                 let coating =
                     material_index(table, coating, &format!("measurements[{k}].coating"), &ctx)?;
-                let reach = skin_total - s.skin + 1e-3 * mean_diameter;
+                let reach = range + 1e-3 * mean_diameter;
                 let mut probe = IndentationProbe::new(body, coating, reach);
                 let bead = s
                     .bodies

@@ -39,8 +39,12 @@ pub fn gather_walls(mut walls_store: ResMut<WallStore>, walls: Query<&Wall>) {
 /// Settings for wall candidate search.
 #[derive(Resource, Clone, Copy, Debug, PartialEq)]
 pub struct WallRebuild {
-    /// Skin (m), the same as the particle list's.
+    /// Skin (m), the same as the particle list's: the lists are rebuilt when a particle or
+    /// a wall has moved half of it.
     pub skin: f64,
+    /// The longest reach of a law beyond contact (m): a (particle, wall) pair is a
+    /// candidate while its gap is below `range + skin`.
+    pub range: f64,
 }
 
 /// Gap between a particle and a wall shape (m).
@@ -53,12 +57,13 @@ fn wall_gap(shape: &WallShape, x: Vector, r: f64) -> f64 {
     }
 }
 
-/// Rebuild the (particle, wall) candidates within `skin`, carrying history over.
-pub fn rebuild_wall_candidates(store: &ParticleStore, walls: &mut WallStore, skin: f64) {
+/// Rebuild the (particle, wall) candidates with a gap below `search_gap` (m: range + skin),
+/// carrying history over.
+pub fn rebuild_wall_candidates(store: &ParticleStore, walls: &mut WallStore, search_gap: f64) {
     let mut candidates = Vec::new();
     for i in 0..store.len() {
         for (w, shape) in walls.shapes.iter().enumerate() {
-            if wall_gap(shape, store.position[i], store.radius[i]) < skin {
+            if wall_gap(shape, store.position[i], store.radius[i]) < search_gap {
                 candidates.push(WallCandidate {
                     particle: i as u32,
                     wall: w as u32,
@@ -121,7 +126,7 @@ pub fn update_neighbours(
     // zeroed allocations (no serial fill): the kernel's threads first touch their pages
     c.force = bytemuck::zeroed_vec(m);
     c.partner_torque = vec![0.0; m];
-    rebuild_wall_candidates(&store, &mut walls, settings.skin);
+    rebuild_wall_candidates(&store, &mut walls, settings.range + settings.skin);
 }
 
 /// Zero the force and torque accumulators.
