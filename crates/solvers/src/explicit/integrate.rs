@@ -9,11 +9,15 @@ use tribodem_geometry::neighbour::moved_beyond;
 use tribodem_geometry::parallel::run_items;
 use tribodem_geometry::Vector;
 
-/// Particles per parallel work item; fixed so sums do not depend on the thread count. Small,
-/// so that the threads finish a pass at most a few microseconds apart: the one that waits
-/// longer falls asleep and wakes late (1,024 left a 5,000-disc run with 1.0–1.2 context
-/// switches per step on two threads; 256 with 0.3–0.4).
-pub(crate) const CHUNK: usize = 256;
+/// Particles per work item of the half-kicks, for `n` particles: n / 20 within [256, 1,024].
+/// It depends on n alone, so the sums do not depend on the thread count. Each item costs a
+/// hand-out (an atomic word both threads take items from, two locks): on the 20,000-disc
+/// bench, two threads, steps with items of 1,024 were 1.5 % faster than steps with items of
+/// 256, and items of 64 5.5 % slower (alternate steps of one run). About 20 items keep the
+/// threads' last items short.
+pub(crate) fn chunk(n: usize) -> usize {
+    (n / 20).clamp(256, 1024)
+}
 
 type Synced<'a> = (
     &'a ParticleId,
@@ -147,19 +151,20 @@ pub fn integrate_first_half(
     let n = position.len();
     // the neighbour list's skin test, in the same pass (it read every position again)
     let reference = contacts.neighbours.drift_reference(n);
+    let chunk = chunk(n);
     let items: Vec<_> = position
-        .chunks_mut(CHUNK)
-        .zip(velocity.chunks_mut(CHUNK))
-        .zip(angle.chunks_mut(CHUNK))
-        .zip(angular_velocity.chunks_mut(CHUNK))
-        .zip(force.chunks_mut(CHUNK).zip(torque.chunks_mut(CHUNK)))
+        .chunks_mut(chunk)
+        .zip(velocity.chunks_mut(chunk))
+        .zip(angle.chunks_mut(chunk))
+        .zip(angular_velocity.chunks_mut(chunk))
+        .zip(force.chunks_mut(chunk).zip(torque.chunks_mut(chunk)))
         .enumerate()
         .collect();
     let work: Vec<DriftResult> = run_items(
         items,
         parallel(n),
         |(c, ((((xs, vs), angles), ws), (fs, ts)))| {
-            let range = c * CHUNK..c * CHUNK + xs.len();
+            let range = c * chunk..c * chunk + xs.len();
             let read = DriftInputs {
                 mass: &mass[range.clone()],
                 inverse_mass: &inverse_mass[range.clone()],
@@ -502,15 +507,16 @@ pub fn integrate_second_half(
         domain: (lo, hi),
     };
     let n = position.len();
+    let chunk = chunk(n);
     let items: Vec<_> = velocity
-        .chunks_mut(CHUNK)
-        .zip(angular_velocity.chunks_mut(CHUNK))
-        .zip(force.chunks_mut(CHUNK))
-        .zip(torque.chunks_mut(CHUNK))
+        .chunks_mut(chunk)
+        .zip(angular_velocity.chunks_mut(chunk))
+        .zip(force.chunks_mut(chunk))
+        .zip(torque.chunks_mut(chunk))
         .enumerate()
         .collect();
     let results: Vec<ChunkResult> = run_items(items, parallel(n), |(ci, (((vs, ws), fs), ts))| {
-        let range = ci * CHUNK..ci * CHUNK + vs.len();
+        let range = ci * chunk..ci * chunk + vs.len();
         let read = KickInputs {
             first: range.start,
             position: &position[range.clone()],
