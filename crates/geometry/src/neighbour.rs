@@ -159,7 +159,7 @@ impl NeighbourList {
         std::mem::swap(&mut self.previous_partners, &mut self.partners);
 
         let cells = &self.cells;
-        let skin = self.search_gap();
+        let gap = self.search_gap();
         let block_starts: Vec<usize> = (0..n).step_by(BUILD_BLOCK).collect();
         let blocks: Vec<(Vec<u32>, Vec<u32>)> = run_items(block_starts, true, |lo| {
             let hi = (lo + BUILD_BLOCK).min(n);
@@ -167,7 +167,7 @@ impl NeighbourList {
             let mut partners = Vec::with_capacity(4 * (hi - lo));
             for i in lo..hi {
                 let before = partners.len();
-                cells.owned_partners(i, positions, radii, skin, &mut partners);
+                cells.owned_partners(i, positions, radii, gap, &mut partners);
                 partners[before..].sort_unstable();
                 counts.push((partners.len() - before) as u32);
             }
@@ -265,8 +265,8 @@ impl NeighbourList {
     /// value, a new pair starts from zero. A merge over the sorted rows, no hashing.
     ///
     /// The new array is allocated zeroed (`calloc`, fresh pages from the system), not filled:
-    /// a fill is a serial pass over every page at the rebuild, where the zeroed pages are
-    /// first touched by the threads of the merge and the kernel.
+    /// a fill would be a serial pass over every page at each rebuild, where zeroed pages are
+    /// first touched by the threads of the merge and of the force kernel.
     pub fn carry_over<T: Copy + bytemuck::Zeroable + Send + Sync>(&self, old: &[T]) -> Vec<T> {
         let n = self.offsets.len().saturating_sub(1);
         let mut new: Vec<T> = bytemuck::zeroed_vec(self.partners.len());
@@ -345,7 +345,7 @@ fn owns(i: usize, j: usize, radii: &[f64], ordinary: f64) -> bool {
 }
 
 impl CellGrid {
-    fn rebuild(&mut self, positions: &[Vector], radii: &[f64], skin: f64) {
+    fn rebuild(&mut self, positions: &[Vector], radii: &[f64], gap: f64) {
         let n = positions.len();
         let empty = (
             Vector::splat(f64::INFINITY),
@@ -361,7 +361,7 @@ impl CellGrid {
             hi = Vector::ZERO;
         }
         self.ordinary = ordinary_max_radius(radii);
-        let mut size = 2.0 * self.ordinary + skin;
+        let mut size = 2.0 * self.ordinary + gap;
         let extent = (hi - lo).max(Vector::splat(size));
         // Keep the grid at most a few cells per particle, whatever the spread.
         let max_cells = (4 * n + 16) as f64;
@@ -416,27 +416,27 @@ impl CellGrid {
         cy * self.nx + cx
     }
 
-    /// Push the partners owned by i that lie within r_i + r_j + skin.
+    /// Push the partners owned by i that lie within r_i + r_j + gap (m: range + skin).
     fn owned_partners(
         &self,
         i: usize,
         positions: &[Vector],
         radii: &[f64],
-        skin: f64,
+        gap: f64,
         out: &mut Vec<u32>,
     ) {
         let xi = positions[i];
         let ri = radii[i];
         let ordinary = self.ordinary;
         let reach = if ri > ordinary {
-            2.0 * ri + skin
+            2.0 * ri + gap
         } else {
-            ri + ordinary + skin
+            ri + ordinary + gap
         };
         let (cx0, cy0) = self.cell_coords(xi - Vector::splat(reach));
         let (cx1, cy1) = self.cell_coords(xi + Vector::splat(reach));
         let within = |j: usize| {
-            let range = ri + radii[j] + skin;
+            let range = ri + radii[j] + gap;
             (positions[j] - xi).length_squared() < range * range
         };
         if ri > ordinary {

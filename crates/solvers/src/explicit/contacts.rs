@@ -243,20 +243,6 @@ pub fn particle_contact_forces(
         .enumerate()
         .collect();
     let table = &*table;
-    let wall_input = WallInputs {
-        shapes,
-        velocities: wall_velocity,
-        materials: wall_material,
-        candidates,
-        position,
-        velocity,
-        angular_velocity,
-        radius,
-        mass,
-        material,
-        table,
-        dt,
-    };
     let input = KernelInputs {
         position,
         velocity,
@@ -266,6 +252,16 @@ pub fn particle_contact_forces(
         offsets: &neighbours.offsets,
         partners: &neighbours.partners,
         dt,
+    };
+    let wall_input = WallInputs {
+        shapes,
+        velocities: wall_velocity,
+        materials: wall_material,
+        candidates,
+        particles: &input,
+        mass,
+        material,
+        table,
     };
     // one law for every pair (most scenarios): no material lookup per pair
     let uniform = table.uniform_law(material).map(|k| (k, table.ranges[k]));
@@ -499,22 +495,18 @@ fn sum_reactions(
     (f, t)
 }
 
-/// What the wall contacts of a work item read: the walls, the candidates, the particles.
+/// What the wall contacts of a work item read: the walls, the candidates, the particles
+/// (the kernel's arrays, and the masses and materials).
 struct WallInputs<'a> {
     shapes: &'a [WallShape],
     /// Wall velocities (m/s).
     velocities: &'a [Vector],
     materials: &'a [u16],
     candidates: &'a [WallCandidate],
-    position: &'a [Vector],
-    velocity: &'a [Vector],
-    angular_velocity: &'a [f64],
-    radius: &'a [f64],
+    particles: &'a KernelInputs<'a>,
     mass: &'a [f64],
     material: &'a [u16],
     table: &'a PairTable,
-    /// Time step (s).
-    dt: f64,
 }
 
 /// One work item's wall candidates (those of its particles) and its particles' sums.
@@ -560,7 +552,8 @@ fn wall_contact(
     hist: &mut ContactHistory,
 ) -> (Vector, f64, Sums) {
     let (i, w) = (cand.particle as usize, cand.wall as usize);
-    let (x, r) = (input.position[i], input.radius[i]);
+    let p = input.particles;
+    let (x, r) = (p.position[i], p.radius[i]);
     let geometry = match input.shapes[w] {
         WallShape::HalfPlane { point, normal } => Some(disc_half_plane(x, r, point, normal)),
         WallShape::Segment { start, end } => disc_segment(x, r, start, end),
@@ -572,8 +565,8 @@ fn wall_contact(
         return (Vector::ZERO, 0.0, Sums::default());
     };
     let arm = -g.normal * r;
-    let w_i = input.angular_velocity[i];
-    let vrel = input.velocity[i] + cross_scalar(w_i, arm) - input.velocities[w];
+    let w_i = p.angular_velocity[i];
+    let vrel = p.velocity[i] + cross_scalar(w_i, arm) - input.velocities[w];
     let state = ContactState {
         normal: g.normal,
         overlap: g.overlap,
@@ -583,7 +576,7 @@ fn wall_contact(
         // a fixed or driven body against a wall too: its own mass for the damping
         // (its infinite contact mass would make a dashpot NaN)
         effective_mass: input.mass[i],
-        dt: input.dt,
+        dt: p.dt,
     };
     let resp = table.respond(law, &state, hist);
     let torque = cross(arm, resp.force) + resp.rolling_torque;
