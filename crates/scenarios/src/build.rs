@@ -12,7 +12,7 @@ use tribodem_core::health::EnergyWatch;
 use tribodem_core::*;
 use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
 use tribodem_materials::{rayleigh_time_step, Material};
-use tribodem_solvers::explicit::{RunPlan, StageChange, StagePlan, WallRebuild};
+use tribodem_solvers::explicit::{RunPlan, StageChange, StagePlan};
 use tribodem_solvers::hertz_probe::{record_hertz_predictions, HertzProbe, HertzProbes};
 use tribodem_solvers::indentation::{measure_indentation, IndentationProbe};
 use tribodem_solvers::nscd::{GroupRelation, NscdConfig, NscdLawTable, NscdStats, NscdWorkspace};
@@ -1217,10 +1217,6 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         ..Default::default()
     });
     world.insert_resource(WallStore::default());
-    world.insert_resource(WallRebuild {
-        skin: s.skin,
-        range,
-    });
     world.insert_resource(EnergyLedger::default());
     let r_min = seeds.iter().map(|s| s.radius).fold(f64::INFINITY, f64::min);
     let m_min = masses.iter().copied().fold(f64::INFINITY, f64::min);

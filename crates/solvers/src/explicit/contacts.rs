@@ -36,17 +36,6 @@ pub fn gather_walls(mut walls_store: ResMut<WallStore>, walls: Query<&Wall>) {
     }
 }
 
-/// Settings for wall candidate search.
-#[derive(Resource, Clone, Copy, Debug, PartialEq)]
-pub struct WallRebuild {
-    /// Skin (m), the same as the particle list's: the lists are rebuilt when a particle or
-    /// a wall has moved half of it.
-    pub skin: f64,
-    /// The longest reach of a law beyond contact (m): a (particle, wall) pair is a
-    /// candidate while its gap is below `range + skin`.
-    pub range: f64,
-}
-
 /// Gap between a particle and a wall shape (m).
 fn wall_gap(shape: &WallShape, x: Vector, r: f64) -> f64 {
     match *shape {
@@ -102,14 +91,15 @@ pub fn rebuild_wall_candidates(store: &ParticleStore, walls: &mut WallStore, sea
     walls.displacement_at_build = walls.displacement.clone();
 }
 
-/// Rebuild the Verlet list when some particle or wall used up half the skin.
+/// Rebuild the Verlet list when some particle or wall used up half the skin. The wall
+/// candidates are rebuilt with it, with the particle list's skin and range.
 pub fn update_neighbours(
     store: Res<ParticleStore>,
     mut contacts: ResMut<ContactStore>,
     mut walls: ResMut<WallStore>,
-    settings: Res<WallRebuild>,
 ) {
-    let half_skin2 = 0.25 * settings.skin * settings.skin;
+    let skin = contacts.neighbours.skin;
+    let half_skin2 = 0.25 * skin * skin;
     let walls_moved = walls
         .displacement
         .iter()
@@ -137,7 +127,7 @@ pub fn update_neighbours(
     // zeroed allocations (no serial fill): the kernel's threads first touch their pages
     c.force = bytemuck::zeroed_vec(m);
     c.partner_torque = vec![0.0; m];
-    rebuild_wall_candidates(&store, &mut walls, settings.range + settings.skin);
+    rebuild_wall_candidates(&store, &mut walls, c.neighbours.search_gap());
 }
 
 /// Zero the force and torque accumulators.

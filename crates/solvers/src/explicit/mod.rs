@@ -21,7 +21,7 @@ mod integrate;
 mod record;
 mod step_end;
 
-pub use contacts::{rebuild_wall_candidates, WallRebuild};
+pub use contacts::rebuild_wall_candidates;
 pub use drives::{drive_velocity, StageChange, StagePlan};
 pub use integrate::{outside_domain, StepFlags};
 pub use record::{particle_frame, record_initial_state, RunPlan};
