@@ -197,6 +197,10 @@ struct DriftInputs<'a> {
 /// The first half-kick and drift of one work item; returns the work of gravity and the
 /// applied forces (J), and whether a particle used up half the skin. `fs`, `ts`: the last
 /// step's total in, zero out (this step's sums start from it).
+///
+/// Each particle's state is read into locals and stored once at the end: updated in place,
+/// each stored value was loaded again (the velocity for the drift, the position for the skin
+/// test), and the pass ran 6–10 % slower (alternate steps of one bench run, 1 and 2 threads).
 #[allow(clippy::too_many_arguments)]
 fn first_half_kick(
     h: f64,
@@ -211,31 +215,47 @@ fn first_half_kick(
 ) -> DriftResult {
     let mut work = 0.0;
     let mut moved = false;
-    let particles = xs.iter_mut().zip(vs).zip(angles).zip(ws);
-    for (p, ((((x, v), a), w), (f, t))) in particles.zip(fs.iter_mut().zip(ts)).enumerate() {
-        let (total_force, total_torque) = (std::mem::take(f), std::mem::take(t));
+    // every slice has the item's length; their minimum lets the compiler drop the checks
+    let len = [
+        xs.len(),
+        vs.len(),
+        angles.len(),
+        ws.len(),
+        fs.len(),
+        ts.len(),
+    ]
+    .into_iter()
+    .chain([read.mass.len(), read.inverse_mass.len()])
+    .chain([read.inverse_inertia.len(), read.motion.len()])
+    .min()
+    .unwrap_or(0);
+    for p in 0..len {
+        let (total_force, total_torque) = (fs[p], ts[p]);
+        let (mut x, mut v, mut a, mut w) = (xs[p], vs[p], angles[p], ws[p]);
         match read.motion[p] {
             Motion::Free => {
-                *v += total_force * (0.5 * h * read.inverse_mass[p]);
-                *w += total_torque * (0.5 * h * read.inverse_inertia[p]);
-                let dx = *v * h;
-                *x += dx;
-                *a += *w * h;
+                v += total_force * (0.5 * h * read.inverse_mass[p]);
+                w += total_torque * (0.5 * h * read.inverse_inertia[p]);
+                let dx = v * h;
+                x += dx;
+                a += w * h;
                 let applied = read.applied.map_or(Vector::ZERO, |f| f[p]);
                 work += (g * read.mass[p] + applied).dot(dx);
             }
             Motion::Fixed => {
-                *v = Vector::ZERO;
-                *w = 0.0;
+                v = Vector::ZERO;
+                w = 0.0;
             }
             Motion::Prescribed => {
-                *x += *v * h;
-                *a += *w * h;
+                x += v * h;
+                a += w * h;
             }
         }
         if let Some((reference, limit2)) = read.reference {
-            moved |= moved_beyond((*x - reference[p]).length_squared(), limit2);
+            moved |= moved_beyond((x - reference[p]).length_squared(), limit2);
         }
+        (fs[p], ts[p]) = (Vector::ZERO, 0.0);
+        (xs[p], vs[p], angles[p], ws[p]) = (x, v, a, w);
     }
     DriftResult { work, moved }
 }
