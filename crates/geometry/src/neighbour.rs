@@ -79,6 +79,10 @@ struct CellGrid {
     size: f64,
     /// Largest radius among the ordinary grains (m).
     ordinary: f64,
+    /// The radii (m) `ordinary` was found from: it is found again only when they change. (It
+    /// takes a serial median of every radius: found at every rebuild, it made the rebuilds
+    /// of the 20,000-disc bench 3–6 % slower, alternate rebuilds of one run.)
+    radii_seen: Vec<f64>,
     nx: usize,
     ny: usize,
     /// `items[start[c]..start[c + 1]]` are the particles in cell c, in ascending index (the
@@ -360,7 +364,11 @@ impl CellGrid {
             lo = Vector::ZERO;
             hi = Vector::ZERO;
         }
-        self.ordinary = ordinary_max_radius(radii);
+        if self.radii_seen != radii {
+            self.ordinary = ordinary_max_radius(radii);
+            self.radii_seen.clear();
+            self.radii_seen.extend_from_slice(radii);
+        }
         let mut size = 2.0 * self.ordinary + gap;
         let extent = (hi - lo).max(Vector::splat(size));
         // Keep the grid at most a few cells per particle, whatever the spread.
@@ -554,6 +562,28 @@ mod tests {
         assert_eq!(got, brute_force(&p, &r, 0.1));
         // the big body found its partners
         assert!(list.offsets[601] - list.offsets[600] > 10);
+    }
+
+    /// The largest ordinary radius is kept between builds while the radii stay the same;
+    /// grains that grow are searched with their new size at the next build.
+    #[test]
+    fn grains_that_grow_are_searched_with_their_new_size() {
+        let (p, mut r) = lcg_points(600, 7);
+        let mut list = NeighbourList::new(NeighbourSettings {
+            skin: 0.1,
+            range: 0.0,
+        });
+        list.build(&p, &r);
+        r.iter_mut().for_each(|r| *r *= 1.5);
+        list.build(&p, &r);
+        let mut got: Vec<(u32, u32)> = list
+            .owners
+            .iter()
+            .zip(&list.partners)
+            .map(|(a, b)| (*a, *b))
+            .collect();
+        got.sort_unstable();
+        assert_eq!(got, brute_force(&p, &r, 0.1));
     }
 
     #[test]
