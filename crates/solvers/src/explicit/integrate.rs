@@ -216,26 +216,25 @@ fn first_half_kick(
     let mut work = 0.0;
     let mut moved = false;
     // every slice has the item's length; their minimum lets the compiler drop the checks
-    let len = [
-        xs.len(),
-        vs.len(),
-        angles.len(),
-        ws.len(),
-        fs.len(),
-        ts.len(),
-    ]
-    .into_iter()
-    .chain([read.mass.len(), read.inverse_mass.len()])
-    .chain([read.inverse_inertia.len(), read.motion.len()])
-    .min()
-    .unwrap_or(0);
+    let len = xs
+        .len()
+        .min(vs.len())
+        .min(angles.len())
+        .min(ws.len())
+        .min(fs.len())
+        .min(ts.len())
+        .min(read.mass.len())
+        .min(read.inverse_mass.len())
+        .min(read.inverse_inertia.len())
+        .min(read.motion.len());
+    let half_h = 0.5 * h;
     for p in 0..len {
         let (total_force, total_torque) = (fs[p], ts[p]);
         let (mut x, mut v, mut a, mut w) = (xs[p], vs[p], angles[p], ws[p]);
         match read.motion[p] {
             Motion::Free => {
-                v += total_force * (0.5 * h * read.inverse_mass[p]);
-                w += total_torque * (0.5 * h * read.inverse_inertia[p]);
+                v += total_force * (half_h * read.inverse_mass[p]);
+                w += total_torque * (half_h * read.inverse_inertia[p]);
                 let dx = v * h;
                 x += dx;
                 a += w * h;
@@ -254,8 +253,12 @@ fn first_half_kick(
         if let Some((reference, limit2)) = read.reference {
             moved |= moved_beyond((x - reference[p]).length_squared(), limit2);
         }
-        (fs[p], ts[p]) = (Vector::ZERO, 0.0);
-        (xs[p], vs[p], angles[p], ws[p]) = (x, v, a, w);
+        fs[p] = Vector::ZERO;
+        ts[p] = 0.0;
+        xs[p] = x;
+        vs[p] = v;
+        angles[p] = a;
+        ws[p] = w;
     }
     DriftResult { work, moved }
 }
