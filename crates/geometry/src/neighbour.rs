@@ -524,6 +524,18 @@ mod tests {
         pairs
     }
 
+    /// The listed (owner, partner) pairs, sorted.
+    fn sorted_pairs(list: &NeighbourList) -> Vec<(u32, u32)> {
+        let mut pairs: Vec<(u32, u32)> = list
+            .owners
+            .iter()
+            .copied()
+            .zip(list.partners.iter().copied())
+            .collect();
+        pairs.sort_unstable();
+        pairs
+    }
+
     fn lcg_points(n: usize, seed: u64) -> (Vec<Vector>, Vec<f64>) {
         let mut s = seed;
         let mut next = || {
@@ -552,14 +564,7 @@ mod tests {
             range: 0.0,
         });
         list.build(&p, &r);
-        let mut got: Vec<(u32, u32)> = list
-            .owners
-            .iter()
-            .zip(&list.partners)
-            .map(|(a, b)| (*a, *b))
-            .collect();
-        got.sort_unstable();
-        assert_eq!(got, brute_force(&p, &r, 0.1));
+        assert_eq!(sorted_pairs(&list), brute_force(&p, &r, 0.1));
         // the big body found its partners
         assert!(list.offsets[601] - list.offsets[600] > 10);
     }
@@ -576,14 +581,7 @@ mod tests {
         list.build(&p, &r);
         r.iter_mut().for_each(|r| *r *= 1.5);
         list.build(&p, &r);
-        let mut got: Vec<(u32, u32)> = list
-            .owners
-            .iter()
-            .zip(&list.partners)
-            .map(|(a, b)| (*a, *b))
-            .collect();
-        got.sort_unstable();
-        assert_eq!(got, brute_force(&p, &r, 0.1));
+        assert_eq!(sorted_pairs(&list), brute_force(&p, &r, 0.1));
     }
 
     #[test]
