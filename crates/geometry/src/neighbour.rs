@@ -95,7 +95,7 @@ struct CellGrid {
 /// Particles are processed in blocks of this many for parallel builds; the result does not
 /// depend on it or on the thread count. The blocks are shared out by
 /// [`run_items`], so that a thread that runs out of work takes the next one.
-const BUILD_BLOCK: usize = 2048;
+pub const BUILD_BLOCK: usize = 2048;
 
 impl NeighbourList {
     /// An empty list with the given skin and range (m).
@@ -137,7 +137,12 @@ impl NeighbourList {
     /// where the list must be built whatever the positions (never built, or n changed).
     pub fn drift_reference(&self, n: usize) -> Option<(&[Vector], f64)> {
         (self.builds > 0 && self.reference.len() == n)
-            .then_some((self.reference.as_slice(), 0.25 * self.skin * self.skin))
+            .then_some((self.reference.as_slice(), self.drift_limit2()))
+    }
+
+    /// The squared drift (m²) that calls for a rebuild: (skin / 2)², for particles and walls.
+    pub fn drift_limit2(&self) -> f64 {
+        0.25 * self.skin * self.skin
     }
 
     /// Number of candidate pairs.

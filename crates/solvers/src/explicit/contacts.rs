@@ -49,11 +49,11 @@ fn wall_gap(shape: &WallShape, x: Vector, r: f64) -> f64 {
 /// Rebuild the (particle, wall) candidates with a gap below `search_gap` (m: range + skin),
 /// carrying history over.
 ///
-/// The search runs in blocks of particles on the pool's threads (every particle against
-/// every wall: a serial pass took 0.2 ms a rebuild in the 20,000-disc bench); the blocks'
-/// candidates are joined in particle order.
+/// The search runs in the particle list's blocks on the pool's threads (every particle
+/// against every wall: a serial pass took 0.2 ms a rebuild in the 20,000-disc bench); the
+/// blocks' candidates are joined in particle order.
 pub fn rebuild_wall_candidates(store: &ParticleStore, walls: &mut WallStore, search_gap: f64) {
-    const BLOCK: usize = 2048;
+    const BLOCK: usize = tribodem_geometry::neighbour::BUILD_BLOCK;
     let shapes = &walls.shapes;
     let starts: Vec<usize> = (0..store.len()).step_by(BLOCK).collect();
     let blocks = run_items(starts, super::parallel(store.len()), |lo| {
@@ -98,8 +98,7 @@ pub fn update_neighbours(
     mut contacts: ResMut<ContactStore>,
     mut walls: ResMut<WallStore>,
 ) {
-    let skin = contacts.neighbours.skin;
-    let half_skin2 = 0.25 * skin * skin;
+    let half_skin2 = contacts.neighbours.drift_limit2();
     let walls_moved = walls
         .displacement
         .iter()
