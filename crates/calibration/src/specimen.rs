@@ -138,6 +138,7 @@ pub fn shell(name: &str, spec: &SpecimenSpec, micro: &MicroParameters, seed: u64
         ],
         mixing: Default::default(),
         particles: Vec::new(),
+        particle_order: ParticleOrder::AsListed,
         bonds: vec![sample_bonds(micro, spec)],
         walls: Vec::new(),
         bodies: Vec::new(),

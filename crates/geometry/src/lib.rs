@@ -8,6 +8,7 @@ pub mod clusters;
 pub mod contact;
 pub mod math;
 pub mod neighbour;
+pub mod order;
 pub mod parallel;
 pub mod random;
 

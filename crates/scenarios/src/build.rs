@@ -109,6 +109,7 @@ fn size_range(ctx: &Ctx, path: &str, range: (f64, f64), symbol: &str) -> Result<
 }
 
 /// One particle to spawn.
+#[derive(Clone, Copy)]
 struct Seed {
     position: Vector,
     radius: f64,
@@ -118,6 +119,17 @@ struct Seed {
     fixed: bool,
     /// Group (column) of the particle; 0 = none.
     group: u32,
+}
+
+/// Reorder the grains by [`ParticleOrder::Spatial`]: strips two largest diameters wide.
+fn sort_in_space(grains: &mut [Seed]) {
+    let positions: Vec<Vector> = grains.iter().map(|g| g.position).collect();
+    let largest = grains.iter().map(|g| g.radius).fold(0.0, f64::max);
+    let order = tribodem_geometry::order::strip_order(&positions, 4.0 * largest);
+    let listed = grains.to_vec();
+    for (slot, k) in grains.iter_mut().zip(order) {
+        *slot = listed[k];
+    }
 }
 
 fn materials(s: &Scenario, ctx: &Ctx) -> Result<MaterialTable, ScenarioError> {
@@ -1039,6 +1051,10 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         }
     }
     check_initial_overlaps(&seeds, &ctx)?;
+    // after the checks, whose messages name particles in the listed order
+    if s.particle_order == ParticleOrder::Spatial {
+        sort_in_space(&mut seeds[..first_body]);
+    }
     let wall_materials: Vec<u16> = s
         .walls
         .iter()
@@ -1390,4 +1406,71 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             total_steps,
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 40 × 5 lattice (spacing 1.25 m, d ∈ [0.8, 1.2] m) and a body above it, in the
+    /// given particle order; the spawned (id, position, radius) in id order.
+    fn spawned(order: &str) -> Vec<(u32, Vector, f64)> {
+        let text = format!(
+            r#"Scenario(
+    name: "order", shape: disc(thickness: 1.0), time_step: 1e-4, skin: 0.1,
+    materials: [(name: "g", youngs_modulus: 1e9, poisson_ratio: 0.3, density: 1.0)],
+    laws: [(pair: ("g", "g"), law: composed(normal: hooke(stiffness: 2e5),
+            damping: none, tangential: none, rolling: none))],
+    particles: [jittered_lattice(origin: (0.0, 0.0), columns: 40, rows: 5, spacing: 1.25,
+                                 diameter: (0.8, 1.2), material: "g")],
+    particle_order: {order},
+    bodies: [(name: "ball", position: (25.0, 20.0), radius: 3.0, material: "g")],
+    stages: [(name: "s", steps: 1)],
+)"#
+        );
+        let s = crate::parse(&text, "order.ron").unwrap();
+        let mut e = build(&s, BuildOptions::default()).unwrap();
+        let world = &mut e.simulation.world;
+        let mut q = world.query::<(&ParticleId, &Position, &Radius)>();
+        let mut out: Vec<_> = q.iter(world).map(|(i, x, r)| (i.0, x.0, r.0)).collect();
+        out.sort_by_key(|p| p.0);
+        out
+    }
+
+    /// The largest id difference between lattice neighbours (centres within 1.5 spacings).
+    fn farthest_neighbours(p: &[(u32, Vector, f64)]) -> u32 {
+        let grains = &p[..p.len() - 1];
+        let mut far = 0;
+        for a in grains {
+            for b in grains {
+                if (a.1 - b.1).length() < 1.5 * 1.25 {
+                    far = far.max(a.0.abs_diff(b.0));
+                }
+            }
+        }
+        far
+    }
+
+    #[test]
+    fn spatial_order_renumbers_the_same_grains_and_keeps_the_bodies_last() {
+        let listed = spawned("as_listed");
+        let spatial = spawned("spatial");
+        assert_eq!(listed.len(), 201);
+        // the same grains, renumbered
+        let key = |p: &(u32, Vector, f64)| (p.1.x.to_bits(), p.1.y.to_bits(), p.2.to_bits());
+        let mut a: Vec<_> = listed.iter().map(key).collect();
+        let mut b: Vec<_> = spatial.iter().map(key).collect();
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(a, b);
+        assert_ne!(listed, spatial);
+        // the body keeps the id after the grains
+        assert_eq!(spatial[200].1, Vector::new(25.0, 20.0));
+        assert_eq!(listed[200], spatial[200]);
+        // as listed (row by row), a disc and the one above it are a row, 40 ids, apart; in
+        // strips 4 × 0.6 m = 2.4 m wide (about two columns, ten discs), at most two strips
+        assert_eq!(farthest_neighbours(&listed), 41);
+        let far = farthest_neighbours(&spatial);
+        assert!(far <= 20, "{far}");
+    }
 }

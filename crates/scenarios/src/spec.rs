@@ -46,6 +46,10 @@ pub struct Scenario {
     pub mixing: MixingRule,
     /// Particles: explicit lists and generators.
     pub particles: Vec<ParticleSpec>,
+    /// Order of the particles' ids (which is the order of the solver's arrays): `as_listed`
+    /// (the default) or `spatial`.
+    #[serde(default)]
+    pub particle_order: ParticleOrder,
     /// Bonds installed between particles at the start (bonded-particle model).
     #[serde(default)]
     pub bonds: Vec<BondSpec>,
@@ -182,6 +186,25 @@ impl SolverSpec {
             SolverSpec::Nscd { .. } => "nscd",
         }
     }
+}
+
+/// Order of the particles' ids, and of the solver's arrays.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParticleOrder {
+    /// In the order of the `particles` list, each generator in its own loop order (a
+    /// lattice row by row).
+    #[default]
+    AsListed,
+    /// The listed particles sorted in space ([`tribodem_geometry::order::strip_order`]):
+    /// strips two largest diameters wide across the longer side of their bounding box, each
+    /// walked along the shorter side. Bodies keep their ids after them. Particles that touch
+    /// are then near each other in the arrays, and fewer contacts join two work items of the
+    /// contact kernel: a large system runs faster (the 20,000-disc settling benchmark, 400 ×
+    /// 50, about 4 % on one thread; see BENCHMARKS.md). The order is made once, at the
+    /// start; particles that mix later are not sorted again (LAMMPS `atom_modify sort` does
+    /// that every 1,000 steps).
+    Spatial,
 }
 
 /// Particle shape.
