@@ -545,6 +545,104 @@ impl ComposedLaw {
     }
 }
 
+/// `hooke + mass_velocity + linear_history + none` without cohesion or a constant pull:
+/// LAMMPS `gran/hooke/history`, the law of most granular benchmarks, in a response of its
+/// own. It is [`ComposedLaw::respond`] with the other models' terms left out (each of them
+/// zero for this law), operation for operation, so it gives the same bits; without the
+/// matches on the models and the unused terms, the contact kernel keeps more of a contact in
+/// registers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HookeHistory {
+    /// Normal stiffness k_n (N/m).
+    pub normal_stiffness: f64,
+    /// Normal damping γ_n (1/s): F_d = −m* γ_n v_n.
+    pub gamma_n: f64,
+    /// Tangential stiffness k_t (N/m).
+    pub tangential_stiffness: f64,
+    /// Tangential damping γ_t (1/s).
+    pub gamma_t: f64,
+    /// Coulomb friction coefficient μ.
+    pub friction: f64,
+}
+
+impl ComposedLaw {
+    /// This law as a [`HookeHistory`], if it is one.
+    pub fn as_hooke_history(&self) -> Option<HookeHistory> {
+        match (self.normal, self.damping, self.tangential) {
+            (
+                Normal::Hooke { stiffness },
+                Damping::MassVelocity { gamma_n },
+                Tangential::LinearHistory {
+                    stiffness: kt,
+                    gamma_t,
+                    friction,
+                },
+            ) if self.rolling_coefficient.is_none()
+                && self.cohesion == 0.0
+                && self.constant_pull == 0.0 =>
+            {
+                Some(HookeHistory {
+                    normal_stiffness: stiffness,
+                    gamma_n,
+                    tangential_stiffness: kt,
+                    gamma_t,
+                    friction,
+                })
+            }
+            _ => None,
+        }
+    }
+}
+
+impl HookeHistory {
+    /// The response, as [`ComposedLaw::respond`] gives it for this law (the same bits).
+    #[inline(always)]
+    pub fn respond(&self, s: &ContactState, h: &mut ContactHistory) -> ContactResponse {
+        let n = s.normal;
+        let overlap = s.overlap;
+        if overlap <= 0.0 {
+            *h = ContactHistory::default();
+            return ContactResponse::default();
+        }
+        let vn = s.relative_velocity.dot(n);
+        let vt = s.relative_velocity - n * vn;
+        let k = self.normal_stiffness;
+        let elastic = k * overlap;
+        let mut stored = 0.5 * k * overlap * overlap;
+        let normal_force = elastic + -s.effective_mass * self.gamma_n * vn;
+        let applied_damping = normal_force - elastic;
+        let mut damping_energy = -applied_damping * vn * s.dt;
+        let mut friction_energy = 0.0;
+        // the history kept in the tangent plane, as in `ComposedLaw::respond`
+        let kt = self.tangential_stiffness;
+        let xi = h.tangential - n * h.tangential.dot(n) + vt * s.dt;
+        let damp = vt * (s.effective_mass * self.gamma_t);
+        let mut ft = -(xi * kt) - damp;
+        let cap = self.friction * normal_force.abs();
+        let ft2 = ft.length_squared();
+        let mut xi_new = xi;
+        if ft2 > cap * cap {
+            ft *= cap / ft2.sqrt();
+            xi_new = -(ft + damp) / kt;
+            friction_energy += kt * xi_new.dot(xi - xi_new);
+        } else {
+            damping_energy += damp.dot(vt) * s.dt;
+        }
+        h.tangential = xi_new;
+        stored += 0.5 * kt * xi_new.length_squared();
+        ContactResponse {
+            force: n * normal_force + ft,
+            normal_force,
+            rolling_torque: 0.0,
+            energy: ContactEnergy {
+                stored,
+                friction: friction_energy,
+                damping: damping_energy,
+            },
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -645,6 +743,51 @@ mod tests {
             r.rolling_torque
         );
         assert!(r.energy.friction > 0.0);
+    }
+
+    /// The response of `gran/hooke/history` of its own gives the composed law's bits, over
+    /// a loading, sliding and separating history with random normals and velocities; and
+    /// only that law has one.
+    #[test]
+    fn hooke_history_gives_the_composed_laws_bits() {
+        let law = hooke_law(2e5, 50.0, 0.5);
+        let own = law.as_hooke_history().expect("gran/hooke/history");
+        let mut rng = tribodem_geometry::random::SplitMix64::new(7);
+        let (mut h_law, mut h_own) = (ContactHistory::default(), ContactHistory::default());
+        let mut sliding = false;
+        for step in 0..2_000 {
+            let angle = 6.3 * rng.uniform();
+            let mut s = state(
+                2e-3 * rng.uniform() - 2e-4,
+                Vector::new(rng.uniform() - 0.5, rng.uniform() - 0.5) * 4.0,
+            );
+            s.normal = Vector::new(angle.cos(), angle.sin());
+            s.effective_mass = 0.5 + rng.uniform();
+            let (a, b) = (law.respond(&s, &mut h_law), own.respond(&s, &mut h_own));
+            // `{:?}` prints each float with the digits that give its bits back (and −0.0)
+            assert_eq!(
+                format!("{a:?} {h_law:?}"),
+                format!("{b:?} {h_own:?}"),
+                "step {step}"
+            );
+            sliding |= a.energy.friction > 0.0;
+        }
+        assert!(sliding, "the history slid at least once");
+        let m = Material::new("grain", 1e9, 0.3, 1000.0);
+        let ctx = PairContext::new("grain", &m, "grain", Some(&m));
+        let with_rolling = ComposedLaw::new(
+            &NormalSpec::Hooke { stiffness: 1e4 },
+            &DampingSpec::MassVelocity { gamma_n: 1.0 },
+            &TangentialSpec::LinearHistory {
+                stiffness: 1e4,
+                gamma_t: 0.0,
+                friction: 0.5,
+            },
+            &RollingSpec::Elastic { coefficient: 0.1 },
+            &ctx,
+        )
+        .unwrap();
+        assert_eq!(with_rolling.as_hooke_history(), None);
     }
 
     #[test]
