@@ -442,17 +442,10 @@ impl ComposedLaw {
                 kt_current = stiffness;
                 let xi = project(h.tangential) + vt * s.dt;
                 let damp = vt * (s.effective_mass * gamma_t);
-                let mut ft = -(xi * stiffness) - damp;
-                let cap = limit(friction);
-                let ft2 = ft.length_squared();
-                let mut xi_new = xi;
-                if ft2 > cap * cap {
-                    ft *= cap / ft2.sqrt();
-                    xi_new = -(ft + damp) / stiffness;
-                    // slip energy = spring force · slip (PFC): k ξ_new · (ξ_trial − ξ_new)
-                    friction_energy += stiffness * xi_new.dot(xi - xi_new);
-                } else {
-                    damping_energy += damp.dot(vt) * s.dt;
+                let (ft, xi_new, slip) = capped_spring(xi, damp, stiffness, limit(friction));
+                match slip {
+                    Some(e) => friction_energy += e,
+                    None => damping_energy += damp.dot(vt) * s.dt,
                 }
                 h.tangential = xi_new;
                 stored += 0.5 * stiffness * xi_new.length_squared();
@@ -545,6 +538,29 @@ impl ComposedLaw {
     }
 }
 
+/// The linear tangential spring with Coulomb's cap (LAMMPS `gran/hooke/history`, PFC
+/// `linear`): from the trial elongation ξ (m, in the tangent plane) and the tangential
+/// damping force (N), the force F_t = −k_t ξ − damping, capped at `cap` (N); the elongation
+/// kept; and, when the cap was reached, the slip energy (J).
+#[inline(always)]
+fn capped_spring(
+    xi: Vector,
+    damp: Vector,
+    stiffness: f64,
+    cap: f64,
+) -> (Vector, Vector, Option<f64>) {
+    let ft = -(xi * stiffness) - damp;
+    let ft2 = ft.length_squared();
+    if ft2 > cap * cap {
+        let ft = ft * (cap / ft2.sqrt());
+        let xi_new = -(ft + damp) / stiffness;
+        // slip energy = spring force · slip (PFC): k ξ_new · (ξ_trial − ξ_new)
+        (ft, xi_new, Some(stiffness * xi_new.dot(xi - xi_new)))
+    } else {
+        (ft, xi, None)
+    }
+}
+
 /// `hooke + mass_velocity + linear_history + none` without cohesion or a constant pull:
 /// LAMMPS `gran/hooke/history`, the law of most granular benchmarks, in a response of its
 /// own. It is [`ComposedLaw::respond`] with the other models' terms left out (each of them
@@ -617,16 +633,11 @@ impl HookeHistory {
         let kt = self.tangential_stiffness;
         let xi = h.tangential - n * h.tangential.dot(n) + vt * s.dt;
         let damp = vt * (s.effective_mass * self.gamma_t);
-        let mut ft = -(xi * kt) - damp;
         let cap = self.friction * normal_force.abs();
-        let ft2 = ft.length_squared();
-        let mut xi_new = xi;
-        if ft2 > cap * cap {
-            ft *= cap / ft2.sqrt();
-            xi_new = -(ft + damp) / kt;
-            friction_energy += kt * xi_new.dot(xi - xi_new);
-        } else {
-            damping_energy += damp.dot(vt) * s.dt;
+        let (ft, xi_new, slip) = capped_spring(xi, damp, kt, cap);
+        match slip {
+            Some(e) => friction_energy += e,
+            None => damping_energy += damp.dot(vt) * s.dt,
         }
         h.tangential = xi_new;
         stored += 0.5 * kt * xi_new.length_squared();
