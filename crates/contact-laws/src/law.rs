@@ -722,15 +722,14 @@ mod tests {
         assert!(r.energy.friction > 0.0);
     }
 
-    /// Rolling resistance (PFC `rrlinear`): a steadily rolling contact carries the limiting
-    /// moment μ_r R* F_n against the rolling, and dissipates energy.
-    #[test]
-    fn analytic_rolling_resistance_limit() {
+    /// Hooke (k_n = 1e4 N/m) with a linear history (k_t = 1e4 N/m, μ = 0.5) and rolling
+    /// resistance μ_r = 0.1.
+    fn rolling_law(damping: DampingSpec) -> ComposedLaw {
         let m = Material::new("grain", 1e9, 0.3, 1000.0);
         let ctx = PairContext::new("grain", &m, "grain", Some(&m));
-        let law = ComposedLaw::new(
+        ComposedLaw::new(
             &NormalSpec::Hooke { stiffness: 1e4 },
-            &DampingSpec::None,
+            &damping,
             &TangentialSpec::LinearHistory {
                 stiffness: 1e4,
                 gamma_t: 0.0,
@@ -739,7 +738,14 @@ mod tests {
             &RollingSpec::Elastic { coefficient: 0.1 },
             &ctx,
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    /// Rolling resistance (PFC `rrlinear`): a steadily rolling contact carries the limiting
+    /// moment μ_r R* F_n against the rolling, and dissipates energy.
+    #[test]
+    fn analytic_rolling_resistance_limit() {
+        let law = rolling_law(DampingSpec::None);
         let mut h = ContactHistory::default();
         let mut s = state(1e-3, Vector::ZERO);
         s.relative_angular_velocity = 2.0;
@@ -784,20 +790,7 @@ mod tests {
             sliding |= a.energy.friction > 0.0;
         }
         assert!(sliding, "the history slid at least once");
-        let m = Material::new("grain", 1e9, 0.3, 1000.0);
-        let ctx = PairContext::new("grain", &m, "grain", Some(&m));
-        let with_rolling = ComposedLaw::new(
-            &NormalSpec::Hooke { stiffness: 1e4 },
-            &DampingSpec::MassVelocity { gamma_n: 1.0 },
-            &TangentialSpec::LinearHistory {
-                stiffness: 1e4,
-                gamma_t: 0.0,
-                friction: 0.5,
-            },
-            &RollingSpec::Elastic { coefficient: 0.1 },
-            &ctx,
-        )
-        .unwrap();
+        let with_rolling = rolling_law(DampingSpec::MassVelocity { gamma_n: 1.0 });
         assert_eq!(with_rolling.as_hooke_history(), None);
     }
 
