@@ -201,9 +201,9 @@ pub enum ParticleOrder {
     /// walked along the shorter side. Bodies keep their ids after them. Particles that touch
     /// are then near each other in the arrays, and fewer contacts join two work items of the
     /// contact kernel: a large system runs faster (the 20,000-disc settling benchmark, 400 ×
-    /// 50, about 4 % on one thread; see BENCHMARKS.md). The order is made once, at the
-    /// start; particles that mix later are not sorted again (LAMMPS `atom_modify sort` does
-    /// that every 1,000 steps).
+    /// 50: a few per cent, about as much as the test host's noise; see BENCHMARKS.md). The
+    /// order is made once, at the start; particles that mix later are not sorted again
+    /// (LAMMPS `atom_modify sort` does that every 1,000 steps).
     Spatial,
 }
 
