@@ -1452,6 +1452,19 @@ mod tests {
     }
 
     #[test]
+    fn an_unknown_particle_order_is_refused_with_the_valid_names() {
+        let text = "Scenario(name: \"o\", shape: sphere, time_step: 1e-4, skin: 0.1,\n\
+                    materials: [], laws: [], particles: [],\n\
+                    particle_order: hilbert, stages: [])";
+        let e = crate::parse(text, "o.ron").unwrap_err().to_string();
+        assert!(e.contains("o.ron:3:"), "{e}");
+        assert!(
+            e.contains("hilbert") && e.contains("as_listed") && e.contains("spatial"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn spatial_order_renumbers_the_same_grains_and_keeps_the_bodies_last() {
         let listed = spawned("as_listed");
         let spatial = spawned("spatial");
