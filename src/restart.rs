@@ -238,9 +238,7 @@ fn restore(
                 recorded.len()
             );
         }
-        let m = c.neighbours.len();
-        c.force = vec![Vector::ZERO; m];
-        c.partner_torque = vec![0.0; m];
+        c.allocate_contact_forces();
     }
     let wp = numbers(&state["walls"]["particle"]);
     let ww = numbers(&state["walls"]["wall"]);

@@ -292,19 +292,29 @@ pub struct ContactStore {
     pub history: Vec<ContactHistory>,
     /// Force on the owner of each pair this step (N); the partner gets the opposite.
     pub force: Vec<Vector>,
-    /// Torque on the partner of each pair this step (N·m).
+    /// Torque on the partner of each pair this step (N·m); only with the reverse index
+    /// ([`NeighbourList::keep_incoming`]: the contact dynamics solver), empty otherwise (the
+    /// explicit kernel gives a partner in the owner's own work item its torque directly, and
+    /// keeps the others' in `remote_torque`).
     pub partner_torque: Vec<f64>,
     /// Particle bounds of the explicit contact kernel's work items for the current list:
     /// item c owns particles `kernel_bounds[c]..kernel_bounds[c + 1]` (see
     /// [`ContactStore::balanced_bounds`]).
     pub kernel_bounds: Vec<usize>,
-    /// `remote[remote_offsets[p]..remote_offsets[p + 1]]` are the contacts, ascending, in
-    /// which p is the partner and the owner lies in another kernel work item: the explicit
-    /// kernel adds a contact's reaction to a partner in the owner's own item directly, and
-    /// these later, per particle (see [`ContactStore::rebuild_list`]).
+    /// `remote[remote_offsets[p]..remote_offsets[p + 1]]` are the remote slots, ascending,
+    /// of the contacts in which p is the partner and the owner lies in another kernel work
+    /// item: the explicit kernel adds a contact's reaction to a partner in the owner's own
+    /// item directly, and these later, per particle (see [`ContactStore::rebuild_list`]).
     pub remote_offsets: Vec<u32>,
     /// See `remote_offsets`.
     pub remote: Vec<u32>,
+    /// The remote contacts' slots, in contact order: item c's are
+    /// `remote_bounds[c]..remote_bounds[c + 1]`, so that the kernel's items write their own.
+    pub remote_bounds: Vec<usize>,
+    /// Force on the owner of each remote contact this step (N), by slot.
+    pub remote_force: Vec<Vector>,
+    /// Torque on the partner of each remote contact this step (N·m), by slot.
+    pub remote_torque: Vec<f64>,
     /// Whether some particle moved more than half the skin since the list's last build, as
     /// a solver's drift found this step while it moved them (the explicit first half-kick);
     /// `None`: not tested, the neighbour search tests itself. Taken by the search.
@@ -391,9 +401,23 @@ impl ContactStore {
         self.rebuild_remote(n);
     }
 
+    /// Zeroed per-contact force arrays for the current list: `force`, and `partner_torque`
+    /// where the reverse index is kept. (Allocated zeroed rather than filled: the kernel's
+    /// threads first touch their pages.)
+    pub fn allocate_contact_forces(&mut self) {
+        let m = self.neighbours.len();
+        self.force = bytemuck::zeroed_vec(m);
+        self.partner_torque = if self.neighbours.keep_incoming {
+            vec![0.0; m]
+        } else {
+            Vec::new()
+        };
+    }
+
     /// A counting sort by partner of the contacts whose owner lies in another work item:
-    /// ascending contact index within each partner. Each item finds its own remote contacts
-    /// on the pool's threads; only the sort of those (the remote contacts alone) is serial.
+    /// ascending slot (contact order) within each partner. Each item finds its own remote
+    /// contacts on the pool's threads; only the sort of those (the remote contacts alone) is
+    /// serial.
     fn rebuild_remote(&mut self, n: usize) {
         let list = &self.neighbours;
         let items: Vec<(usize, usize)> = self
@@ -414,6 +438,12 @@ impl ContactStore {
                     .collect()
             },
         );
+        self.remote_bounds.clear();
+        self.remote_bounds.push(0);
+        for item in &found {
+            self.remote_bounds
+                .push(self.remote_bounds[self.remote_bounds.len() - 1] + item.len());
+        }
         let remote_pairs = || found.iter().flatten();
         self.remote_offsets.clear();
         self.remote_offsets.resize(n + 1, 0);
@@ -426,11 +456,14 @@ impl ContactStore {
         let mut cursor: Vec<u32> = self.remote_offsets[..n].to_vec();
         self.remote.clear();
         self.remote.resize(self.remote_offsets[n] as usize, 0);
-        for &(k, p) in remote_pairs() {
-            let slot = &mut cursor[p as usize];
-            self.remote[*slot as usize] = k;
-            *slot += 1;
+        for (slot, &(_, p)) in remote_pairs().enumerate() {
+            let place = &mut cursor[p as usize];
+            self.remote[*place as usize] = slot as u32;
+            *place += 1;
         }
+        let slots = self.remote.len();
+        self.remote_force = vec![Vector::ZERO; slots];
+        self.remote_torque = vec![0.0; slots];
     }
 }
 
@@ -714,18 +747,34 @@ mod tests {
         assert_eq!(bounds.len(), 13);
         let item = |p: usize| bounds.partition_point(|&b| b <= p) - 1;
         let list = &store.neighbours;
-        let mut remote = 0;
+        // the remote contacts take slots in contact order; each partner lists its own
+        let mut slot = 0;
         for (k, (&o, &p)) in list.owners.iter().zip(&list.partners).enumerate() {
             let (o, p) = (o as usize, p as usize);
+            if item(o) == item(p) {
+                continue;
+            }
             let (lo, hi) = (
                 store.remote_offsets[p] as usize,
                 store.remote_offsets[p + 1] as usize,
             );
-            let listed = store.remote[lo..hi].contains(&(k as u32));
-            assert_eq!(listed, item(o) != item(p), "contact {k}: {o} owns {p}");
-            remote += listed as usize;
+            assert!(
+                store.remote[lo..hi].contains(&(slot as u32)),
+                "contact {k}: {o} owns {p}"
+            );
+            let c = item(o);
+            assert!((store.remote_bounds[c]..store.remote_bounds[c + 1]).contains(&slot));
+            slot += 1;
         }
-        assert_eq!(remote, store.remote.len());
+        assert!(slot > 0, "some contacts cross an item");
+        assert_eq!(slot, store.remote.len());
+        assert_eq!(slot, store.remote_force.len());
+        assert_eq!(slot, store.remote_torque.len());
         assert!(store.remote_offsets.windows(2).all(|w| w[0] <= w[1]));
+        for p in 0..nx * ny {
+            let listed = &store.remote
+                [store.remote_offsets[p] as usize..store.remote_offsets[p + 1] as usize];
+            assert!(listed.windows(2).all(|w| w[0] < w[1]), "ascending for {p}");
+        }
     }
 }

@@ -122,10 +122,7 @@ pub fn update_neighbours(
     c.rebuild_list(&store.position, &store.radius);
     c.history = c.neighbours.carry_over(&c.history);
     c.neighbours.release_previous();
-    let m = c.neighbours.len();
-    // zeroed allocations (no serial fill): the kernel's threads first touch their pages
-    c.force = bytemuck::zeroed_vec(m);
-    c.partner_torque = vec![0.0; m];
+    c.allocate_contact_forces();
     rebuild_wall_candidates(&store, &mut walls, c.neighbours.search_gap());
 }
 
@@ -211,7 +208,9 @@ pub fn particle_contact_forces(
         neighbours,
         history,
         force: pair_force,
-        partner_torque,
+        remote_bounds,
+        remote_force,
+        remote_torque,
         ..
     } = &mut *contacts;
     let contact_bounds: Vec<usize> = particle_bounds
@@ -223,7 +222,11 @@ pub fn particle_contact_forces(
         .zip(split_at_bounds(torque, &particle_bounds))
         .zip(split_at_bounds(history, &contact_bounds))
         .zip(split_at_bounds(pair_force, &contact_bounds))
-        .zip(split_at_bounds(partner_torque, &contact_bounds))
+        .zip(
+            split_at_bounds(remote_force, remote_bounds)
+                .into_iter()
+                .zip(split_at_bounds(remote_torque, remote_bounds)),
+        )
         .zip(
             split_at_bounds(wall_history, &wall_bounds)
                 .into_iter()
@@ -266,7 +269,7 @@ pub fn particle_contact_forces(
     let sums: Vec<(Sums, Vec<Sums>)> = run_items(
         work,
         super::parallel(n),
-        |(c, (((((f_out, t_out), hist), pf), pt), (wall_hist, wall_f)))| {
+        |(c, (((((f_out, t_out), hist), pf), (rf, rt)), (wall_hist, wall_f)))| {
             let out = KernelOutputs {
                 first_particle: particle_bounds[c],
                 first_contact: contact_bounds[c],
@@ -274,7 +277,8 @@ pub fn particle_contact_forces(
                 torque: &mut *t_out,
                 history: hist,
                 pair_force: pf,
-                partner_torque: pt,
+                remote_force: rf,
+                remote_torque: rt,
             };
             // three copies of the loop: with one built-in law it is called directly, so that
             // its response stays in registers (through the general `respond`, which may call
@@ -343,8 +347,9 @@ struct KernelInputs<'a> {
     dt: f64,
 }
 
-/// One work item of the contact kernel: its owners' force and torque sums, and its contacts'
-/// histories, pair forces and partner torques.
+/// One work item of the contact kernel: its owners' force and torque sums, its contacts'
+/// histories and pair forces, and the reactions of its remote contacts (partner in another
+/// item), in contact order.
 struct KernelOutputs<'a> {
     first_particle: usize,
     first_contact: usize,
@@ -352,7 +357,8 @@ struct KernelOutputs<'a> {
     torque: &'a mut [f64],
     history: &'a mut [ContactHistory],
     pair_force: &'a mut [Vector],
-    partner_torque: &'a mut [f64],
+    remote_force: &'a mut [Vector],
+    remote_torque: &'a mut [f64],
 }
 
 /// The contact kernel over one work item's owners. `law_of(i, j)` gives the pair's law index
@@ -380,7 +386,9 @@ fn contact_kernel(
     } = *input;
     let (p0, k0) = (out.first_particle, out.first_contact);
     let (f_out, t_out) = (out.force, out.torque);
-    let (hist, pf, pt) = (out.history, out.pair_force, out.partner_torque);
+    let (hist, pf) = (out.history, out.pair_force);
+    let (rf, rt) = (out.remote_force, out.remote_torque);
+    let mut slot = 0;
     let mut sums = Sums::default();
     for local_i in 0..f_out.len() {
         let i = p0 + local_i;
@@ -397,10 +405,11 @@ fn contact_kernel(
         let own = partners[ka..kb]
             .iter()
             .zip(&mut hist[ka - k0..kb - k0])
-            .zip(&mut pf[ka - k0..kb - k0])
-            .zip(&mut pt[ka - k0..kb - k0]);
-        for (((&j, hist), pf), pt) in own {
+            .zip(&mut pf[ka - k0..kb - k0]);
+        for ((&j, hist), pf) in own {
             let j = j as usize;
+            // the partner's place in the item, if it is in it
+            let local_j = j.checked_sub(p0).filter(|&lj| lj < f_out.len());
             let rj = radius[j];
             let d = xi - position[j];
             let dist2 = d.length_squared();
@@ -409,7 +418,9 @@ fn contact_kernel(
             if dist2 >= reach * reach || dist2 == 0.0 {
                 *hist = ContactHistory::default();
                 *pf = Vector::ZERO;
-                *pt = 0.0;
+                if local_j.is_none() {
+                    set_remote(rf, rt, &mut slot, Vector::ZERO, 0.0);
+                }
                 continue;
             }
             let dist = dist2.sqrt();
@@ -436,10 +447,12 @@ fn contact_kernel(
             ti += cross(bi, r.force) + r.rolling_torque;
             let tj = cross(bj, -r.force) - r.rolling_torque;
             *pf = r.force;
-            *pt = tj;
-            if let Some(lj) = j.checked_sub(p0).filter(|&lj| lj < f_out.len()) {
-                f_out[lj] -= r.force;
-                t_out[lj] += tj;
+            match local_j {
+                Some(lj) => {
+                    f_out[lj] -= r.force;
+                    t_out[lj] += tj;
+                }
+                None => set_remote(rf, rt, &mut slot, r.force, tj),
             }
             sums.stored += r.energy.stored;
             sums.friction += r.energy.friction;
@@ -450,6 +463,17 @@ fn contact_kernel(
         t_out[local_i] += ti;
     }
     sums
+}
+
+/// Keep a remote contact's force on the owner (N) and torque on the partner (N·m) in the
+/// item's next remote slot.
+#[inline(always)]
+fn set_remote(rf: &mut [Vector], rt: &mut [f64], slot: &mut usize, force: Vector, torque: f64) {
+    if let (Some(f), Some(t)) = (rf.get_mut(*slot), rt.get_mut(*slot)) {
+        *f = force;
+        *t = torque;
+    }
+    *slot += 1;
 }
 
 /// Force and torque (N, N·m) on particle p from the contacts in which it is the partner,
@@ -463,19 +487,29 @@ pub fn incoming_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64
     if n.incoming_offsets.len() <= p + 1 {
         return (Vector::ZERO, 0.0);
     }
-    sum_reactions(contacts, &n.incoming_offsets, &n.incoming, p)
+    let reactions = (
+        contacts.force.as_slice(),
+        contacts.partner_torque.as_slice(),
+    );
+    sum_reactions(reactions, &n.incoming_offsets, &n.incoming, p)
 }
 
 /// Force and torque (N, N·m) on particle p from the contacts whose owner is in another item
 /// of [`particle_contact_forces`] (which added the others already), in contact-index order.
 #[inline]
 pub fn remote_contact_force(contacts: &ContactStore, p: usize) -> (Vector, f64) {
-    sum_reactions(contacts, &contacts.remote_offsets, &contacts.remote, p)
+    let reactions = (
+        contacts.remote_force.as_slice(),
+        contacts.remote_torque.as_slice(),
+    );
+    sum_reactions(reactions, &contacts.remote_offsets, &contacts.remote, p)
 }
 
+/// The sum over `list[offsets[p]..offsets[p + 1]]` of the reactions (minus the force on the
+/// owner, N; the torque on the partner, N·m) found at those indices of `reactions`.
 #[inline]
 fn sum_reactions(
-    contacts: &ContactStore,
+    (force, torque): (&[Vector], &[f64]),
     offsets: &[u32],
     list: &[u32],
     p: usize,
@@ -487,8 +521,8 @@ fn sum_reactions(
     let mut f = Vector::ZERO;
     let mut t = 0.0;
     for &k in &list[lo..hi] {
-        f -= contacts.force[k as usize];
-        t += contacts.partner_torque[k as usize];
+        f -= force[k as usize];
+        t += torque[k as usize];
     }
     (f, t)
 }
