@@ -9,6 +9,11 @@ N = 5,000, 20,000 and 80,000, its peak memory per particle, and the physics chec
 centre-of-mass height and the top of the pile at the thermo steps beside LAMMPS's.
 
 usage: python3 bench/compare.py [--repeats 3] [--steps 20000] [--skip-scaling] [--out BENCH.json]
+                                [--baseline OTHER_TRIBODEM_BINARY]
+
+--baseline runs a second tribodem binary (a build of another commit) after this one in every
+round, so that a change is measured against LAMMPS and its baseline in the same phase of a
+noisy host.
 """
 import argparse, json, os, re, shutil, statistics, subprocess, sys, tempfile
 
@@ -39,9 +44,9 @@ def scenario(columns, rows, work):
     return path
 
 
-def run_tribodem(ron, threads, steps, work, record=False):
+def run_tribodem(ron, threads, steps, work, record=False, binary=None):
     summary = os.path.join(work, "summary.json")
-    cmd = ["/usr/bin/time", "-v", BIN, "run", ron, "--threads", str(threads), "--steps", str(steps), "-q", "--json", summary]
+    cmd = ["/usr/bin/time", "-v", binary or BIN, "run", ron, "--threads", str(threads), "--steps", str(steps), "-q", "--json", summary]
     cmd += ["--out", os.path.join(work, "tribodem.mcap")] if record else ["--no-record"]
     p = sh(cmd)
     if p.returncode != 0:
@@ -110,6 +115,7 @@ def main():
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--skip-scaling", action="store_true")
     ap.add_argument("--out")
+    ap.add_argument("--baseline", help="another tribodem binary, run after this one in every round")
     a = ap.parse_args()
     ensure_lammps()
     subprocess.run(["cargo", "build", "--release", "-q"], cwd=ROOT, check=True)
@@ -118,6 +124,8 @@ def main():
     subprocess.run([sys.executable, os.path.join(ROOT, "bench", "gen_lammps_data.py"), "400", "50", data], check=True)
     ron = scenario(400, 50, work)
     rates = {k: [] for k in ["lammps-1", "tribodem-1", "lammps-2", "tribodem-2"]}
+    if a.baseline:
+        rates.update({"baseline-1": [], "baseline-2": []})
     rss = {}
     thermo_lammps = None
     for rep in range(a.repeats):
@@ -129,12 +137,19 @@ def main():
             t, mem, _ = run_tribodem(ron, ranks, a.steps, work)
             rates[f"tribodem-{ranks}"].append(t)
             rss[f"tribodem-{ranks}"] = max(rss.get(f"tribodem-{ranks}", 0), mem)
-            print(f"run {rep + 1}: LAMMPS {ranks} rank(s) {r / 1e6:6.2f} M, tribodem {ranks} thread(s) {t / 1e6:6.2f} M particle-steps/s", flush=True)
+            line = f"run {rep + 1}: LAMMPS {ranks} rank(s) {r / 1e6:6.2f} M, tribodem {ranks} thread(s) {t / 1e6:6.2f} M"
+            if a.baseline:
+                b, _, _ = run_tribodem(ron, ranks, a.steps, work, binary=a.baseline)
+                rates[f"baseline-{ranks}"].append(b)
+                line += f", baseline {b / 1e6:6.2f} M"
+            print(line + " particle-steps/s", flush=True)
     med = {k: statistics.median(v) for k, v in rates.items()}
     print("\nmedian particle-steps/s (20,000 discs, %d steps, %d runs each)" % (a.steps, a.repeats))
     print(f"{'':10} {'LAMMPS':>10} {'tribodem':>10} {'ratio':>7}")
     for n in (1, 2):
         print(f"{n} core(s) {med[f'lammps-{n}'] / 1e6:9.2f}M {med[f'tribodem-{n}'] / 1e6:9.2f}M {med[f'tribodem-{n}'] / med[f'lammps-{n}']:7.2f}")
+        if a.baseline:
+            print(f"  baseline {'':8} {med[f'baseline-{n}'] / 1e6:9.2f}M {med[f'baseline-{n}'] / med[f'lammps-{n}']:7.2f}")
     per_particle = {k: v / 20000 for k, v in rss.items()}
     result = {"median": med, "runs": rates, "peak_rss_bytes_per_particle": per_particle}
     print("peak memory, largest max RSS of the runs / N (bytes per particle; LAMMPS 2 ranks: one rank's):")
