@@ -217,15 +217,23 @@ pub fn particle_contact_forces(
         .iter()
         .map(|&p| neighbours.offsets.get(p).copied().unwrap_or(0) as usize)
         .collect();
+    // the remote slots belong to the items of the list's last build, which are the kernel's
+    // (`item_bounds`); should they not be, no item may be lost to a shorter split: the items
+    // then keep no remote reactions, as a remote index of other items would not find them
+    let remote_bounds = if remote_bounds.len() == particle_bounds.len() {
+        remote_bounds.clone()
+    } else {
+        vec![0; particle_bounds.len()]
+    };
     let work: Vec<_> = split_at_bounds(force, &particle_bounds)
         .into_iter()
         .zip(split_at_bounds(torque, &particle_bounds))
         .zip(split_at_bounds(history, &contact_bounds))
         .zip(split_at_bounds(pair_force, &contact_bounds))
         .zip(
-            split_at_bounds(remote_force, remote_bounds)
+            split_at_bounds(remote_force, &remote_bounds)
                 .into_iter()
-                .zip(split_at_bounds(remote_torque, remote_bounds)),
+                .zip(split_at_bounds(remote_torque, &remote_bounds)),
         )
         .zip(
             split_at_bounds(wall_history, &wall_bounds)
