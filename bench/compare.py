@@ -9,7 +9,7 @@ N = 5,000, 20,000 and 80,000, its peak memory per particle, and the physics chec
 centre-of-mass height and the top of the pile at the thermo steps beside LAMMPS's.
 
 usage: python3 bench/compare.py [--repeats 3] [--steps 20000] [--skip-scaling] [--out BENCH.json]
-                                [--baseline OTHER_TRIBODEM_BINARY]
+                                [--baseline OTHER_TRIBODEM_BINARY] [--scaling-repeats 1]
 
 --baseline runs a second tribodem binary (a build of another commit) after this one in every
 round, so that a change is measured against LAMMPS and its baseline in the same phase of a
@@ -114,6 +114,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--skip-scaling", action="store_true")
+    ap.add_argument("--scaling-repeats", type=int, default=1, help="rounds of the 5k / 20k / 80k runs (median per size)")
     ap.add_argument("--out")
     ap.add_argument("--baseline", help="another tribodem binary, run after this one in every round")
     a = ap.parse_args()
@@ -171,12 +172,22 @@ def main():
     result["physics"] = physics
 
     if not a.skip_scaling:
-        print("\ncost per particle-step, tribodem 1 thread")
+        # --scaling-repeats rounds over the three sizes (the sizes alternate, so that a slow
+        # phase of the host does not fall on one size only); the median per size
+        print(f"\ncost per particle-step, tribodem 1 thread (median of {a.scaling_repeats})")
+        sizes = ((100, 50), (400, 50), (800, 100))
+        runs = {size: [] for size in sizes}
+        for _ in range(a.scaling_repeats):
+            for size in sizes:
+                runs[size].append(run_tribodem(scenario(*size, work), 1, a.steps, work))
         scaling = []
-        for cols, rows in ((100, 50), (400, 50), (800, 100)):
-            r, mem, n = run_tribodem(scenario(cols, rows, work), 1, a.steps, work)
-            scaling.append({"particles": n, "particle_steps_per_second": r, "ns_per_particle_step": 1e9 / r, "peak_rss_bytes_per_particle": mem / n})
-            print(f"N = {n:6d}: {1e9 / r:6.1f} ns per particle-step, {mem / n:6.0f} bytes per particle")
+        for size in sizes:
+            r = statistics.median(x[0] for x in runs[size])
+            mem, n = max(x[1] for x in runs[size]), runs[size][0][2]
+            each = ", ".join(f"{1e9 / x[0]:.1f}" for x in runs[size])
+            scaling.append({"particles": n, "particle_steps_per_second": r, "ns_per_particle_step": 1e9 / r,
+                            "ns_per_particle_step_runs": [1e9 / x[0] for x in runs[size]], "peak_rss_bytes_per_particle": mem / n})
+            print(f"N = {n:6d}: {1e9 / r:6.1f} ns per particle-step ({each}), {mem / n:6.0f} bytes per particle")
         result["scaling"] = scaling
     if a.out:
         json.dump(result, open(a.out, "w"), indent=2)
