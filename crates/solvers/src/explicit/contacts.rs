@@ -220,10 +220,12 @@ pub fn particle_contact_forces(
     // the remote slots belong to the items of the list's last build, which are the kernel's
     // (`item_bounds`); should they not be, no item may be lost to a shorter split: the items
     // then keep no remote reactions, as a remote index of other items would not find them
-    let remote_bounds = if remote_bounds.len() == particle_bounds.len() {
-        remote_bounds.clone()
+    let no_remote_slots;
+    let remote_bounds: &[usize] = if remote_bounds.len() == particle_bounds.len() {
+        remote_bounds
     } else {
-        vec![0; particle_bounds.len()]
+        no_remote_slots = vec![0; particle_bounds.len()];
+        &no_remote_slots
     };
     let work: Vec<_> = split_at_bounds(force, &particle_bounds)
         .into_iter()
@@ -231,9 +233,9 @@ pub fn particle_contact_forces(
         .zip(split_at_bounds(history, &contact_bounds))
         .zip(split_at_bounds(pair_force, &contact_bounds))
         .zip(
-            split_at_bounds(remote_force, &remote_bounds)
+            split_at_bounds(remote_force, remote_bounds)
                 .into_iter()
-                .zip(split_at_bounds(remote_torque, &remote_bounds)),
+                .zip(split_at_bounds(remote_torque, remote_bounds)),
         )
         .zip(
             split_at_bounds(wall_history, &wall_bounds)
