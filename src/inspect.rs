@@ -48,6 +48,12 @@ pub fn open(file: &Path) -> Result<Recording> {
             file.display(),
             rec.messages.len()
         );
+        for s in rec.skipped() {
+            eprintln!(
+                "warning: skipped {} damaged byte(s) at offset {}: {}",
+                s.length, s.offset, s.reason
+            );
+        }
     }
     Ok(rec)
 }
@@ -56,6 +62,20 @@ fn print_summary(file: &Path, rec: &Recording) {
     println!("recording: {}", file.display());
     match &rec.status {
         Some(ReadStatus::Complete) => println!("status: complete"),
+        Some(ReadStatus::Truncated {
+            chunks,
+            reason,
+            skipped,
+            ..
+        }) if !skipped.is_empty() => {
+            println!("status: damaged: {chunks} complete chunk(s) read; {reason}");
+            for s in skipped {
+                println!(
+                    "  skipped {} byte(s) at offset {}: {}",
+                    s.length, s.offset, s.reason
+                );
+            }
+        }
         Some(ReadStatus::Truncated { chunks, reason, .. }) => {
             println!("status: truncated after {chunks} complete chunk(s): {reason}")
         }
