@@ -1,6 +1,6 @@
 //! `tribodem hertz` and `tribodem validate`.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -102,7 +102,7 @@ pub fn hertz(a: HertzArgs) -> Result<ExitCode> {
     } else {
         "contact radius a"
     };
-    println!(
+    crate::outln!(
         "Hertz {} contact, P = {} N{}",
         if a.line { "line" } else { "point" },
         a.load,
@@ -112,43 +112,49 @@ pub fn hertz(a: HertzArgs) -> Result<ExitCode> {
             String::new()
         }
     );
-    println!(
+    crate::outln!(
         "  {:<34} {:>14.6e} Pa",
-        "effective modulus E*", r.effective_modulus
+        "effective modulus E*",
+        r.effective_modulus
     );
-    println!("  {:<34} {:>14.6e} m", size, r.contact_radius);
-    println!(
+    crate::outln!("  {:<34} {:>14.6e} m", size, r.contact_radius);
+    crate::outln!(
         "  {:<34} {:>14.6e} Pa",
-        "maximum pressure p0", r.max_pressure
+        "maximum pressure p0",
+        r.max_pressure
     );
-    println!(
+    crate::outln!(
         "  {:<34} {:>14.6e} Pa",
-        "maximum tensile stress (edge)", r.max_tensile_stress
+        "maximum tensile stress (edge)",
+        r.max_tensile_stress
     );
-    println!(
+    crate::outln!(
         "  {:<34} {:>14.6e} Pa",
-        "maximum subsurface shear τ1", r.max_shear_stress
+        "maximum subsurface shear τ1",
+        r.max_shear_stress
     );
-    println!("  {:<34} {:>14.6e} m", "depth of τ1", r.max_shear_depth);
+    crate::outln!("  {:<34} {:>14.6e} m", "depth of τ1", r.max_shear_depth);
     match r.indentation {
-        Some(d) => println!("  {:<34} {:>14.6e} m", "indentation δ", d),
-        None => println!(
+        Some(d) => crate::outln!("  {:<34} {:>14.6e} m", "indentation δ", d),
+        None => crate::outln!(
             "  {:<34} {:>14} (no unique P'–δ relation for a line contact, Johnson §5.6)",
-            "indentation δ", "—"
+            "indentation δ",
+            "—"
         ),
     }
     if let Some(c) = r.cone_crack_length {
-        println!(
+        crate::outln!(
             "  {:<34} {:>14.6e} m  (c = (χP/K_IC)^(2/3), χ = {})",
-            "cone-crack length c", c, a.chi
+            "cone-crack length c",
+            c,
+            a.chi
         );
     }
-    println!(
+    crate::outln!(
         "E* uses 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2 (Johnson 1985); stresses are the sample's (ν2)."
     );
     if let Some(path) = a.json {
-        std::fs::write(&path, serde_json::to_string_pretty(&r)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        tribodem_io::write_atomic(&path, serde_json::to_string_pretty(&r)?)?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -200,16 +206,20 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
             None => checks.extend((c.run)()),
         }
     }
-    println!(
+    crate::outln!(
         "{:<7} {:<48} {:>14} {:>14} {:>16}  pass  source",
-        "id", "quantity", "expected", "got", "tolerance"
+        "id",
+        "quantity",
+        "expected",
+        "got",
+        "tolerance"
     );
     for c in &checks {
         let tol = match c.tolerance {
             Tolerance::Relative(t) => format!("rel {t:.0e}"),
             Tolerance::Absolute(t) => format!("abs {t:.0e}"),
         };
-        println!(
+        crate::outln!(
             "{:<7} {:<48} {:>14.6e} {:>14.6e} {:>16}  {}  {}",
             c.id,
             c.quantity,
@@ -221,11 +231,11 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
         );
     }
     for u in &unsupported {
-        println!("{:<7} {:<48} unsupported: {}", u.id, u.name, u.reason);
+        crate::outln!("{:<7} {:<48} unsupported: {}", u.id, u.name, u.reason);
     }
     let failed = checks.iter().filter(|c| !c.passed).count();
     let supported = cases.len() - unsupported.len();
-    println!(
+    crate::outln!(
         "validate: {} checks in {} supported cases: {} passed, {} failed; {} cases unsupported",
         checks.len(),
         supported,
@@ -247,8 +257,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
             })
             .collect();
         let doc = serde_json::json!({ "cases": rows, "unsupported": unsupported });
-        std::fs::write(&path, serde_json::to_string_pretty(&doc)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        tribodem_io::write_atomic(&path, serde_json::to_string_pretty(&doc)?)?;
     }
     Ok(if failed == 0 {
         ExitCode::SUCCESS
@@ -295,11 +304,11 @@ pub fn cohesion(args: CohesionArgs) -> Result<ExitCode> {
     match (args.work_of_adhesion, args.force) {
         (Some(w), None) if w.is_finite() && w >= 0.0 => {
             let f = cohesion_for_work_of_adhesion(w, dw, d, t);
-            println!("W = {w:.4e} J/m² → cohesion F_c = W d t / d_w = {f:.4e} N (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
+            crate::outln!("W = {w:.4e} J/m² → cohesion F_c = W d t / d_w = {f:.4e} N (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
         }
         (None, Some(f)) if f.is_finite() && f >= 0.0 => {
             let w = cohesive_work_of_adhesion(f, dw, d, t);
-            println!("cohesion F_c = {f:.4e} N → W = F_c d_w / (d t) = {w:.4e} J/m² (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
+            crate::outln!("cohesion F_c = {f:.4e} N → W = F_c d_w / (d t) = {w:.4e} J/m² (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
         }
         _ => anyhow::bail!("give one of --work-of-adhesion W (J/m², ≥ 0) or --force F_c (N, ≥ 0)"),
     }

@@ -63,6 +63,7 @@ fn load(file: &Path) -> Result<Calibration> {
 }
 
 fn pool(threads: usize) -> Result<rayon::ThreadPool> {
+    tribodem_core::check_threads(threads).map_err(anyhow::Error::msg)?;
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -90,11 +91,11 @@ pub fn calibrate(a: CalibrateArgs) -> Result<ExitCode> {
         .install(|| tribodem_calibration::calibrate(&c, Some(&work), &progress))
         .map_err(anyhow::Error::msg)?;
     print_report(&report);
-    println!("run time {:.1} s", start.elapsed().as_secs_f64());
+    crate::outln!("run time {:.1} s", start.elapsed().as_secs_f64());
     if let Some(path) = &a.json {
         let text = serde_json::to_string_pretty(&report)?;
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
-        println!("report: {}", path.display());
+        tribodem_io::write_atomic(path, text)?;
+        crate::outln!("report: {}", path.display());
     }
     Ok(if report.converged {
         ExitCode::SUCCESS
@@ -104,28 +105,28 @@ pub fn calibrate(a: CalibrateArgs) -> Result<ExitCode> {
 }
 
 fn print_report(r: &tribodem_calibration::CalibrationReport) {
-    println!("\nPearson correlation coefficients (micro × macro), |r| ≥ 0.3 marked *");
-    print!("{:<22}", "");
+    crate::outln!("\nPearson correlation coefficients (micro × macro), |r| ≥ 0.3 marked *");
+    crate::out!("{:<22}", "");
     for m in MACRO_NAMES {
-        print!("{:>22}", m);
+        crate::out!("{:>22}", m);
     }
-    println!();
+    crate::outln!();
     for (name, row) in &r.pearson {
-        print!("{name:<22}");
+        crate::out!("{name:<22}");
         for v in row {
             let mark = if v.abs() >= 0.3 { "*" } else { " " };
-            print!("{:>21.3}{mark}", v);
+            crate::out!("{:>21.3}{mark}", v);
         }
-        println!();
+        crate::outln!();
     }
-    println!("\nregressions of the inverse step");
+    crate::outln!("\nregressions of the inverse step");
     for reg in &r.regressions {
         let terms: Vec<String> = reg
             .coefficients
             .iter()
             .map(|(n, b)| format!("{b:+.4e}·{n}"))
             .collect();
-        println!(
+        crate::outln!(
             "  {} = {:.4e} {}   (R² = {:.3})",
             reg.r#macro,
             reg.intercept,
@@ -133,20 +134,25 @@ fn print_report(r: &tribodem_calibration::CalibrationReport) {
             reg.r_squared
         );
     }
-    println!("\nre-runs:");
+    crate::outln!("\nre-runs:");
     for (k, e) in r.iterations.iter().enumerate() {
-        println!("  {k}: {}", format_macros(&e.macros));
+        crate::outln!("  {k}: {}", format_macros(&e.macros));
     }
-    println!("\nfinal micro-parameters:");
+    crate::outln!("\nfinal micro-parameters:");
     for (name, v) in MICRO_NAMES.iter().zip(r.micro.to_array()) {
-        println!("  {name:<22} {v:.6e}");
+        crate::outln!("  {name:<22} {v:.6e}");
     }
-    println!(
+    crate::outln!(
         "\n{:<22} {:>14} {:>14} {:>9}   ({:?} reading, thickness {} m)",
-        "macro", "target", "simulated", "error %", r.reading, r.thickness
+        "macro",
+        "target",
+        "simulated",
+        "error %",
+        r.reading,
+        r.thickness
     );
     for (name, m) in &r.r#macro {
-        println!(
+        crate::outln!(
             "{name:<22} {:>14.4e} {:>14.4e} {:>9.2}   {}",
             m.target,
             m.simulated,
@@ -154,7 +160,7 @@ fn print_report(r: &tribodem_calibration::CalibrationReport) {
             m.unit
         );
     }
-    println!(
+    crate::outln!(
         "{}",
         if r.converged {
             format!("every macro within {:.0} %", 100.0 * r.tolerance)
@@ -193,13 +199,13 @@ pub fn material_test(a: MaterialTestArgs) -> Result<ExitCode> {
                 .map_err(anyhow::Error::msg)?;
         let text =
             ron::ser::to_string_pretty(&prepared.scenario, ron::ser::PrettyConfig::default())?;
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
-        println!("scenario: {}", path.display());
+        tribodem_io::write_atomic(path, text)?;
+        crate::outln!("scenario: {}", path.display());
     }
     let start = std::time::Instant::now();
     let r = tribodem_calibration::run_test(kind, &c.specimen, &micro, c.seed)
         .map_err(anyhow::Error::msg)?;
-    println!(
+    crate::outln!(
         "{} test of {}: {} particles, {} bonds, {} steps of {:.3e} s, cracks {} (tension) + {} (shear), {:.1} s",
         kind.name(),
         c.name,
@@ -212,37 +218,35 @@ pub fn material_test(a: MaterialTestArgs) -> Result<ExitCode> {
         start.elapsed().as_secs_f64()
     );
     if let Some(d) = &r.halted {
-        println!("stopped early: {d}");
+        crate::outln!("stopped early: {d}");
     }
     for x in &r.readings {
-        println!("  {:<22} {:>14.6e} {}", x.name, x.value, x.unit);
+        crate::outln!("  {:<22} {:>14.6e} {}", x.name, x.value, x.unit);
     }
     if !r.broken_by_pair.is_empty() {
-        println!("  broken bonds by pair of materials (where it failed):");
+        crate::outln!("  broken bonds by pair of materials (where it failed):");
         for ((x, y), n) in &r.broken_by_pair {
-            println!("    {x:<10} – {y:<10} {n:>6}");
+            crate::outln!("    {x:<10} – {y:<10} {n:>6}");
         }
     }
     if kind == TestKind::BondStrength {
         let (sim, exp) = tribodem_materials::tbc::C633_BOND_STRENGTH;
-        println!(
+        crate::outln!(
             "  the TBC study: {:.2} MPa simulated (PFC), {:.2} MPa measured (ASTM C633)",
             sim / 1e6,
             exp / 1e6
         );
     }
     if let Some(path) = &a.plot {
-        std::fs::write(path, r.plot_svg(&c.name))
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("plot: {}", path.display());
+        tribodem_io::write_atomic(path, r.plot_svg(&c.name))?;
+        crate::outln!("plot: {}", path.display());
     }
     if let Some(path) = &a.csv {
-        std::fs::write(path, r.csv()).with_context(|| format!("writing {}", path.display()))?;
-        println!("curve: {}", path.display());
+        tribodem_io::write_atomic(path, r.csv())?;
+        crate::outln!("curve: {}", path.display());
     }
     if let Some(path) = &a.json {
-        std::fs::write(path, serde_json::to_string_pretty(&r)?)
-            .with_context(|| format!("writing {}", path.display()))?;
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&r)?)?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -97,13 +97,12 @@ pub fn diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     };
     print(&d);
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&d)?)
-            .with_context(|| path.display().to_string())?;
-        println!("wrote {}", path.display());
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&d)?)?;
+        crate::outln!("wrote {}", path.display());
     }
     if let Some(dir) = &args.report {
         tribodem_diagnose::report::write(&d, dir).with_context(|| dir.display().to_string())?;
-        println!("wrote {}", dir.join("index.html").display());
+        crate::outln!("wrote {}", dir.join("index.html").display());
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -137,7 +136,7 @@ pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
         let start = std::time::Instant::now();
         let d = tribodem_diagnose::diagnose(&case.case, &case.samples);
         let s = synth::score(&case, &d);
-        println!(
+        crate::outln!(
             "{:<32} truth {:<40} found {:<40} {} {} ({:.1} s)",
             s.case,
             format!("{:?}", s.truth),
@@ -166,7 +165,7 @@ pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
     let attributed = effects.iter().filter(|s| s.attributed).count();
     let params = effects.iter().filter(|s| s.parameters_ok).count();
     let false_pos = controls.iter().filter(|s| !s.found.is_empty()).count();
-    println!(
+    crate::outln!(
         "attribution rate {attributed}/{} = {:.2}; parameters within tolerance {params}/{} = {:.2}; false-positive rate on controls {false_pos}/{} = {:.2}",
         effects.len(),
         rate(attributed, effects.len()),
@@ -179,7 +178,7 @@ pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
         let of: Vec<_> = scores.iter().filter(|s| s.case.contains(kind)).collect();
         let eff: Vec<_> = of.iter().filter(|s| !s.truth.is_empty()).collect();
         let ctl = of.len() - eff.len();
-        println!(
+        crate::outln!(
             "  {kind:<12} attributed {}/{}, parameters {}/{}, false positives {}/{ctl}",
             eff.iter().filter(|s| s.attributed).count(),
             eff.len(),
@@ -191,7 +190,7 @@ pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
         );
     }
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&scores)?)?;
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&scores)?)?;
     }
     Ok(ExitCode::SUCCESS)
 }

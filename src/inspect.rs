@@ -59,37 +59,39 @@ pub fn open(file: &Path) -> Result<Recording> {
 }
 
 fn print_summary(file: &Path, rec: &Recording) {
-    println!("recording: {}", file.display());
+    crate::outln!("recording: {}", file.display());
     match &rec.status {
-        Some(ReadStatus::Complete) => println!("status: complete"),
+        Some(ReadStatus::Complete) => crate::outln!("status: complete"),
         Some(ReadStatus::Truncated {
             chunks,
             reason,
             skipped,
             ..
         }) if !skipped.is_empty() => {
-            println!("status: damaged: {chunks} complete chunk(s) read; {reason}");
+            crate::outln!("status: damaged: {chunks} complete chunk(s) read; {reason}");
             for s in skipped {
-                println!(
+                crate::outln!(
                     "  skipped {} byte(s) at offset {}: {}",
-                    s.length, s.offset, s.reason
+                    s.length,
+                    s.offset,
+                    s.reason
                 );
             }
         }
         Some(ReadStatus::Truncated { chunks, reason, .. }) => {
-            println!("status: truncated after {chunks} complete chunk(s): {reason}")
+            crate::outln!("status: truncated after {chunks} complete chunk(s): {reason}")
         }
         None => {}
     }
     for key in ["scenario_source", "tool_version", "seed", "steps"] {
         if let Some(v) = rec.metadata.get(key) {
-            println!("{key}: {v}");
+            crate::outln!("{key}: {v}");
         }
     }
     let counts = rec.counts();
-    println!("channels:");
+    crate::outln!("channels:");
     for (topic, schema) in &rec.channels {
-        println!(
+        crate::outln!(
             "  {topic:<28} {schema:<22} {:>8} messages",
             counts.get(topic).copied().unwrap_or(0)
         );
@@ -100,7 +102,7 @@ fn print_summary(file: &Path, rec: &Recording) {
             ParticleFrame::from_json(&first.data),
             ParticleFrame::from_json(&last.data),
         ) {
-            println!(
+            crate::outln!(
                 "particle frames: {} from step {} (t = {:.6e} s) to step {} (t = {:.6e} s), {} particles",
                 frames.len(),
                 a.step,
@@ -127,9 +129,8 @@ pub fn replay(args: ReplayArgs) -> Result<ExitCode> {
         for topic in rec.channels.keys().filter(|t| *t != "/particles") {
             let name = topic.trim_start_matches('/').replace('/', "_");
             let path = dir.join(format!("{name}.csv"));
-            std::fs::write(&path, tribodem_io::csv::channel_to_csv(rec.topic(topic)))
-                .with_context(|| format!("cannot write {}", path.display()))?;
-            println!("wrote {}", path.display());
+            tribodem_io::write_atomic(&path, tribodem_io::csv::channel_to_csv(rec.topic(topic)))?;
+            crate::outln!("wrote {}", path.display());
         }
     }
     if args.verify {
@@ -140,6 +141,10 @@ pub fn replay(args: ReplayArgs) -> Result<ExitCode> {
             .out
             .clone()
             .unwrap_or_else(|| beside(&args.file, &format!("-from-{step}.mcap")));
+        crate::run::check_outputs(
+            &[("--out", Some(&out))],
+            &[("the recording", Some(&args.file))],
+        )?;
         return crate::restart::restart(&rec, step, &out, args.threads);
     }
     Ok(ExitCode::SUCCESS)
@@ -201,26 +206,27 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
         .collect::<Result<_, _>>()?;
     for (a, b) in recorded.iter().zip(&fresh) {
         if a.step != b.step {
-            println!(
+            crate::outln!(
                 "verify: FAILED: frame steps differ ({} recorded, {} re-run)",
-                a.step, b.step
+                a.step,
+                b.step
             );
             return Ok(ExitCode::from(1));
         }
         if let Some((particle, field)) = first_difference(a, b) {
-            println!("verify: FAILED: first difference at step {} (t = {:.6e} s), particle {particle}, field `{field}`", a.step, a.time);
+            crate::outln!("verify: FAILED: first difference at step {} (t = {:.6e} s), particle {particle}, field `{field}`", a.step, a.time);
             return Ok(ExitCode::from(1));
         }
     }
     if fresh.len() < recorded.len() {
-        println!(
+        crate::outln!(
             "verify: FAILED: the re-run produced {} frames, the recording {}",
             fresh.len(),
             recorded.len()
         );
         return Ok(ExitCode::from(1));
     }
-    println!(
+    crate::outln!(
         "verify: OK: all {} particle frames (steps 0..={last_step}) are bit-identical",
         recorded.len()
     );

@@ -4,6 +4,8 @@ mod analytics;
 mod calibrate;
 mod diagnose;
 mod inspect;
+mod interrupt;
+mod output;
 mod parametric;
 mod render;
 mod report;
@@ -89,12 +91,19 @@ fn main() -> ExitCode {
         Command::DiagnoseBench(args) => diagnose::bench(args),
         Command::MakeCase(args) => simulated::make_case(args),
     };
-    match result {
+    let code = match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
+    };
+    match output::finish() {
+        Some(e) => {
+            eprintln!("error: cannot write to standard output: {e}");
+            ExitCode::from(2)
+        }
+        None => code,
     }
 }
 

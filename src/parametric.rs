@@ -128,12 +128,15 @@ pub fn parametric(args: ParametricArgs) -> Result<ExitCode> {
         .zip(&args.values)
         .map(|(s, &v)| run_one(s, &source, v))
         .collect::<Result<_>>()?;
-    println!(
+    crate::outln!(
         "{:>14} {:>14} {:>16} {:>12}",
-        args.parameter, "max force (N)", "adhesive (N)", "transferred"
+        args.parameter,
+        "max force (N)",
+        "adhesive (N)",
+        "transferred"
     );
     for r in &runs {
-        println!(
+        crate::outln!(
             "{:>14.4e} {:>14.4e} {:>16.4e} {:>12}{}",
             r.value,
             r.summary.max_force,
@@ -150,8 +153,7 @@ pub fn parametric(args: ParametricArgs) -> Result<ExitCode> {
         eprintln!("plot: {}", path.display());
     }
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&runs)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&runs)?)?;
     }
     Ok(ExitCode::SUCCESS)
 }

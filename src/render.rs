@@ -83,10 +83,36 @@ pub struct PlotArgs {
     pub out: Option<PathBuf>,
 }
 
+/// The particle frames that decode; each one that does not is named in a warning.
 fn frames(rec: &Recording) -> Vec<ParticleFrame> {
     rec.topic("/particles")
-        .filter_map(|m| ParticleFrame::from_json(&m.data).ok())
+        .filter_map(|m| match ParticleFrame::from_json(&m.data) {
+            Ok(f) => Some(f),
+            Err(e) => {
+                eprintln!(
+                    "warning: the particle frame at t = {:.6e} s does not decode and is left out: {e}",
+                    m.log_time as f64 * 1e-9
+                );
+                None
+            }
+        })
         .collect()
+}
+
+/// Warn about particles whose recorded position is not finite (a blown-up run): they are
+/// left out of the picture.
+fn warn_non_finite(f: &ParticleFrame) {
+    let bad = f
+        .rows
+        .iter()
+        .filter(|r| !(r[1].is_finite() && r[2].is_finite() && r[4].is_finite()))
+        .count();
+    if bad > 0 {
+        eprintln!(
+            "warning: step {}: {bad} particle(s) with a non-finite position or radius are not drawn",
+            f.step
+        );
+    }
 }
 
 /// Numbers of a JSON channel's field, with the message times (s).
@@ -414,6 +440,9 @@ fn view_of(frame: &ParticleFrame) -> ((f64, f64), (f64, f64)) {
     ((lo.0 - m, lo.1 - m), (hi.0 + m, hi.1 + m))
 }
 
+/// Most memory the pictures of one GIF may take before it is encoded (bytes).
+const GIF_MEMORY: f64 = 4.0 * 1073741824.0;
+
 pub fn render(args: RenderArgs) -> Result<ExitCode> {
     let rec = open(&args.file)?;
     let all = frames(&rec);
@@ -437,7 +466,8 @@ pub fn render(args: RenderArgs) -> Result<ExitCode> {
                 })?;
             vec![f]
         }
-        (None, Some(k)) => all.iter().step_by(k.max(1)).collect(),
+        (None, Some(0)) => bail!("--every 0: give a frame interval of at least 1"),
+        (None, Some(k)) => all.iter().step_by(k).collect(),
         (None, None) => vec![last],
     };
     let view = view_of(first);
@@ -461,19 +491,32 @@ pub fn render(args: RenderArgs) -> Result<ExitCode> {
         .out
         .clone()
         .unwrap_or_else(|| beside(&args.file, "-frames"));
+    let probe = scene(&rec, first, first, view, &args, range);
+    let (w, h) =
+        tribodem_render::checked_picture_size(&probe, args.width).map_err(anyhow::Error::msg)?;
+    let gif_bytes = chosen.len() as f64 * f64::from(w) * f64::from(h) * 4.0;
+    if args.gif && gif_bytes > GIF_MEMORY {
+        bail!(
+            "--gif of {} frames of {w} × {h} px needs {:.1} GiB of pictures in memory, above {:.0} GiB; use --every or a smaller --width",
+            chosen.len(),
+            gif_bytes / 1073741824.0,
+            GIF_MEMORY / 1073741824.0
+        );
+    }
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let start = std::time::Instant::now();
     let mut pictures = Vec::new();
     for f in &chosen {
+        warn_non_finite(f);
         let s = scene(&rec, f, first, view, &args, range);
-        let pixmap = tribodem_render::render(&s, args.width).context("the picture is too large")?;
+        let pixmap = tribodem_render::render(&s, args.width)
+            .with_context(|| format!("step {}: the picture could not be drawn", f.step))?;
         let path = out.join(format!("frame-{:09}.png", f.step));
-        std::fs::write(
+        tribodem_io::write_atomic(
             &path,
             tribodem_render::png(&pixmap).map_err(anyhow::Error::msg)?,
-        )
-        .with_context(|| format!("writing {}", path.display()))?;
-        println!(
+        )?;
+        crate::outln!(
             "{} (step {}, t = {:.6e} s, {} particles)",
             path.display(),
             f.step,
@@ -486,12 +529,11 @@ pub fn render(args: RenderArgs) -> Result<ExitCode> {
     }
     if args.gif {
         let path = out.join("animation.gif");
-        std::fs::write(
+        tribodem_io::write_atomic(
             &path,
             tribodem_render::gif(&pictures, 8).map_err(anyhow::Error::msg)?,
-        )
-        .with_context(|| format!("writing {}", path.display()))?;
-        println!("{}", path.display());
+        )?;
+        crate::outln!("{}", path.display());
     }
     eprintln!(
         "rendered {} frame(s) in {:.2} s",
@@ -569,22 +611,19 @@ pub fn plot(args: PlotArgs) -> Result<ExitCode> {
         .clone()
         .unwrap_or_else(|| beside(&args.file, "-plot.svg"));
     match out.extension().and_then(|e| e.to_str()) {
-        Some("svg") => {
-            std::fs::write(&out, svg).with_context(|| format!("writing {}", out.display()))?
-        }
+        Some("svg") => tribodem_io::write_atomic(&out, svg)?,
         Some("png") => {
             let y_label = args.channels.join(", ");
             let pixmap = tribodem_render::plot::line_plot_png(&title, &x_label, &y_label, &list)
                 .context("cannot make the picture")?;
-            std::fs::write(
+            tribodem_io::write_atomic(
                 &out,
                 tribodem_render::png(&pixmap).map_err(anyhow::Error::msg)?,
-            )
-            .with_context(|| format!("writing {}", out.display()))?
+            )?
         }
         _ => bail!("--out {}: give a .svg or .png file", out.display()),
     }
-    println!("plot: {}", out.display());
+    crate::outln!("plot: {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -613,13 +652,14 @@ pub(crate) fn report_frames(rec: &Recording, dir: &Path) -> Result<Vec<(String, 
     let mut out = Vec::new();
     for (name, f) in [("first", first), ("last", last)] {
         let s = scene(rec, f, first, view, &args, (0.0, 1.0));
-        let pixmap = tribodem_render::render(&s, args.width).context("the picture is too large")?;
+        tribodem_render::checked_picture_size(&s, args.width).map_err(anyhow::Error::msg)?;
+        let pixmap = tribodem_render::render(&s, args.width)
+            .with_context(|| format!("step {}: the picture could not be drawn", f.step))?;
         let file = format!("frame-{name}.png");
-        std::fs::write(
+        tribodem_io::write_atomic(
             dir.join(&file),
             tribodem_render::png(&pixmap).map_err(anyhow::Error::msg)?,
-        )
-        .with_context(|| format!("writing {file}"))?;
+        )?;
         out.push((
             file,
             format!(

@@ -199,8 +199,7 @@ pub fn write_report(recording: &Path, summary: &crate::run::Summary, dir: &Path)
     }
     let _ = write!(html, "<h2>Plots</h2>");
     for p in plot_specs(&rec) {
-        std::fs::write(dir.join(&p.file), plot(&rec, &p.title, &p.channels, &p.x))
-            .with_context(|| format!("writing {}", p.file))?;
+        tribodem_io::write_atomic(dir.join(&p.file), plot(&rec, &p.title, &p.channels, &p.x))?;
         let _ = write!(
             html,
             "<p><img src=\"{}\" alt=\"{}\"></p>",
@@ -222,6 +221,6 @@ pub fn write_report(recording: &Path, summary: &crate::run::Summary, dir: &Path)
         "<h2>Scenario</h2><pre>{}</pre></body></html>",
         escape(&scenario)
     );
-    std::fs::write(dir.join("index.html"), html).context("writing index.html")?;
+    tribodem_io::write_atomic(dir.join("index.html"), html)?;
     Ok(())
 }

@@ -289,25 +289,34 @@ pub fn restart(rec: &Recording, step: u64, out: &Path, threads: usize) -> Result
         .filter_map(|m| ParticleFrame::from_json(&m.data).ok())
         .find(|f| f.step == from)
         .context("the full-state step has no particle frame")?;
-    let last = rec
-        .topic("/particles")
-        .filter_map(|m| ParticleFrame::from_json(&m.data).ok())
-        .map(|f| f.step)
-        .max()
-        .unwrap_or(from);
     let (_, mut experiment) = crate::run::prepare(text, &source, threads, steps, Some(out))?;
+    // the run goes on to its end, also past the last frame of a truncated recording
+    let last = experiment.info.total_steps;
+    if step > last {
+        bail!("--from {step}: the recorded run has {last} steps");
+    }
     let sim = &mut experiment.simulation;
+    sim.interrupt = crate::interrupt::flag();
     restore(sim, rec, &frame, state)?;
     tribodem_solvers::explicit::record_initial_state(&mut sim.world);
     let outcome = sim.run(last - from, |_| {});
     sim.finish_recording().map_err(anyhow::Error::msg)?;
-    println!(
-        "restarted at step {from} (t = {:.6e} s), ran to step {last}: {}",
+    crate::outln!(
+        "restarted at step {from} (t = {:.6e} s), ran to step {}: {}",
         frame.time,
+        sim.clock().step,
         out.display()
     );
     Ok(match outcome {
         RunOutcome::Completed { .. } => ExitCode::SUCCESS,
+        RunOutcome::Interrupted { steps } => {
+            eprintln!(
+                "interrupted by {} after {steps} step(s); the recording {} is complete to there",
+                crate::interrupt::received().unwrap_or("a signal"),
+                out.display()
+            );
+            crate::interrupt::exit_code()
+        }
         RunOutcome::Halted { diagnosis, .. } => {
             eprintln!("error: the run stopped: {diagnosis}");
             ExitCode::from(3)

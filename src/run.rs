@@ -109,12 +109,70 @@ pub fn load_scenario(arg: Option<&str>) -> Result<(String, String)> {
     }
 }
 
+/// A file name made of a scenario name: letters, digits, `-`, `_` and inner dots kept,
+/// anything else (path separators, `..`) replaced by `_`, so that a name such as
+/// `"../../x"` or `"/etc/x"` cannot write outside the current folder; `run` when empty.
+pub fn file_name_of(name: &str) -> String {
+    let chars: Vec<char> = name.chars().collect();
+    let safe: String = (0..chars.len())
+        .map(|k| {
+            let c = chars[k];
+            let inner_dot = c == '.'
+                && k > 0
+                && chars[k - 1].is_alphanumeric()
+                && chars.get(k + 1).is_some_and(|n| n.is_alphanumeric());
+            if c.is_alphanumeric() || matches!(c, '-' | '_') || inner_dot {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if safe.is_empty() {
+        "run".into()
+    } else {
+        safe
+    }
+}
+
+/// Refuse outputs that name an input or each other (the input would be overwritten).
+pub fn check_outputs(
+    outputs: &[(&str, Option<&Path>)],
+    inputs: &[(&str, Option<&Path>)],
+) -> Result<()> {
+    let outputs: Vec<(&str, &Path)> = outputs
+        .iter()
+        .filter_map(|(flag, p)| p.map(|p| (*flag, p)))
+        .collect();
+    for (k, (flag, path)) in outputs.iter().enumerate() {
+        for (what, input) in inputs.iter().filter_map(|(w, p)| p.map(|p| (*w, p))) {
+            if tribodem_io::same_file(path, input) {
+                anyhow::bail!(
+                    "{flag} {} is {what}: it would be overwritten; choose another output",
+                    path.display()
+                );
+            }
+        }
+        for (other, other_path) in &outputs[k + 1..] {
+            if tribodem_io::same_file(path, other_path) {
+                anyhow::bail!(
+                    "{flag} and {other} both name {}: one would overwrite the other",
+                    path.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A run summary (`--json`).
 #[derive(Serialize, Debug)]
 pub struct Summary {
     pub scenario: String,
     pub name: String,
     pub completed: bool,
+    /// The signal (SIGINT, SIGTERM) that stopped the run after a whole step, if one did.
+    pub interrupted: Option<String>,
     pub diagnosis: Option<String>,
     pub steps: u64,
     pub time: f64,
@@ -233,11 +291,19 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (text, source) = load_scenario(args.scenario.as_deref())?;
     let text = with_law_changes(&text, &source, &args.laws)?;
     let name = tribodem_scenarios::parse(&text, &source)?.name;
+    if args.no_record && args.out.is_some() {
+        anyhow::bail!("--no-record and --out contradict each other: drop one of them");
+    }
     let out = (!args.no_record).then(|| {
         args.out
             .clone()
-            .unwrap_or_else(|| PathBuf::from(format!("{name}.mcap")))
+            .unwrap_or_else(|| PathBuf::from(format!("{}.mcap", file_name_of(&name))))
     });
+    let scenario_file = (!source.starts_with("bundled:")).then(|| PathBuf::from(&source));
+    check_outputs(
+        &[("--out", out.as_deref()), ("--json", args.json.as_deref())],
+        &[("the scenario", scenario_file.as_deref())],
+    )?;
     let (scenario, mut experiment) =
         prepare(&text, &source, args.threads, args.steps, out.as_deref())?;
     let info = experiment.info.clone();
@@ -262,6 +328,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             threads
         );
     }
+    sim.interrupt = crate::interrupt::flag();
     tribodem_solvers::explicit::record_initial_state(&mut sim.world);
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -314,12 +381,19 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     .max(f64::MIN_POSITIVE);
     let (completed, diagnosis) = match &outcome {
         RunOutcome::Completed { .. } => (true, None),
+        RunOutcome::Interrupted { .. } => (false, None),
         RunOutcome::Halted { diagnosis, .. } => (false, Some(diagnosis.clone())),
     };
+    let interrupted = matches!(outcome, RunOutcome::Interrupted { .. }).then(|| {
+        crate::interrupt::received()
+            .unwrap_or("a signal")
+            .to_owned()
+    });
     let summary = Summary {
         scenario: source,
         name: scenario.name.clone(),
         completed,
+        interrupted: interrupted.clone(),
         diagnosis: diagnosis.clone(),
         steps: clock.step,
         time: clock.time,
@@ -366,8 +440,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             }),
     };
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&summary)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&summary)?)?;
     }
     if !args.quiet {
         eprintln!(
@@ -422,6 +495,17 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 eprintln!("warning: --report needs a recording; none was written (--no-record)")
             }
         }
+    }
+    if let Some(signal) = &summary.interrupted {
+        eprintln!(
+            "interrupted by {signal} at step {}: the recording{} is complete up to that step",
+            clock.step,
+            summary
+                .recording
+                .as_ref()
+                .map_or(String::new(), |p| format!(" {p}"))
+        );
+        return Ok(crate::interrupt::exit_code());
     }
     if let Some(d) = diagnosis {
         eprintln!("error: the run stopped: {d}");

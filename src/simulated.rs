@@ -154,7 +154,7 @@ pub fn make_case(args: MakeCaseArgs) -> Result<ExitCode> {
         .map_err(anyhow::Error::msg)?;
     tribodem_diagnose::synth::write(&case, &args.out)
         .with_context(|| args.out.display().to_string())?;
-    println!(
+    crate::outln!(
         "wrote {} ({} samples; truth: {:?} {:?})",
         args.out.join("case.ron").display(),
         case.samples.len(),

@@ -152,12 +152,19 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
             r
         })
         .collect::<Result<_>>()?;
-    println!(
+    crate::outln!(
         "{:>8} {:>8} {:>8} {:>10} {:>10} {:>8} {:>12} {:>10}",
-        "load_N", "held_N", "speed", "cof_force", "cof_energy", "cracks", "wear_depth_m", "I_max"
+        "load_N",
+        "held_N",
+        "speed",
+        "cof_force",
+        "cof_energy",
+        "cracks",
+        "wear_depth_m",
+        "I_max"
     );
     for r in &runs {
-        println!(
+        crate::outln!(
             "{:>8.2} {:>8.2} {:>8.3} {:>10.3} {:>10.3} {:>8} {:>12.3e} {:>10.2e}{}",
             r.load,
             r.normal_force,
@@ -172,14 +179,16 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
                 .map_or(String::new(), |d| format!("  stopped: {d}"))
         );
     }
-    println!(
+    crate::outln!(
         "the TBC study (Fig. 11, 0.10 m/s): COF ≈ {} at {} N falling to {} at {} N",
-        PAPER_TREND[0].1, PAPER_TREND[0].0, PAPER_TREND[1].1, PAPER_TREND[1].0
+        PAPER_TREND[0].1,
+        PAPER_TREND[0].0,
+        PAPER_TREND[1].1,
+        PAPER_TREND[1].0
     );
-    println!("sweep time {:.1} s", start.elapsed().as_secs_f64());
+    crate::outln!("sweep time {:.1} s", start.elapsed().as_secs_f64());
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&runs)?)
-            .with_context(|| format!("writing {}", path.display()))?;
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&runs)?)?;
     }
     if let Some(path) = &args.plot {
         let mut series: Vec<(String, Vec<(f64, f64)>)> = args
@@ -208,8 +217,8 @@ pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
             "COF",
             &list,
         );
-        std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
-        println!("plot: {}", path.display());
+        tribodem_io::write_atomic(path, svg)?;
+        crate::outln!("plot: {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

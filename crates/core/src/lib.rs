@@ -18,4 +18,4 @@ pub use health::{Halt, HealthConfig};
 pub use recorder::Recorder;
 pub use resources::*;
 pub use schedule::{new_step_schedule, StepSystems};
-pub use simulation::{RunOutcome, Simulation};
+pub use simulation::{check_threads, RunOutcome, Simulation};

@@ -15,6 +15,25 @@ pub struct Simulation {
     pub pool: std::sync::Arc<rayon::ThreadPool>,
     /// Total steps of the experiment (sum of its stages).
     pub total_steps: u64,
+    /// When set (by a signal handler, say), [`Simulation::run`] stops after the step in
+    /// progress and returns [`RunOutcome::Interrupted`].
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
+/// Most worker threads a simulation starts per core of the machine: past the core count a
+/// thread only waits its turn, and thousands of them exhaust the process's resources.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// Refuse a thread count far above the machine's cores (0 means all cores).
+pub fn check_threads(threads: usize) -> Result<(), String> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let limit = MAX_THREADS_PER_CORE * cores;
+    if threads > limit {
+        return Err(format!(
+            "--threads {threads}: this machine has {cores} core(s); at most {limit} threads ({MAX_THREADS_PER_CORE} per core) are started (results are the same for any count)"
+        ));
+    }
+    Ok(())
 }
 
 /// How a run ended.
@@ -22,6 +41,11 @@ pub struct Simulation {
 pub enum RunOutcome {
     /// All steps done.
     Completed {
+        /// Steps run.
+        steps: u64,
+    },
+    /// Stopped on request ([`Simulation::interrupt`]) after a whole step.
+    Interrupted {
         /// Steps run.
         steps: u64,
     },
@@ -42,6 +66,7 @@ impl Simulation {
         threads: usize,
         total_steps: u64,
     ) -> Result<Self, String> {
+        check_threads(threads)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -56,6 +81,7 @@ impl Simulation {
             schedule,
             pool: std::sync::Arc::new(pool),
             total_steps,
+            interrupt: None,
         })
     }
 
@@ -146,6 +172,10 @@ impl Simulation {
                     last_good_step,
                     diagnosis,
                 };
+            }
+            let stop = self.interrupt.as_ref();
+            if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+                return RunOutcome::Interrupted { steps: k + 1 };
             }
         }
         RunOutcome::Completed { steps }

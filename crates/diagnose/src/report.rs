@@ -132,7 +132,7 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
             c.time[i], c.axis[i], c.observed[i], c.baseline[i], c.fitted[i]
         );
     }
-    std::fs::write(dir.join("curves.csv"), csv)?;
+    tribodem_io::write_atomic(dir.join("curves.csv"), csv)?;
     let mut html = String::new();
     let _ = write!(
         html,
@@ -250,5 +250,5 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
         &["mechanisms", "rms", "criterion", "parameters"],
     ));
     html.push_str("<p>The curves behind the plots: <a href=\"curves.csv\">curves.csv</a>.</p></body></html>\n");
-    std::fs::write(dir.join("index.html"), html)
+    tribodem_io::write_atomic(dir.join("index.html"), html)
 }

@@ -447,7 +447,7 @@ pub fn case(seed: u64, index: usize) -> SynthCase {
 /// Write a case into `dir` as `case.ron`, `recording.csv` and `truth.json`.
 pub fn write(case: &SynthCase, dir: &std::path::Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    std::fs::write(dir.join("case.ron"), &case.case_ron)?;
+    tribodem_io::write_atomic(dir.join("case.ron"), &case.case_ron)?;
     let mut text = case.samples.names.join(",");
     text.push('\n');
     for i in 0..case.samples.len() {
@@ -459,8 +459,8 @@ pub fn write(case: &SynthCase, dir: &std::path::Path) -> std::io::Result<()> {
             .collect();
         let _ = writeln!(text, "{}", row.join(","));
     }
-    std::fs::write(dir.join("recording.csv"), text)?;
-    std::fs::write(
+    tribodem_io::write_atomic(dir.join("recording.csv"), text)?;
+    tribodem_io::write_atomic(
         dir.join("truth.json"),
         serde_json::to_string_pretty(&case.truth).unwrap_or_default(),
     )

@@ -13,12 +13,14 @@
 //! The writer finishes a chunk at a set size and writes it straight to the file, so a run
 //! killed with SIGKILL leaves a file whose complete chunks are all readable by [`read()`](fn@read).
 
+pub mod atomic;
 pub mod csv;
 pub mod frame;
 pub mod read;
 pub mod svg;
 pub mod write;
 
+pub use atomic::{same_file, write_atomic};
 pub use frame::{ParticleFrame, PARTICLE_FIELDS};
 pub use read::{read, ReadStatus, RecordedMessage, Recording};
 pub use write::{RecordingMetadata, RecordingWriter, WriterOptions};

@@ -40,8 +40,17 @@ impl Default for WriterOptions {
 }
 
 /// Writes a tribodem recording.
+///
+/// The file is written as `NAME.partial` beside its target (`atomic::partial_path`) and
+/// renamed onto the target when finished, so an existing recording is replaced only by a
+/// finished one; a process killed outright leaves its chunks readable in `NAME.partial`.
+/// A writer dropped unfinished is finished then if it holds a message, and removed if it
+/// holds none (a refused run leaves no file and touches none).
 pub struct RecordingWriter {
     path: String,
+    target: std::path::PathBuf,
+    partial: std::path::PathBuf,
+    wrote_message: bool,
     inner: Option<mcap::Writer<File>>,
     channels: BTreeMap<String, u16>,
     sequence: u32,
@@ -62,8 +71,9 @@ impl RecordingWriter {
         options: WriterOptions,
     ) -> Result<Self, IoError> {
         let p = path.display().to_string();
-        let file = File::create(path).map_err(|source| IoError::File {
-            path: p.clone(),
+        let partial = crate::atomic::partial_path(path);
+        let file = File::create(&partial).map_err(|source| IoError::File {
+            path: partial.display().to_string(),
             source,
         })?;
         let compression = options.compress.then_some(mcap::Compression::Zstd);
@@ -95,6 +105,9 @@ impl RecordingWriter {
             .map_err(|e| mcap_err(&p, e))?;
         let mut writer = Self {
             path: p,
+            target: path.to_path_buf(),
+            partial,
+            wrote_message: false,
             inner: Some(inner),
             channels: BTreeMap::new(),
             sequence: 0,
@@ -149,6 +162,7 @@ impl RecordingWriter {
             )
             .map_err(|e| mcap_err(&self.path, e))?;
         self.sequence = self.sequence.wrapping_add(1);
+        self.wrote_message = true;
         Ok(())
     }
 
@@ -163,12 +177,25 @@ impl RecordingWriter {
         inner.flush().map_err(|e| mcap_err(&self.path, e))
     }
 
-    /// Write the summary and footer. Further writes fail.
+    /// Write the summary and footer and move the file onto its target. Further writes fail.
     pub fn finish(&mut self) -> Result<(), IoError> {
         if let Some(mut inner) = self.inner.take() {
             inner.finish().map_err(|e| mcap_err(&self.path, e))?;
+            drop(inner);
+            std::fs::rename(&self.partial, &self.target).map_err(|source| IoError::File {
+                path: self.path.clone(),
+                source,
+            })?;
         }
         Ok(())
+    }
+
+    /// Drop the recording: its temporary file is removed and the target is not touched.
+    pub fn discard(&mut self) {
+        if let Some(inner) = self.inner.take() {
+            drop(inner);
+            let _ = std::fs::remove_file(&self.partial);
+        }
     }
 
     /// Path of the file.
@@ -183,7 +210,11 @@ fn finished(path: &str) -> IoError {
 
 impl Drop for RecordingWriter {
     fn drop(&mut self) {
-        // A writer dropped on an error path still leaves a complete file.
-        let _ = self.finish();
+        // A writer dropped on an error path still leaves a complete file, if it holds data.
+        if self.wrote_message {
+            let _ = self.finish();
+        } else {
+            self.discard();
+        }
     }
 }

@@ -124,6 +124,49 @@ pub fn picture_size(scene: &Scene, width: u32) -> (u32, u32) {
     (width, height as u32)
 }
 
+/// Narrowest picture (px): the margins, the colour bar and a plot area.
+pub const MIN_WIDTH: u32 = 2 * MARGIN as u32 + BAR_WIDTH as u32 + 64;
+
+/// Largest picture side (px); 16,384² RGBA pixels are 1 GiB.
+pub const MAX_SIDE: u32 = 16_384;
+
+/// The picture size of a scene `width` pixels wide, or why it cannot be made: too narrow
+/// for the plot beside the colour bar, taller or wider than [`MAX_SIDE`], or a view that is
+/// not a finite box.
+pub fn checked_picture_size(scene: &Scene, width: u32) -> Result<(u32, u32), String> {
+    if width < MIN_WIDTH {
+        return Err(format!(
+            "--width {width}: too narrow; the margins and the colour bar need at least {MIN_WIDTH} px"
+        ));
+    }
+    if width > MAX_SIDE {
+        return Err(format!(
+            "--width {width}: too wide; at most {MAX_SIDE} px per side"
+        ));
+    }
+    let ((x0, y0), (x1, y1)) = scene.view;
+    if !(x0.is_finite()
+        && y0.is_finite()
+        && x1.is_finite()
+        && y1.is_finite()
+        && x1 > x0
+        && y1 >= y0)
+    {
+        return Err(format!(
+            "the particles span no finite box (view ({x0}, {y0})–({x1}, {y1})): non-finite positions?"
+        ));
+    }
+    let (w, h) = picture_size(scene, width);
+    if h > MAX_SIDE {
+        return Err(format!(
+            "a {w} px wide picture of this {:.3e} × {:.3e} m view would be {h} px tall, above {MAX_SIDE} px; use a smaller --width",
+            x1 - x0,
+            y1 - y0
+        ));
+    }
+    Ok((w, h))
+}
+
 /// Render a scene `width` pixels wide.
 pub fn render(scene: &Scene, width: u32) -> Option<Pixmap> {
     let (w, h) = picture_size(scene, width);

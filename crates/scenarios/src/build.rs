@@ -1013,6 +1013,8 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         return Err(ctx.inconsistent("`stages` is empty: give at least one stage, e.g. `stages: [(name: \"run\", steps: 1000)]`"));
     }
     let table = materials(s, &ctx)?;
+    crate::limits::check_particle_count(s, crate::limits::available_memory())
+        .map_err(|m| ctx.inconsistent(m))?;
     let mut seeds = particle_seeds(s, &table, &ctx)?;
     let first_body = seeds.len();
     for (k, b) in s.bodies.iter().enumerate() {

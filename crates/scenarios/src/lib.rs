@@ -11,6 +11,7 @@ pub mod bonds;
 pub mod build;
 pub mod error;
 pub mod generators;
+pub mod limits;
 pub mod spec;
 
 pub use build::{build, BuildInfo, BuildOptions, Experiment};

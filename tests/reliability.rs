@@ -1,0 +1,358 @@
+//! Issue 29: nothing a user types or a disk does may crash the tool, hang it, destroy a
+//! file or give a confident wrong answer. One test per item of the issue.
+
+mod common;
+use common::*;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// A small scenario that runs in a fraction of a second: one disc on a floor.
+const SMALL: &str = r#"Scenario(
+    name: "small",
+    shape: disc(thickness: 0.01),
+    time_step: 1e-6,
+    skin: 1e-4,
+    materials: [
+        (name: "a", youngs_modulus: 1e9, poisson_ratio: 0.3, density: 1000.0),
+        (name: "w", youngs_modulus: 1e9, poisson_ratio: 0.3, density: 1000.0, rigid: true),
+    ],
+    laws: [
+        (pair: ("a", "a"), law: composed(normal: hooke(stiffness: 1e4), damping: none, tangential: none, rolling: none)),
+        (pair: ("a", "w"), law: composed(normal: hooke(stiffness: 1e4), damping: none, tangential: none, rolling: none)),
+    ],
+    particles: [single(position: (0.0, 0.02), radius: 0.01, material: "a", velocity: (0.0, -1.0))],
+    walls: [(name: "floor", shape: half_plane(point: (0.0, 0.0), normal: (0.0, 1.0)), material: "w")],
+    stages: [(name: "run", steps: 2000)],
+    recording: (state_interval: 100),
+)"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn no_panic(o: &std::process::Output) -> String {
+    let t = text(o);
+    assert!(!t.contains("panicked"), "panicked:\n{t}");
+    t
+}
+
+#[test]
+fn stdout_closed_by_head_exits_quietly() {
+    let dir = scratch("pipe");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    // a reader that closes the pipe at once
+    let mut child = Command::new(bin())
+        .args(["inspect", rec.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(o.status.success(), "{err}");
+}
+
+#[test]
+fn stdout_on_a_full_disk_fails_with_the_cause() {
+    if !Path::new("/dev/full").exists() {
+        eprintln!("skipped: no /dev/full");
+        return;
+    }
+    let dir = scratch("full");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(bin())
+        .args(["inspect", rec.to_str().unwrap()])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("No space left on device"), "{err}");
+}
+
+#[test]
+fn a_refused_run_leaves_an_existing_output_untouched() {
+    let dir = scratch("refused");
+    let bad = write(
+        &dir,
+        "bad.ron",
+        &SMALL.replace("time_step: 1e-6", "time_step: 1.0"),
+    );
+    let out = write(&dir, "keep.mcap", "precious");
+    let o = tribodem(&[
+        "run",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "precious");
+    assert!(!dir.join("keep.mcap.partial").exists());
+}
+
+#[test]
+fn outputs_that_name_an_input_are_refused() {
+    let dir = scratch("same");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let s = scenario.to_str().unwrap();
+    let o = tribodem(&["run", s, "--out", s, "-q"]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("is the scenario"), "{t}");
+    assert_eq!(std::fs::read_to_string(&scenario).unwrap(), SMALL);
+    let out = dir.join("r.mcap");
+    let o = tribodem(&[
+        "run",
+        s,
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    let t = no_panic(&o);
+    assert!(t.contains("both name"), "{t}");
+    let o = tribodem(&[
+        "run",
+        s,
+        "--no-record",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(no_panic(&o).contains("contradict"));
+    // replay --from onto its own source
+    record(&scenario, &out);
+    let before = std::fs::read(&out).unwrap();
+    let o = tribodem(&[
+        "replay",
+        out.to_str().unwrap(),
+        "--from",
+        "100",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("is the recording"), "{t}");
+    assert_eq!(std::fs::read(&out).unwrap(), before);
+}
+
+#[test]
+fn scenario_names_cannot_escape_the_current_folder() {
+    let dir = scratch("names");
+    for (name, file) in [
+        ("../../x", "______x.mcap"),
+        ("/abs/y", "_abs_y.mcap"),
+        ("", "run.mcap"),
+        ("wear 0.1 m/s", "wear_0.1_m_s.mcap"),
+    ] {
+        let scenario = write(
+            &dir,
+            "s.ron",
+            &SMALL.replace("name: \"small\"", &format!("name: {name:?}")),
+        );
+        let o = Command::new(bin())
+            .args(["run", scenario.to_str().unwrap(), "-q", "--steps", "10"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let t = no_panic(&o);
+        assert!(o.status.success(), "{name}: {t}");
+        assert!(dir.join(file).exists(), "{name}: expected {file}");
+    }
+}
+
+#[test]
+fn sigint_and_sigterm_finish_the_recording_and_the_summary() {
+    let dir = scratch("signals");
+    // a disc bouncing under gravity for ever (no damping): it stays in its domain
+    let long = SMALL
+        .replace("steps: 2000", "steps: 50000000")
+        .replace("velocity: (0.0, -1.0)", "velocity: (0.0, 0.0)")
+        .replace("skin: 1e-4,", "skin: 1e-4,\n    gravity: (0.0, -9.81),");
+    let scenario = write(&dir, "long.ron", &long);
+    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+        let out = dir.join(format!("{signal}.mcap"));
+        let json = dir.join(format!("{signal}.json"));
+        let child = Command::new(bin())
+            .args([
+                "run",
+                scenario.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(["--json", json.to_str().unwrap(), "-q"])
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let status = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(code), "{signal}: {err}");
+        assert!(
+            err.contains(&format!("interrupted by SIG{signal}")),
+            "{err}"
+        );
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(summary["interrupted"], format!("SIG{signal}"));
+        assert_eq!(summary["completed"], false);
+        let rec = tribodem_io::read(&out).unwrap();
+        assert!(rec.is_complete(), "{signal}: {:?}", rec.status);
+        if python_mcap() {
+            let check = Command::new("python3")
+                .args(["-c", "import sys\nfrom mcap.reader import make_reader\nr = make_reader(open(sys.argv[1], 'rb'))\nprint(sum(1 for _ in r.iter_messages()))"])
+                .arg(&out)
+                .output()
+                .unwrap();
+            assert!(
+                check.status.success(),
+                "{}",
+                String::from_utf8_lossy(&check.stderr)
+            );
+            let n: usize = String::from_utf8_lossy(&check.stdout)
+                .trim()
+                .parse()
+                .unwrap();
+            assert_eq!(n, rec.messages.len());
+        } else {
+            eprintln!("skipped the Python mcap check: the package is not installed");
+        }
+    }
+}
+
+#[test]
+fn a_truncated_run_is_resumed_to_its_end() {
+    let dir = scratch("resume");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    let bytes = std::fs::read(&rec).unwrap();
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let out = dir.join("resumed.mcap");
+    let o = tribodem(&[
+        "replay",
+        cut.to_str().unwrap(),
+        "--from",
+        "1000000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("2000 steps"), "{t}");
+    let o = tribodem(&[
+        "replay",
+        cut.to_str().unwrap(),
+        "--from",
+        "2000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let t = no_panic(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(t.contains("ran to step 2000"), "{t}");
+}
+
+#[test]
+fn a_corrupt_recording_is_read_around_the_damage() {
+    let dir = scratch("corrupt");
+    let scenario = write(
+        &dir,
+        "s.ron",
+        &SMALL.replace("state_interval: 100", "state_interval: 1"),
+    );
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    let intact = tribodem_io::read(&rec).unwrap();
+    let mut bytes = std::fs::read(&rec).unwrap();
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0x10;
+    let bad = dir.join("bad.mcap");
+    std::fs::write(&bad, &bytes).unwrap();
+    let damaged = tribodem_io::read(&bad).unwrap();
+    assert_eq!(damaged.skipped().len(), 1, "{:?}", damaged.status);
+    assert!(!damaged.messages.is_empty() && damaged.messages.len() < intact.messages.len());
+    let frames = dir.join("frames");
+    let plot = dir.join("plot.svg");
+    let (bad_s, frames_s, plot_s) = (
+        bad.to_str().unwrap(),
+        frames.to_str().unwrap(),
+        plot.to_str().unwrap(),
+    );
+    for cmd in [
+        vec!["inspect", bad_s],
+        vec!["replay", bad_s],
+        vec!["render", bad_s, "--every", "500", "--out", frames_s],
+        vec!["plot", bad_s, "/scalars:kinetic_energy", "--out", plot_s],
+    ] {
+        let args = cmd.clone();
+        let o = tribodem(&args);
+        let t = no_panic(&o);
+        assert!(o.status.success(), "{cmd:?}: {t}");
+    }
+}
+
+#[test]
+fn resource_limits_are_checked_before_allocating() {
+    let dir = scratch("limits");
+    let huge = SMALL.replace(
+        "particles: [single(position: (0.0, 0.02), radius: 0.01, material: \"a\", velocity: (0.0, -1.0))]",
+        "particles: [jittered_lattice(origin: (0.0, 0.1), columns: 4294967295, rows: 4294967295, spacing: 0.03, diameter: (0.01, 0.02), material: \"a\")]",
+    );
+    let s = write(&dir, "huge.ron", &huge);
+    let o = tribodem(&["run", s.to_str().unwrap(), "--no-record", "-q"]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("limit"), "{t}");
+    let s = write(&dir, "s.ron", SMALL);
+    let o = tribodem(&[
+        "run",
+        s.to_str().unwrap(),
+        "--no-record",
+        "-q",
+        "--threads",
+        "100000",
+    ]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("core"), "{t}");
+    let rec = dir.join("r.mcap");
+    record(&s, &rec);
+    for (width, needle) in [("0", "too narrow"), ("100000", "too wide")] {
+        let o = tribodem(&[
+            "render",
+            rec.to_str().unwrap(),
+            "--width",
+            width,
+            "--out",
+            dir.join("f").to_str().unwrap(),
+        ]);
+        let t = no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{t}");
+        assert!(t.contains(needle), "{width}: {t}");
+    }
+    let o = tribodem(&["render", rec.to_str().unwrap(), "--every", "0"]);
+    assert!(no_panic(&o).contains("--every 0"));
+}
