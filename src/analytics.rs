@@ -194,6 +194,16 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode> {
         .into_iter()
         .filter(|c| c.id.starts_with(&prefix))
         .collect();
+    if cases.is_empty() {
+        let ids: Vec<&str> = tribodem_validation::all_cases()
+            .iter()
+            .map(|c| c.id)
+            .collect();
+        anyhow::bail!(
+            "--only {prefix}: no validation case id starts with it; the ids are {}",
+            ids.join(", ")
+        );
+    }
     let mut checks = Vec::new();
     let mut unsupported = Vec::new();
     for c in &cases {

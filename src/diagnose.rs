@@ -47,6 +47,9 @@ pub fn print(d: &Diagnosis) {
             .map_or(String::new(), |s| format!(" ± {s:.2e}"));
         let _ = writeln!(out, "  {k} = {v:.4e}{s}");
     }
+    for w in &d.warnings {
+        let _ = writeln!(out, "  warning: {w}");
+    }
     let _ = writeln!(
         out,
         "  rms before {:.4e}, after {:.4e}",
@@ -80,8 +83,7 @@ pub fn print(d: &Diagnosis) {
             name, c.rms, c.criterion
         );
     }
-    // a closed pipe (`| head`) is not an error worth a panic
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), out.as_bytes());
+    crate::out!("{out}");
 }
 
 /// Run `tribodem diagnose`.
@@ -127,6 +129,9 @@ pub struct DiagnoseBenchArgs {
 /// Run `tribodem diagnose-bench`: attribution and false-positive rates on generated cases.
 pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
     use tribodem_diagnose::synth;
+    if args.count == 0 {
+        bail!("--count 0: give the number of cases to generate (at least 1)");
+    }
     let mut scores = Vec::new();
     for i in 0..args.count {
         let case = synth::case(args.seed, i);
@@ -136,6 +141,9 @@ pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
         let start = std::time::Instant::now();
         let d = tribodem_diagnose::diagnose(&case.case, &case.samples);
         let s = synth::score(&case, &d);
+        if let Some(why) = &d.refused {
+            eprintln!("{}: no verdict: {why}", s.case);
+        }
         crate::outln!(
             "{:<32} truth {:<40} found {:<40} {} {} ({:.1} s)",
             s.case,

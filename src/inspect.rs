@@ -165,6 +165,41 @@ pub fn first_difference(a: &ParticleFrame, b: &ParticleFrame) -> Option<(usize, 
     None
 }
 
+/// The first difference between the messages of every channel of `recorded` and of
+/// `rerun` up to log time `until` (ns), in each channel's order: a channel missing from the
+/// re-run, a different count, or different bytes.
+pub fn first_channel_difference(
+    recorded: &Recording,
+    rerun: &Recording,
+    until: u64,
+) -> Option<String> {
+    for topic in recorded.channels.keys() {
+        let a: Vec<_> = recorded
+            .topic(topic)
+            .filter(|m| m.log_time <= until)
+            .collect();
+        let b: Vec<_> = rerun.topic(topic).filter(|m| m.log_time <= until).collect();
+        if let Some(k) = a
+            .iter()
+            .zip(&b)
+            .position(|(x, y)| x.log_time != y.log_time || x.data != y.data)
+        {
+            return Some(format!(
+                "channel {topic}: message {k} (t = {:.6e} s) differs from the re-run",
+                a[k].log_time as f64 * 1e-9
+            ));
+        }
+        if a.len() != b.len() {
+            return Some(format!(
+                "channel {topic}: {} messages recorded, {} in the re-run, up to the last frame",
+                a.len(),
+                b.len()
+            ));
+        }
+    }
+    None
+}
+
 /// The scenario a recording embeds: its text, where it came from, and the step override
 /// the run had (`--steps`).
 pub fn embedded_scenario(rec: &Recording) -> Result<(&str, String, Option<u64>)> {
@@ -226,9 +261,20 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
         );
         return Ok(ExitCode::from(1));
     }
+    let last_time = recorded
+        .last()
+        .map_or(0, |f| tribodem_io::frame::log_time_ns(f.time));
+    if let Some(difference) = first_channel_difference(rec, &rerun, last_time) {
+        crate::outln!("verify: FAILED: {difference}");
+        return Ok(ExitCode::from(1));
+    }
     crate::outln!(
-        "verify: OK: all {} particle frames (steps 0..={last_step}) are bit-identical",
-        recorded.len()
+        "verify: OK: all {} particle frames (steps 0..={last_step}) and every other channel's {} messages up to that step are bit-identical",
+        recorded.len(),
+        rec.messages
+            .iter()
+            .filter(|m| m.topic != "/particles" && m.log_time <= last_time)
+            .count()
     );
     Ok(ExitCode::SUCCESS)
 }

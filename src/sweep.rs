@@ -127,6 +127,15 @@ fn run_one(text: &str, source: &str, load: f64, speed: f64, cycles: u32) -> Resu
 }
 
 pub fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    if args.cycles == 0 {
+        anyhow::bail!("--cycles 0: a sweep needs at least one cycle per run");
+    }
+    if let Some(bad) = args.loads.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
+        anyhow::bail!("--loads: {bad} N is not a load; give finite loads > 0");
+    }
+    if let Some(bad) = args.speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+        anyhow::bail!("--speeds: {bad} m/s is not a sliding speed; give finite speeds > 0");
+    }
     let (text, source) = crate::run::load_scenario(Some(&args.scenario))?;
     let combos: Vec<(f64, f64)> = args
         .speeds

@@ -356,3 +356,125 @@ fn resource_limits_are_checked_before_allocating() {
     let o = tribodem(&["render", rec.to_str().unwrap(), "--every", "0"]);
     assert!(no_panic(&o).contains("--every 0"));
 }
+
+/// Run a scenario text that must be refused; its message must hold every needle.
+fn refused_scenario(name: &str, text: &str, needles: &[&str]) {
+    let dir = scratch(name);
+    let file = write(&dir, &format!("{name}.ron"), text);
+    let o = tribodem(&["run", file.to_str().unwrap(), "--no-record", "-q"]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{name} was not refused:\n{t}");
+    for n in needles {
+        assert!(t.contains(n), "{name}: message lacks `{n}`:\n{t}");
+    }
+}
+
+const BODY: &str =
+    r#"(name: "b", position: (0.05, 0.02), radius: 0.005, material: "a", drive: fixed)"#;
+
+fn with_bodies(bodies: &[&str]) -> String {
+    SMALL.replace(
+        "stages:",
+        &format!("bodies: [{}],\n    stages:", bodies.join(", ")),
+    )
+}
+
+#[test]
+fn load_time_checks_name_the_field() {
+    let path = BODY.replace(
+        "drive: fixed",
+        "drive: path(points: [(0.1, (0.0, 0.0)), (0.05, (0.0, 0.01))])",
+    );
+    refused_scenario("path", &with_bodies(&[&path]), &["points[1].0", "increase"]);
+    let nan = BODY.replace("drive: fixed", "drive: velocity(velocity: (NaN, 0.0))");
+    refused_scenario(
+        "nan-velocity",
+        &with_bodies(&[&nan]),
+        &["velocity", "finite"],
+    );
+    let inf = BODY.replace("drive: fixed", "drive: force(force: (0.0, inf))");
+    refused_scenario("inf-force", &with_bodies(&[&inf]), &["force", "finite"]);
+    refused_scenario(
+        "twins",
+        &with_bodies(&[BODY, BODY]),
+        &["bodies[0]", "bodies[1]", "`b`"],
+    );
+    let law = r#"(pair: ("a", "a"), law: composed(normal: hooke(stiffness: 1e4), damping: none, tangential: none, rolling: none)),"#;
+    let twice = SMALL.replacen(law, &format!("{law}\n        {law}"), 1);
+    refused_scenario("two-laws", &twice, &["laws[0]", "laws[1]", "keep one"]);
+    refused_scenario(
+        "domain",
+        &SMALL.replace(
+            "stages:",
+            "domain: box(min: (1.0, 1.0), max: (0.0, 0.0)),\n    stages:",
+        ),
+        &["domain", "min < max"],
+    );
+    refused_scenario(
+        "interval",
+        &SMALL.replace("state_interval: 100", "state_interval: 0"),
+        &["recording.state_interval", "≥ 1"],
+    );
+    // a floor through the disc's centre
+    refused_scenario(
+        "wall-through",
+        &SMALL.replace(
+            "half_plane(point: (0.0, 0.0)",
+            "half_plane(point: (0.0, 0.025)",
+        ),
+        &["wall `floor`", "particle 0"],
+    );
+}
+
+#[test]
+fn lab_case_environment_is_checked() {
+    let case = |rh: f64, t: f64| {
+        format!(
+            r#"(name: "x", experiment: Indentation(indenter_radius: 2e-6, max_depth: 4e-8, speed: 1e-8),
+            probe: (material: "diamond", youngs_modulus: 1.14e12, poisson_ratio: 0.07),
+            sample: (material: "s", youngs_modulus: 6e10, poisson_ratio: 0.25),
+            environment: (relative_humidity: {rh:?}, temperature: {t:?}), baseline: "hertz", data: "r.csv")"#
+        )
+    };
+    let p = Path::new("case.ron");
+    assert!(tribodem_diagnose::Case::parse(&case(0.3, 296.0), p).is_ok());
+    let e = tribodem_diagnose::Case::parse(&case(7.0, 296.0), p)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("relative_humidity") && e.contains("[0, 1]"),
+        "{e}"
+    );
+    let e = tribodem_diagnose::Case::parse(&case(0.3, -5.0), p)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("temperature") && e.contains("K"), "{e}");
+}
+
+#[test]
+fn commands_with_nothing_to_do_say_so() {
+    for (args, needle) in [
+        (vec!["validate", "--only", "NOSUCH"], "no validation case"),
+        (vec!["diagnose-bench", "--count", "0"], "--count 0"),
+    ] {
+        let o = tribodem(&args);
+        let t = no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {t}");
+        assert!(t.contains(needle), "{args:?}: {t}");
+    }
+}
+
+#[test]
+fn csv_quirks_are_read_or_refused_without_echoing_foreign_files() {
+    let dir = scratch("csv");
+    let text = "\u{feff}time_s,depth_m,force_N\n0,0,0\n";
+    let s = tribodem_diagnose::samples::parse_csv(text, &dir.join("bom.csv")).unwrap();
+    assert_eq!(s.names[0], "time_s");
+    let e = tribodem_diagnose::samples::parse_csv(
+        "root:x:0:0:root:/root:/bin/bash\n",
+        &dir.join("x.csv"),
+    )
+    .unwrap_err();
+    assert!(!e.contains("root:x"), "{e}");
+    assert!(e.contains("not a header"), "{e}");
+}

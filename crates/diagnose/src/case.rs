@@ -250,6 +250,22 @@ impl Case {
                 }
             }
         }
+        if let Some(env) = &self.environment {
+            if !(0.0..=1.0).contains(&env.relative_humidity) {
+                return refuse(
+                    "environment.relative_humidity",
+                    env.relative_humidity,
+                    "a relative humidity is a fraction in [0, 1] (0.45 for 45 %)",
+                );
+            }
+            if !(env.temperature.is_finite() && env.temperature > 0.0) {
+                return refuse(
+                    "environment.temperature",
+                    env.temperature,
+                    "an absolute temperature must be > 0 K (293.15 K is 20 °C)",
+                );
+            }
+        }
         let needs_moduli = !matches!(self.experiment, Experiment::ReciprocatingFriction { .. });
         if needs_moduli {
             let probe = self.probe.as_ref();

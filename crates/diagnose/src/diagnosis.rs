@@ -74,6 +74,14 @@ pub struct Diagnosis {
     pub channel: String,
     /// Column the mismatch is measured along.
     pub axis: String,
+    /// Why no verdict can be drawn from this recording, when none can (too few effective
+    /// samples, a baseline fitted onto its bounds); the rest of the report is then only
+    /// for inspection.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refused: Option<String>,
+    /// What a reader of the verdict should know (a parameter poorly constrained, ...).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// The simulation run again with the fitted mechanism (`--simulation` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub resimulation: Option<Resimulation>,
@@ -141,13 +149,20 @@ pub fn load(case_path: &Path) -> Result<(Case, Samples), String> {
     let samples = read_samples(&data)?;
     let (columns, limits) = required(&case);
     samples.check(&data, &columns, &limits)?;
+    crate::degenerate::check_samples(&case, &samples)
+        .map_err(|e| format!("{}: no diagnosis: {e}", data.display()))?;
     Ok((case, samples))
 }
 
-/// Diagnose a case file.
+/// Diagnose a case file; a recording the models cannot be fitted to is an error that says
+/// why ([`crate::degenerate`]).
 pub fn diagnose_file(case_path: &Path) -> Result<Diagnosis, String> {
     let (case, samples) = load(case_path)?;
-    Ok(diagnose(&case, &samples))
+    let d = diagnose(&case, &samples);
+    match &d.refused {
+        Some(why) => Err(format!("{}: no diagnosis: {why}", case_path.display())),
+        None => Ok(d),
+    }
 }
 
 /// All sets of at most two mechanisms from `library` (the empty set first).
@@ -413,7 +428,21 @@ fn diagnose_model(
             parameters: model.mechanism_readings(&fits[k].set, &fits[k]).0,
         })
         .collect();
+    let refused = refusal(baseline, final_fit, n_eff, n, tau);
+    let warnings: Vec<String> = if final_fit.set.is_empty() {
+        Vec::new()
+    } else {
+        parameters_at_bounds(baseline, final_fit)
+            .into_iter()
+            .map(|p| format!("{p}: poorly constrained beside the mechanisms found"))
+            .collect()
+    };
     let mut verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
+    if let Some(why) = &refused {
+        // no mechanism is claimed from data that cannot support a claim
+        verdict = format!("no verdict: {why}");
+        mechanisms.clear();
+    }
     if parameters.contains_key("work_of_adhesion_is_lower_bound") {
         verdict.push_str(" (the probe was still in contact at the end of the retract: the work of adhesion is a lower bound)");
     }
@@ -436,6 +465,8 @@ fn diagnose_model(
         verdict,
         channel: model.channel().into(),
         axis: model.axis().into(),
+        refused,
+        warnings,
         resimulation: None,
         curves: Curves {
             time: model.time().to_vec(),
@@ -449,6 +480,51 @@ fn diagnose_model(
             },
         },
     }
+}
+
+/// The baseline parameters of `fit` that ended on a bound of their range, as sentences.
+fn parameters_at_bounds(baseline: &CandidateFit, fit: &CandidateFit) -> Vec<String> {
+    baseline
+        .params
+        .iter()
+        .filter_map(|p| {
+            let k = fit.params.iter().position(|q| q.name == p.name)?;
+            let v = fit.values[k];
+            crate::degenerate::at_bound(v, p.lower, p.upper, p.log).then(|| {
+                format!(
+                    "the fitted {} = {v:.4e} lies on its bound [{:.3e}, {:.3e}]",
+                    p.name, p.lower, p.upper
+                )
+            })
+        })
+        .collect()
+}
+
+/// Why the fits cannot support a verdict, if they cannot: too few effective samples, or a
+/// verdict of "the baseline explains it" from a baseline fitted onto its bounds (it does
+/// not describe the data; a mechanism found beside such a parameter is reported with a
+/// warning instead).
+fn refusal(
+    baseline: &CandidateFit,
+    final_fit: &CandidateFit,
+    n_eff: f64,
+    n: f64,
+    tau: f64,
+) -> Option<String> {
+    use crate::degenerate::MIN_EFFECTIVE_SAMPLES;
+    if n_eff < MIN_EFFECTIVE_SAMPLES {
+        return Some(format!(
+            "only {n_eff:.0} effective samples ({n:.0} samples, noise correlated over {tau:.0}); at least {MIN_EFFECTIVE_SAMPLES} are needed to tell a mechanism from the noise"
+        ));
+    }
+    if final_fit.set.is_empty() {
+        if let Some(first) = parameters_at_bounds(baseline, final_fit).first() {
+            return Some(format!(
+                "{first}: the baseline model does not describe this recording"
+            ));
+        }
+    }
+    None
 }
 
 /// How far (in noise σ) the prediction moves somewhere when mechanism `m` is switched off

@@ -12,6 +12,7 @@
 
 pub mod afm;
 pub mod case;
+pub mod degenerate;
 pub mod diagnosis;
 pub mod fit;
 pub mod indentation;

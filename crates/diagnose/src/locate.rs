@@ -83,6 +83,16 @@ pub fn windows_in_order(
     out
 }
 
+/// A z-score that is not a number (a zero noise level, a zero weight) marks nothing: a
+/// window is only ever opened on a finite z beyond the threshold.
+fn finite_or_zero(z: f64) -> f64 {
+    if z.is_finite() {
+        z
+    } else {
+        0.0
+    }
+}
+
 /// z-score of the running mean (centred, `len` samples) at each sample.
 fn running_z(r: &[f64], w: &[f64], len: usize, sigma: f64, tau: f64) -> Vec<f64> {
     let n = r.len();
@@ -102,7 +112,7 @@ fn running_z(r: &[f64], w: &[f64], len: usize, sigma: f64, tau: f64) -> Vec<f64>
             }
             let mean = (prefix[b] - prefix[a]) / m;
             let independent = (m / tau).max(1.0);
-            mean / (sigma / independent.sqrt())
+            finite_or_zero(mean / (sigma / independent.sqrt()))
         })
         .collect()
 }
@@ -144,7 +154,7 @@ pub fn windows_folded(
                     return 0.0;
                 }
                 let mean = sum[b][dir] / cnt[b][dir];
-                mean / (sigma / (cnt[b][dir] / tau).max(1.0).sqrt())
+                finite_or_zero(mean / (sigma / (cnt[b][dir] / tau).max(1.0).sqrt()))
             })
             .collect();
         let mut b = 0;
@@ -182,7 +192,12 @@ pub fn windows_folded(
         }
     }
     // cycle by cycle: residual × direction of slip
-    let cycles = ((time[n - 1] - time[0]) * frequency).floor().max(1.0) as usize;
+    if n < 2 {
+        return out;
+    }
+    // at most one cycle per sample: a cycle count from an implausible frequency must not
+    // size an allocation
+    let cycles = (((time[n - 1] - time[0]) * frequency).floor().max(1.0) as usize).min(n);
     let mut csum = vec![0.0; cycles];
     let mut ccnt = vec![0.0; cycles];
     for i in 1..n {
@@ -196,7 +211,7 @@ pub fn windows_folded(
             if ccnt[c] < 4.0 {
                 0.0
             } else {
-                csum[c] / ccnt[c] / (sigma / (ccnt[c] / tau).max(1.0).sqrt())
+                finite_or_zero(csum[c] / ccnt[c] / (sigma / (ccnt[c] / tau).max(1.0).sqrt()))
             }
         })
         .collect();
@@ -228,4 +243,24 @@ pub fn windows_folded(
     }
     out.sort_by(|a, b| b.significance.total_cmp(&a.significance));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 29: an all-zero residual with a zero noise level panicked (an empty window,
+    /// `b - 1` below zero); it now marks nothing.
+    #[test]
+    fn zero_noise_marks_no_window() {
+        let n = 500;
+        let x: Vec<f64> = (0..n).map(|k| k as f64).collect();
+        let zero = vec![0.0; n];
+        let w = vec![1.0; n];
+        let phases = vec!["load"; n];
+        assert!(windows_in_order("f", "d", &x, &x, &zero, &w, &phases, 0.0, 1.0).is_empty());
+        let pos: Vec<f64> = x.iter().map(|t| (t * 0.1).sin()).collect();
+        let folded = windows_folded("f", &pos, &x, &zero, &w, 1.0, 1e12, 0.0, 1.0);
+        assert!(folded.is_empty());
+    }
 }

@@ -15,6 +15,20 @@ pub struct Samples {
 /// The fewest samples a diagnosis works with.
 pub const MIN_SAMPLES: usize = 50;
 
+/// The most samples a diagnosis reads (a force curve or a tribometer run holds 10⁴–10⁵;
+/// every candidate's fit costs time in proportion): decimate a longer recording first.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Whether a header cell looks like a column name (not the first line of some other file,
+/// which an error message would otherwise echo).
+fn plausible_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 64
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || " _-./()[]%".contains(c))
+}
+
 impl Samples {
     /// A column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
@@ -102,6 +116,8 @@ pub fn read_samples(path: &Path) -> Result<Samples, String> {
 
 /// Parse CSV text; a malformed cell is an error naming its line and column.
 pub fn parse_csv(text: &str, path: &Path) -> Result<Samples, String> {
+    // a spreadsheet's UTF-8 byte-order mark is not part of the first column's name
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -110,8 +126,20 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Samples, String> {
         return Err(format!("{}: empty file", path.display()));
     };
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+    if !names.iter().all(|n| plausible_name(n)) {
+        return Err(format!(
+            "{}:1: the first line is not a header of column names; expected a CSV whose first row names the columns, e.g. `time_s,depth_m,force_N`",
+            path.display()
+        ));
+    }
     let mut columns = vec![Vec::new(); names.len()];
-    for (number, line) in lines {
+    for (row, (number, line)) in lines.enumerate() {
+        if row == MAX_SAMPLES {
+            return Err(format!(
+                "{}: more than {MAX_SAMPLES} samples; decimate the recording (every k-th row) or cut it to the test",
+                path.display()
+            ));
+        }
         let cells: Vec<&str> = line.split(',').collect();
         if cells.len() != names.len() {
             return Err(format!(
@@ -145,6 +173,12 @@ fn read_mcap(path: &Path) -> Result<Samples, String> {
     let mut samples = Samples::default();
     let mut rows = 0usize;
     for m in recording.topic("/lab/samples") {
+        if rows == MAX_SAMPLES {
+            return Err(format!(
+                "{}: more than {MAX_SAMPLES} samples on /lab/samples; decimate the recording first",
+                path.display()
+            ));
+        }
         let value: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| {
             format!(
                 "{}: message {rows} of /lab/samples is not JSON: {e}",

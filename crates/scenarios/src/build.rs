@@ -60,12 +60,12 @@ pub struct Experiment {
     pub info: BuildInfo,
 }
 
-struct Ctx<'s> {
-    file: &'s str,
+pub(crate) struct Ctx<'s> {
+    pub(crate) file: &'s str,
 }
 
 impl Ctx<'_> {
-    fn invalid(
+    pub(crate) fn invalid(
         &self,
         path: impl Into<String>,
         value: impl ToString,
@@ -78,7 +78,7 @@ impl Ctx<'_> {
             reason: reason.into(),
         }
     }
-    fn inconsistent(&self, message: impl Into<String>) -> ScenarioError {
+    pub(crate) fn inconsistent(&self, message: impl Into<String>) -> ScenarioError {
         ScenarioError::Inconsistent {
             file: self.file.to_owned(),
             message: message.into(),
@@ -1041,18 +1041,36 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         }
     }
     check_walls(s, &ctx)?;
-    for (k, b) in s.bodies.iter().enumerate() {
-        check_drive(&b.drive, &format!("bodies[{k}].drive"), &ctx)?;
-    }
-    for (k, w) in s.walls.iter().enumerate() {
-        check_drive(&w.drive, &format!("walls[{k}].drive"), &ctx)?;
-    }
-    for (k, st) in s.stages.iter().enumerate() {
-        for (c, d) in st.drives.iter().enumerate() {
-            check_drive(&d.drive, &format!("stages[{k}].drives[{c}].drive"), &ctx)?;
-        }
+    crate::checks::domain(s, &ctx)?;
+    crate::checks::recording(s, &ctx)?;
+    crate::checks::unique_body_names(s, &ctx)?;
+    let drives = s
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(k, b)| (&b.drive, format!("bodies[{k}].drive")))
+        .chain(
+            s.walls
+                .iter()
+                .enumerate()
+                .map(|(k, w)| (&w.drive, format!("walls[{k}].drive"))),
+        )
+        .chain(s.stages.iter().enumerate().flat_map(|(k, st)| {
+            st.drives
+                .iter()
+                .enumerate()
+                .map(move |(c, d)| (&d.drive, format!("stages[{k}].drives[{c}].drive")))
+        }));
+    for (drive, path) in drives {
+        check_drive(drive, &path, &ctx)?;
+        crate::checks::drive_numbers(drive, &path, &ctx)?;
     }
     check_initial_overlaps(&seeds, &ctx)?;
+    {
+        let positions: Vec<Vector> = seeds.iter().map(|s| s.position).collect();
+        let radii: Vec<f64> = seeds.iter().map(|s| s.radius).collect();
+        crate::checks::wall_overlaps(s, &positions, &radii, &ctx)?;
+    }
     // after the checks, whose messages name particles in the listed order
     if s.particle_order == ParticleOrder::Spatial {
         sort_in_space(&mut seeds[..first_body]);
@@ -1088,6 +1106,8 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
             ..Default::default()
         },
     };
+    // after the tables, whose messages name a missing law first
+    crate::checks::unique_laws(s, &ctx)?;
 
     // masses
     let masses: Vec<f64> = seeds

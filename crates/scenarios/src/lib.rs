@@ -9,6 +9,7 @@
 
 pub mod bonds;
 pub mod build;
+mod checks;
 pub mod error;
 pub mod generators;
 pub mod limits;

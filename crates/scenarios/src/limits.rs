@@ -52,18 +52,34 @@ pub fn available_memory() -> Option<f64> {
 /// Refuse a scenario whose particles cannot fit: more than [`MAX_PARTICLES`], or more than
 /// the available memory at [`BYTES_PER_PARTICLE`] each. `Err` carries the message.
 pub fn check_particle_count(s: &Scenario, memory: Option<f64>) -> Result<(), String> {
-    let total: f64 =
-        s.particles.iter().map(particle_upper_bound).sum::<f64>() + s.bodies.len() as f64;
+    let counts: Vec<f64> = s.particles.iter().map(particle_upper_bound).collect();
+    let total: f64 = counts.iter().sum::<f64>() + s.bodies.len() as f64;
+    // the generator that asks for the most, named by the fields that set its count
+    let culprit = counts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, n)| {
+            let (field, how) = match s.particles[k] {
+                ParticleSpec::ColumnarCoating { .. } => {
+                    ("length", "length × height over the smallest disc's area")
+                }
+                ParticleSpec::Single { .. } => ("position", "one disc"),
+                _ => ("columns", "columns × rows"),
+            };
+            format!("particles[{k}].{field} ({how}: {n:.3e} discs): ")
+        })
+        .unwrap_or_default();
     if total > MAX_PARTICLES {
         return Err(format!(
-            "the particles ask for {total:.3e} discs, above the limit of {MAX_PARTICLES:.0e} per scenario"
+            "{culprit}the scenario asks for {total:.3e} discs, above the limit of {MAX_PARTICLES:.0e} per scenario"
         ));
     }
     if let Some(bytes) = memory {
         let need = total * BYTES_PER_PARTICLE;
         if need > bytes {
             return Err(format!(
-                "the particles ask for {total:.3e} discs, about {:.1} GiB at {BYTES_PER_PARTICLE} B each, but {:.1} GiB of memory is available",
+                "{culprit}the scenario asks for {total:.3e} discs, about {:.1} GiB at {BYTES_PER_PARTICLE} B each, but {:.1} GiB of memory is available (a length in the wrong unit?)",
                 need / 1073741824.0,
                 bytes / 1073741824.0
             ));

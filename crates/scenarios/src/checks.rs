@@ -1,0 +1,179 @@
+//! Load-time checks of a scenario that its types cannot express: every number a drive, the
+//! domain or the recording takes finite and in range, path times increasing, names unique,
+//! one law per pair, no wall through the particles. Each failure names the field and says
+//! what would be valid; a scenario that passes cannot fail later with a wrong cause.
+
+use crate::build::Ctx;
+use crate::error::ScenarioError;
+use crate::spec::{DomainSpec, PairGroups, Scenario};
+use tribodem_core::{Drive, WallShape};
+use tribodem_geometry::Vector;
+
+/// Finite numbers in every drive, and path points in increasing time.
+pub(crate) fn drive_numbers(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError> {
+    let finite = |v: Vector, field: &str| {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(ctx.invalid(
+                format!("{path}.{field}"),
+                format!("{v:?}"),
+                "must be finite",
+            ))
+        }
+    };
+    match drive {
+        Drive::Velocity {
+            velocity,
+            angular_velocity,
+        } => {
+            finite(*velocity, "velocity")?;
+            if !angular_velocity.is_finite() {
+                return Err(ctx.invalid(
+                    format!("{path}.angular_velocity"),
+                    angular_velocity,
+                    "must be finite (rad/s)",
+                ));
+            }
+            Ok(())
+        }
+        Drive::Force { force } => finite(*force, "force"),
+        Drive::Path { points } => {
+            if points.is_empty() {
+                return Err(ctx.invalid(
+                    format!("{path}.points"),
+                    "[]",
+                    "a path needs at least one (time, (x, y)) point",
+                ));
+            }
+            for (k, (t, x)) in points.iter().enumerate() {
+                if !t.is_finite() || *t < 0.0 {
+                    return Err(ctx.invalid(
+                        format!("{path}.points[{k}].0"),
+                        t,
+                        "a path time is finite and ≥ 0 (s from the stage's start)",
+                    ));
+                }
+                finite(*x, &format!("points[{k}].1"))?;
+                if k > 0 && *t <= points[k - 1].0 {
+                    return Err(ctx.invalid(
+                        format!("{path}.points[{k}].0"),
+                        t,
+                        format!(
+                            "path times must increase: {t} s follows {} s (the body would jump)",
+                            points[k - 1].0
+                        ),
+                    ));
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// An explicit domain is a finite box with min < max on both axes.
+pub(crate) fn domain(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    if let DomainSpec::Box { min, max } = s.domain {
+        if !(min.is_finite() && max.is_finite() && min.x < max.x && min.y < max.y) {
+            return Err(ctx.invalid(
+                "domain",
+                format!("min {min:?}, max {max:?}"),
+                "an explicit domain needs finite corners with min < max along x and y",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A frame interval of at least one step.
+pub(crate) fn recording(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    if s.recording.state_interval == 0 {
+        return Err(ctx.invalid(
+            "recording.state_interval",
+            0,
+            "the steps between particle frames must be ≥ 1",
+        ));
+    }
+    if s.recording.restart_interval == Some(0) {
+        return Err(ctx.invalid(
+            "recording.restart_interval",
+            0,
+            "the steps between full-state records must be ≥ 1 (leave it out for 10 × state_interval)",
+        ));
+    }
+    Ok(())
+}
+
+/// Unique body names: each records on `/bodies/NAME`.
+pub(crate) fn unique_body_names(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    for (k, b) in s.bodies.iter().enumerate() {
+        if let Some(j) = s.bodies[..k].iter().position(|o| o.name == b.name) {
+            return Err(ctx.inconsistent(format!(
+                "bodies[{j}] and bodies[{k}] share the name `{}`: each body records on /bodies/NAME, give them different names",
+                b.name
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// One law per pair of materials and groups: a second one would silently replace the
+/// first, and its time step limit with it.
+pub(crate) fn unique_laws(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    let key = |pair: &(String, String), between: PairGroups| {
+        let (a, b) = if pair.0 <= pair.1 {
+            (pair.0.clone(), pair.1.clone())
+        } else {
+            (pair.1.clone(), pair.0.clone())
+        };
+        (a, b, between)
+    };
+    for (k, law) in s.laws.iter().enumerate() {
+        let this = key(&law.pair, law.between);
+        if let Some(j) = s.laws[..k]
+            .iter()
+            .position(|o| key(&o.pair, o.between) == this)
+        {
+            return Err(ctx.inconsistent(format!(
+                "laws[{j}] and laws[{k}] are both for ({}, {}) between `{}`: keep one of them",
+                this.0,
+                this.1,
+                this.2.name()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// No particle starts inside a wall's material side by more than half its radius (the
+/// initial-overlap rule for particle pairs): a wall placed through a bed would push the
+/// particles out with energy from nothing.
+pub(crate) fn wall_overlaps(
+    s: &Scenario,
+    positions: &[Vector],
+    radii: &[f64],
+    ctx: &Ctx,
+) -> Result<(), ScenarioError> {
+    for w in &s.walls {
+        for (i, (x, r)) in positions.iter().zip(radii).enumerate() {
+            let gap = match w.shape {
+                WallShape::HalfPlane { point, normal } => (*x - point).dot(normal),
+                WallShape::Segment { start, end } => {
+                    let d = end - start;
+                    let t = ((*x - start).dot(d) / d.length_squared()).clamp(0.0, 1.0);
+                    (*x - (start + d * t)).length()
+                }
+            };
+            let overlap = r - gap;
+            if overlap > 0.5 * r {
+                return Err(ctx.inconsistent(format!(
+                    "particle {i} at ({:.4e}, {:.4e}) m starts {overlap:.3e} m into wall `{}`, more than half its radius {r:.3e} m; \
+                     move the wall or the particles (a wall through the bed would push them out with energy from nothing)",
+                    x.x, x.y, w.name
+                )));
+            }
+        }
+    }
+    Ok(())
+}
