@@ -97,6 +97,16 @@ fn print_summary(file: &Path, rec: &Recording) {
         );
     }
     let frames: Vec<&tribodem_io::RecordedMessage> = rec.topic("/particles").collect();
+    let undecodable = frames
+        .iter()
+        .filter(|m| ParticleFrame::from_json(&m.data).is_err())
+        .count();
+    if undecodable > 0 {
+        crate::outln!(
+            "warning: {undecodable} of {} particle frames do not decode (render and replay leave them out)",
+            frames.len()
+        );
+    }
     if let (Some(first), Some(last)) = (frames.first(), frames.last()) {
         if let (Ok(a), Ok(b)) = (
             ParticleFrame::from_json(&first.data),

@@ -80,14 +80,17 @@ fn python_mcap_reads_the_recording_with_foxglove_schema() {
     );
 }
 
-/// A run killed with SIGKILL mid-way is read back to its last complete chunk, by
+/// A run killed with SIGKILL mid-way leaves its recording in `OUT.partial` (the target is
+/// only ever replaced by a finished file), read back to its last complete chunk by
 /// `tribodem inspect` and by Python's `mcap`.
 #[test]
 fn killed_run_is_readable_to_its_last_chunk() {
     let dir = scratch("kill");
-    let out = dir.join("killed.mcap");
+    let target = dir.join("killed.mcap");
+    std::fs::write(&target, "an older recording").unwrap();
+    let out = tribodem_io::atomic::partial_path(&target);
     let mut child = std::process::Command::new(bin())
-        .args(["run", "--out", out.to_str().unwrap(), "-q"])
+        .args(["run", "--out", target.to_str().unwrap(), "-q"])
         .spawn()
         .unwrap();
     // wait until a few chunks are on disk, then kill
@@ -98,6 +101,10 @@ fn killed_run_is_readable_to_its_last_chunk() {
     }
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        "an older recording"
+    );
     let rec = read(&out).unwrap();
     assert!(
         matches!(rec.status, Some(ReadStatus::Truncated { .. })),

@@ -105,12 +105,15 @@ impl Recorder {
 
     /// Write the summary and close the file.
     pub fn finish(&mut self) -> Result<(), String> {
-        if let Some(mut w) = self.writer.take() {
-            w.finish().map_err(|e| e.to_string())?;
-        }
-        match &self.error {
-            Some(e) => Err(e.clone()),
+        let finished = match self.writer.take() {
+            Some(mut w) => w.finish().map_err(|e| e.to_string()),
             None => Ok(()),
+        };
+        // the first failure names the cause (a full disk); later ones only say that the
+        // writer failed before
+        match (&self.error, finished) {
+            (Some(e), _) => Err(e.clone()),
+            (None, r) => r,
         }
     }
 }

@@ -435,6 +435,7 @@ fn diagnose_model(
         parameters_at_bounds(baseline, final_fit)
             .into_iter()
             .map(|p| format!("{p}: poorly constrained beside the mechanisms found"))
+            .chain(few_effective_samples(n_eff, n, tau))
             .collect()
     };
     let mut verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
@@ -500,10 +501,20 @@ fn parameters_at_bounds(baseline: &CandidateFit, fit: &CandidateFit) -> Vec<Stri
         .collect()
 }
 
-/// Why the fits cannot support a verdict, if they cannot: too few effective samples, or a
-/// verdict of "the baseline explains it" from a baseline fitted onto its bounds (it does
-/// not describe the data; a mechanism found beside such a parameter is reported with a
-/// warning instead).
+/// Too few effective samples to tell a mechanism from the noise, said as a sentence.
+fn few_effective_samples(n_eff: f64, n: f64, tau: f64) -> Option<String> {
+    use crate::degenerate::MIN_EFFECTIVE_SAMPLES;
+    (n_eff < MIN_EFFECTIVE_SAMPLES).then(|| {
+        format!(
+            "only {n_eff:.0} effective samples ({n:.0} samples, noise correlated over {tau:.0}); at least {MIN_EFFECTIVE_SAMPLES} are needed to tell a mechanism from the noise"
+        )
+    })
+}
+
+/// Why the fits cannot support a verdict of "the baseline explains it", if they cannot:
+/// too few effective samples, or a baseline fitted onto its bounds (it does not describe
+/// the data). A mechanism found despite them has passed the criterion on the effective
+/// sample size, and is reported with a warning instead.
 fn refusal(
     baseline: &CandidateFit,
     final_fit: &CandidateFit,
@@ -511,13 +522,10 @@ fn refusal(
     n: f64,
     tau: f64,
 ) -> Option<String> {
-    use crate::degenerate::MIN_EFFECTIVE_SAMPLES;
-    if n_eff < MIN_EFFECTIVE_SAMPLES {
-        return Some(format!(
-            "only {n_eff:.0} effective samples ({n:.0} samples, noise correlated over {tau:.0}); at least {MIN_EFFECTIVE_SAMPLES} are needed to tell a mechanism from the noise"
-        ));
-    }
     if final_fit.set.is_empty() {
+        if let Some(few) = few_effective_samples(n_eff, n, tau) {
+            return Some(few);
+        }
         if let Some(first) = parameters_at_bounds(baseline, final_fit).first() {
             return Some(format!(
                 "{first}: the baseline model does not describe this recording"

@@ -180,7 +180,15 @@ impl RecordingWriter {
     /// Write the summary and footer and move the file onto its target. Further writes fail.
     pub fn finish(&mut self) -> Result<(), IoError> {
         if let Some(mut inner) = self.inner.take() {
-            inner.finish().map_err(|e| mcap_err(&self.path, e))?;
+            inner.finish().map_err(|e| {
+                mcap_err(
+                    &self.path,
+                    format!(
+                        "{e}; what was written stays in {} (read to its last complete chunk)",
+                        self.partial.display()
+                    ),
+                )
+            })?;
             drop(inner);
             std::fs::rename(&self.partial, &self.target).map_err(|source| IoError::File {
                 path: self.path.clone(),

@@ -74,7 +74,7 @@ impl Ctx<'_> {
         ScenarioError::Invalid {
             file: self.file.to_owned(),
             path: path.into(),
-            value: value.to_string(),
+            value: readable_number(value.to_string()),
             reason: reason.into(),
         }
     }
@@ -83,6 +83,15 @@ impl Ctx<'_> {
             file: self.file.to_owned(),
             message: message.into(),
         }
+    }
+}
+
+/// A number as a person reads it: a long decimal form (`1e308` is 309 digits in Rust's
+/// `Display`) in scientific notation; anything else as it was.
+fn readable_number(text: String) -> String {
+    match text.parse::<f64>() {
+        Ok(v) if text.len() > 16 => format!("{v:e}"),
+        _ => text,
     }
 }
 
@@ -1013,6 +1022,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         return Err(ctx.inconsistent("`stages` is empty: give at least one stage, e.g. `stages: [(name: \"run\", steps: 1000)]`"));
     }
     let table = materials(s, &ctx)?;
+    crate::checks::generator_origins(s, &ctx)?;
     crate::limits::check_particle_count(s, crate::limits::available_memory())
         .map_err(|m| ctx.inconsistent(m))?;
     let mut seeds = particle_seeds(s, &table, &ctx)?;

@@ -5,7 +5,7 @@
 
 use crate::build::Ctx;
 use crate::error::ScenarioError;
-use crate::spec::{DomainSpec, PairGroups, Scenario};
+use crate::spec::{DomainSpec, PairGroups, ParticleSpec, Scenario};
 use tribodem_core::{Drive, WallShape};
 use tribodem_geometry::Vector;
 
@@ -70,6 +70,26 @@ pub(crate) fn drive_numbers(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), 
         }
         _ => Ok(()),
     }
+}
+
+/// Finite origins of the particle generators (a NaN origin makes every particle NaN).
+pub(crate) fn generator_origins(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    for (k, p) in s.particles.iter().enumerate() {
+        let origin = match p {
+            ParticleSpec::JitteredLattice { origin, .. }
+            | ParticleSpec::HexagonalLattice { origin, .. }
+            | ParticleSpec::ColumnarCoating { origin, .. } => *origin,
+            ParticleSpec::Single { .. } => continue,
+        };
+        if !origin.is_finite() {
+            return Err(ctx.invalid(
+                format!("particles[{k}].origin"),
+                format!("{origin:?}"),
+                "must be finite (m)",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// An explicit domain is a finite box with min < max on both axes.

@@ -94,7 +94,7 @@ mod tests {
 
     fn lattice(columns: u32, rows: u32) -> Scenario {
         let text = format!(
-            r#"Scenario(name: "x", shape: disc(thickness: 1e-3), time_step: 1e-6,
+            r#"Scenario(name: "x", shape: disc(thickness: 1e-3), time_step: 1e-6, skin: 1e-4,
             materials: [(name: "a", youngs_modulus: 1e9, poisson_ratio: 0.3, density: 1000.0)],
             laws: [], particles: [jittered_lattice(origin: (0.0, 0.0), columns: {columns}, rows: {rows},
             spacing: 1e-3, diameter: (5e-4, 8e-4), material: "a")], stages: [(name: "s", steps: 1)])"#
