@@ -481,7 +481,14 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         }
     }
     if let Err(e) = finish {
-        anyhow::bail!("the recording could not be completed: {e}");
+        let kept = out.as_deref().map(tribodem_io::atomic::partial_path);
+        let kept = kept.filter(|p| p.exists()).map_or(String::new(), |p| {
+            format!(
+                "; what was written is in {} (readable to its last complete chunk)",
+                p.display()
+            )
+        });
+        anyhow::bail!("the recording could not be completed: {e}{kept}");
     }
     if let Some(dir) = &args.report {
         match &out {

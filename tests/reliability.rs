@@ -478,3 +478,76 @@ fn csv_quirks_are_read_or_refused_without_echoing_foreign_files() {
     assert!(!e.contains("root:x"), "{e}");
     assert!(e.contains("not a header"), "{e}");
 }
+
+/// A small file system that fills up (a 256 kB tmpfs), unmounted when dropped; `None` where
+/// it cannot be mounted (not root, or no mount in this container).
+struct TinyDisk(std::path::PathBuf);
+
+impl TinyDisk {
+    fn mount(name: &str) -> Option<TinyDisk> {
+        let dir = scratch(name).join("disk");
+        std::fs::create_dir_all(&dir).ok()?;
+        let ok = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", "size=256k", "tmpfs"])
+            .arg(&dir)
+            .stderr(Stdio::null())
+            .status()
+            .ok()?
+            .success();
+        ok.then_some(TinyDisk(dir))
+    }
+}
+
+impl Drop for TinyDisk {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+#[test]
+fn a_full_disk_names_its_cause_and_keeps_what_was_written() {
+    let Some(disk) = TinyDisk::mount("enospc") else {
+        eprintln!("skipped: a small tmpfs cannot be mounted here (needs root)");
+        return;
+    };
+    let dir = scratch("enospc-in");
+    let scenario = write(
+        &dir,
+        "s.ron",
+        &SMALL
+            .replace("state_interval: 100", "state_interval: 1")
+            .replace("steps: 2000", "steps: 200000"),
+    );
+    let out = disk.0.join("r.mcap");
+    let o = tribodem(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    let t = no_panic(&o);
+    assert_ne!(o.status.code(), Some(0), "{t}");
+    assert!(t.contains("No space left on device"), "{t}");
+    assert!(!t.contains("after a write method failed"), "{t}");
+    let partial = tribodem_io::atomic::partial_path(&out);
+    assert!(t.contains(partial.to_str().unwrap()), "{t}");
+    let rec = tribodem_io::read(&partial).unwrap();
+    assert!(!rec.messages.is_empty());
+    // a JSON output onto the full disk: an error with the cause, no half-written file
+    let json = disk.0.join("s.json");
+    let o = tribodem(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--no-record",
+        "--steps",
+        "10",
+        "--json",
+        json.to_str().unwrap(),
+        "-q",
+    ]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("No space left on device"), "{t}");
+    assert!(!json.exists() && !tribodem_io::atomic::partial_path(&json).exists());
+}

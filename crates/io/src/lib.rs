@@ -29,12 +29,14 @@ pub use write::{RecordingMetadata, RecordingWriter, WriterOptions};
 #[derive(Debug, thiserror::Error)]
 pub enum IoError {
     /// File system error, with the path.
-    #[error("{path}: {source}")]
+    // the cause is part of the message, not a `source`: a reporter that prints the chain
+    // (anyhow's `{:#}`) would print it twice
+    #[error("{path}: {cause}")]
     File {
         /// Path involved.
         path: String,
         /// Cause.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// MCAP encoding or decoding error.
     #[error("{path}: MCAP error: {message}")]

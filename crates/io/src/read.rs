@@ -96,9 +96,9 @@ impl Recording {
 /// that length has been checked against the file's size.
 pub fn read(path: &Path) -> Result<Recording, IoError> {
     let p = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| IoError::File {
+    let bytes = std::fs::read(path).map_err(|cause| IoError::File {
         path: p.clone(),
-        source,
+        cause,
     })?;
     read_bytes(&bytes).map_err(|message| IoError::Mcap { path: p, message })
 }
@@ -190,6 +190,13 @@ fn record_at(bytes: &[u8], at: usize) -> Result<(u8, &[u8], usize), String> {
         .ok_or("the file ends inside a record header")?;
     let len = u64::from_le_bytes(head[1..9].try_into().expect("8 bytes"));
     let left = (bytes.len() - at - 9) as u64;
+    if len == u64::MAX {
+        // the writer puts this placeholder in and the length once the record is complete
+        return Err(format!(
+            "a record (opcode {:#04x}) whose writing never finished ({left} bytes of it remain)",
+            head[0]
+        ));
+    }
     if len > left {
         return Err(format!(
             "a record (opcode {:#04x}) claims {len} bytes, but only {left} remain",

@@ -56,11 +56,24 @@ pub struct RecordingWriter {
     sequence: u32,
 }
 
+/// An MCAP error with its causes: the crate's I/O error says only "I/O error from
+/// writing", its source says "No space left on device".
 fn mcap_err(path: &str, e: impl std::fmt::Display) -> IoError {
     IoError::Mcap {
         path: path.to_owned(),
         message: e.to_string(),
     }
+}
+
+fn mcap_chain(path: &str, e: &mcap::McapError) -> IoError {
+    let mut message = e.to_string();
+    let mut cause = std::error::Error::source(e);
+    while let Some(c) = cause {
+        message.push_str(": ");
+        message.push_str(&c.to_string());
+        cause = c.source();
+    }
+    mcap_err(path, message)
 }
 
 impl RecordingWriter {
@@ -72,9 +85,9 @@ impl RecordingWriter {
     ) -> Result<Self, IoError> {
         let p = path.display().to_string();
         let partial = crate::atomic::partial_path(path);
-        let file = File::create(&partial).map_err(|source| IoError::File {
+        let file = File::create(&partial).map_err(|cause| IoError::File {
             path: partial.display().to_string(),
-            source,
+            cause,
         })?;
         let compression = options.compress.then_some(mcap::Compression::Zstd);
         let mut inner = mcap::WriteOptions::new()
@@ -88,7 +101,7 @@ impl RecordingWriter {
             .profile("")
             .library(format!("tribodem {}", metadata.tool_version))
             .create(file)
-            .map_err(|e| mcap_err(&p, e))?;
+            .map_err(|e| mcap_chain(&p, &e))?;
         let mut record = BTreeMap::new();
         record.insert("scenario".into(), metadata.scenario.clone());
         record.insert("scenario_source".into(), metadata.scenario_source.clone());
@@ -102,7 +115,7 @@ impl RecordingWriter {
                 name: "tribodem".into(),
                 metadata: record,
             })
-            .map_err(|e| mcap_err(&p, e))?;
+            .map_err(|e| mcap_chain(&p, &e))?;
         let mut writer = Self {
             path: p,
             target: path.to_path_buf(),
@@ -130,10 +143,10 @@ impl RecordingWriter {
         let inner = self.inner.as_mut().ok_or_else(|| finished(&self.path))?;
         let schema = inner
             .add_schema(schema_name, "jsonschema", json_schema.as_bytes())
-            .map_err(|e| mcap_err(&self.path, e))?;
+            .map_err(|e| mcap_chain(&self.path, &e))?;
         let id = inner
             .add_channel(schema, topic, "json", &BTreeMap::new())
-            .map_err(|e| mcap_err(&self.path, e))?;
+            .map_err(|e| mcap_chain(&self.path, &e))?;
         self.channels.insert(topic.to_owned(), id);
         Ok(())
     }
@@ -160,7 +173,7 @@ impl RecordingWriter {
                 },
                 data,
             )
-            .map_err(|e| mcap_err(&self.path, e))?;
+            .map_err(|e| mcap_chain(&self.path, &e))?;
         self.sequence = self.sequence.wrapping_add(1);
         self.wrote_message = true;
         Ok(())
@@ -174,7 +187,7 @@ impl RecordingWriter {
     /// Finish the current chunk and push it to the file.
     pub fn flush(&mut self) -> Result<(), IoError> {
         let inner = self.inner.as_mut().ok_or_else(|| finished(&self.path))?;
-        inner.flush().map_err(|e| mcap_err(&self.path, e))
+        inner.flush().map_err(|e| mcap_chain(&self.path, &e))
     }
 
     /// Write the summary and footer and move the file onto its target. Further writes fail.
@@ -190,9 +203,9 @@ impl RecordingWriter {
                 )
             })?;
             drop(inner);
-            std::fs::rename(&self.partial, &self.target).map_err(|source| IoError::File {
+            std::fs::rename(&self.partial, &self.target).map_err(|cause| IoError::File {
                 path: self.path.clone(),
-                source,
+                cause,
             })?;
         }
         Ok(())
