@@ -109,6 +109,38 @@ pub fn load_scenario(arg: Option<&str>) -> Result<(String, String)> {
     }
 }
 
+/// Kinetic energy of the particles as the scenario sets them moving (J): the budget's
+/// starting value, since the first gather books no external work for it.
+fn initial_kinetic_energy(world: &mut bevy_ecs::world::World) -> f64 {
+    let mut q = world.query::<(
+        &tribodem_core::Mass,
+        &tribodem_core::MomentOfInertia,
+        &tribodem_core::Velocity,
+        &tribodem_core::AngularVelocity,
+    )>();
+    q.iter(world)
+        .map(|(m, i, v, w)| 0.5 * m.0 * v.0.length_squared() + 0.5 * i.0 * w.0 * w.0)
+        .filter(|e| e.is_finite())
+        .sum()
+}
+
+/// Largest energy-balance error (of the largest energy seen) a run may end with unremarked:
+/// the blow-up check's tolerance.
+pub const ENERGY_BALANCE_WARNING: f64 = 0.1;
+
+/// A warning when the energy budget ends off balance: energy that came from nothing (a law
+/// that creates it, a time step too large for a slow drift) or that the initial state held
+/// (particles placed overlapping release it). The blow-up check watches the drift from the
+/// first step; this also catches what was there from the start.
+pub fn energy_warning(balance_error: f64) -> Option<String> {
+    (balance_error.abs() > ENERGY_BALANCE_WARNING).then(|| {
+        format!(
+            "the energy budget ends off balance by {:.1} % of the largest energy seen: energy created by the model or held by the initial state (overlapping particles); check the time step and the initial overlaps before trusting the energies",
+            100.0 * balance_error
+        )
+    })
+}
+
 /// A file name made of a scenario name: letters, digits, `-`, `_` and inner dots kept,
 /// anything else (path separators, `..`) replaced by `_`, so that a name such as
 /// `"../../x"` or `"/etc/x"` cannot write outside the current folder; `run` when empty.
@@ -185,6 +217,9 @@ pub struct Summary {
     pub critical_mode: String,
     pub rayleigh_time_step: Option<f64>,
     pub energy: EnergySummary,
+    /// What a reader of these numbers should know (an energy budget that does not balance).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     pub bodies: Vec<BodySummary>,
     pub recording: Option<String>,
     /// Per-cycle wear numbers of a `wear` measurement.
@@ -223,6 +258,8 @@ pub struct EnergySummary {
     pub local_damping: f64,
     pub bond_failure: f64,
     pub external_work: f64,
+    /// (kinetic + stored + dissipated − external work − initial kinetic energy) / the
+    /// largest energy magnitude: energy created (> 0) or lost (< 0) by the numerics.
     pub balance_error: f64,
 }
 
@@ -329,6 +366,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         );
     }
     sim.interrupt = crate::interrupt::flag();
+    let initial_energy = initial_kinetic_energy(&mut sim.world);
     tribodem_solvers::explicit::record_initial_state(&mut sim.world);
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -413,8 +451,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             local_damping: ledger.local_damping,
             bond_failure: ledger.bond_failure,
             external_work: ledger.external_work,
-            balance_error: ledger.balance() / scale,
+            balance_error: (ledger.balance() - initial_energy) / scale,
         },
+        warnings: energy_warning((ledger.balance() - initial_energy) / scale)
+            .into_iter()
+            .collect(),
         bodies,
         recording: out.as_ref().map(|p| p.display().to_string()),
         cycles: experiment
@@ -441,6 +482,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     };
     if let Some(path) = &args.json {
         tribodem_io::write_atomic(path, serde_json::to_string_pretty(&summary)?)?;
+    }
+    for w in &summary.warnings {
+        eprintln!("warning: {w}");
     }
     if !args.quiet {
         eprintln!(

@@ -551,3 +551,54 @@ fn a_full_disk_names_its_cause_and_keeps_what_was_written() {
     assert!(t.contains("No space left on device"), "{t}");
     assert!(!json.exists() && !tribodem_io::atomic::partial_path(&json).exists());
 }
+
+/// Energy held by an initial overlap (allowed up to half a radius) and released by the run
+/// is energy from nothing for the budget: the summary says so instead of a clean bill.
+#[test]
+fn energy_from_an_overlapping_start_is_flagged() {
+    let dir = scratch("overlap-energy");
+    let overlapping = SMALL.replace(
+        "particles: [single(position: (0.0, 0.02), radius: 0.01, material: \"a\", velocity: (0.0, -1.0))]",
+        "particles: [single(position: (0.0, 0.05), radius: 0.01, material: \"a\"), single(position: (0.016, 0.05), radius: 0.01, material: \"a\")]",
+    );
+    let s = write(&dir, "s.ron", &overlapping);
+    let json = dir.join("s.json");
+    let o = tribodem(&[
+        "run",
+        s.to_str().unwrap(),
+        "--no-record",
+        "--json",
+        json.to_str().unwrap(),
+        "-q",
+    ]);
+    let t = no_panic(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(t.contains("energy budget ends off balance"), "{t}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(
+        summary["energy"]["balance_error"].as_f64().unwrap() > 0.5,
+        "{summary}"
+    );
+    assert_eq!(summary["warnings"].as_array().map(Vec::len), Some(1));
+    // a start with velocities but no overlap balances: the initial kinetic energy is the
+    // budget's starting value, not an error
+    let json2 = dir.join("moving.json");
+    let s2 = write(&dir, "moving.ron", SMALL);
+    let o = tribodem(&[
+        "run",
+        s2.to_str().unwrap(),
+        "--no-record",
+        "--json",
+        json2.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json2).unwrap()).unwrap();
+    assert!(
+        summary["energy"]["balance_error"].as_f64().unwrap().abs() < 0.01,
+        "{summary}"
+    );
+    assert!(summary.get("warnings").is_none(), "{summary}");
+}
