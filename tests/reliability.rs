@@ -534,6 +534,10 @@ fn a_full_disk_names_its_cause_and_keeps_what_was_written() {
     assert!(t.contains(partial.to_str().unwrap()), "{t}");
     let rec = tribodem_io::read(&partial).unwrap();
     assert!(!rec.messages.is_empty());
+    let o = tribodem(&["inspect", partial.to_str().unwrap()]);
+    let t = no_panic(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(!t.contains("18446744073709551615"), "{t}");
     // a JSON output onto the full disk: an error with the cause, no half-written file
     let json = disk.0.join("s.json");
     let o = tribodem(&[
@@ -601,4 +605,206 @@ fn energy_from_an_overlapping_start_is_flagged() {
         "{summary}"
     );
     assert!(summary.get("warnings").is_none(), "{summary}");
+}
+
+/// Copy a recording message by message, changing the messages `edit` is given (topic,
+/// payload): a tampered file whose chunks are all valid.
+fn rewrite(from: &Path, to: &Path, mut edit: impl FnMut(&str, &[u8]) -> Option<Vec<u8>>) {
+    let rec = tribodem_io::read(from).unwrap();
+    let m = &rec.metadata;
+    let meta = tribodem_io::RecordingMetadata {
+        scenario: m["scenario"].clone(),
+        scenario_source: m["scenario_source"].clone(),
+        tool_version: m["tool_version"].clone(),
+        seed: m["seed"].parse().unwrap(),
+        extra: [("steps".to_string(), m["steps"].clone())].into(),
+    };
+    let mut w = tribodem_io::RecordingWriter::create(to, &meta, Default::default()).unwrap();
+    for (topic, schema) in &rec.channels {
+        w.add_channel(topic, schema, "{}").unwrap();
+    }
+    for msg in &rec.messages {
+        let data = edit(&msg.topic, &msg.data).unwrap_or_else(|| msg.data.clone());
+        w.write(&msg.topic, msg.log_time as f64 * 1e-9, &data)
+            .unwrap();
+    }
+    w.finish().unwrap();
+}
+
+#[test]
+fn verify_checks_every_channel() {
+    let dir = scratch("verify");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    let same = dir.join("same.mcap");
+    rewrite(&rec, &same, |_, _| None);
+    let o = tribodem(&["replay", same.to_str().unwrap(), "--verify"]);
+    assert!(o.status.success(), "{}", text(&o));
+    // one scalar changed in the middle of the run
+    let mut k = 0;
+    let tampered = dir.join("tampered.mcap");
+    rewrite(&rec, &tampered, |topic, data| {
+        (topic == "/scalars").then(|| {
+            k += 1;
+            if k == 1000 {
+                let mut v: serde_json::Value = serde_json::from_slice(data).unwrap();
+                v["tampered"] = serde_json::json!(1.0);
+                serde_json::to_vec(&v).unwrap()
+            } else {
+                data.to_vec()
+            }
+        })
+    });
+    let o = tribodem(&["replay", tampered.to_str().unwrap(), "--verify"]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("/scalars") && t.contains("differs"), "{t}");
+}
+
+#[test]
+fn undecodable_and_non_finite_frames_are_reported() {
+    let dir = scratch("frames");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    let mut k = 0;
+    let bad = dir.join("bad.mcap");
+    rewrite(&rec, &bad, |topic, data| {
+        (topic == "/particles").then(|| {
+            k += 1;
+            match k {
+                3 => b"{\"not\": \"a frame\"}".to_vec(),
+                5 => {
+                    let mut f = tribodem_io::ParticleFrame::from_json(data).unwrap();
+                    f.rows[0][1] = f64::NAN;
+                    f.to_json()
+                }
+                _ => data.to_vec(),
+            }
+        })
+    });
+    let o = tribodem(&["inspect", bad.to_str().unwrap()]);
+    let t = no_panic(&o);
+    assert!(t.contains("1 of") && t.contains("do not decode"), "{t}");
+    let o = tribodem(&[
+        "render",
+        bad.to_str().unwrap(),
+        "--every",
+        "1",
+        "--out",
+        dir.join("f").to_str().unwrap(),
+    ]);
+    let t = no_panic(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(t.contains("does not decode"), "{t}");
+    assert!(t.contains("non-finite position"), "{t}");
+}
+
+#[test]
+fn render_into_a_closed_pipe_still_renders_every_frame() {
+    let dir = scratch("render-pipe");
+    let scenario = write(&dir, "s.ron", SMALL);
+    let rec = dir.join("r.mcap");
+    record(&scenario, &rec);
+    let frames = dir.join("f");
+    let mut child = Command::new(bin())
+        .args([
+            "render",
+            rec.to_str().unwrap(),
+            "--every",
+            "1",
+            "--width",
+            "300",
+        ])
+        .args(["--out", frames.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && !err.contains("panicked"), "{err}");
+    let expected = tribodem_io::read(&rec).unwrap().topic("/particles").count();
+    assert_eq!(std::fs::read_dir(&frames).unwrap().count(), expected);
+}
+
+#[test]
+fn diagnose_to_a_full_stdout_fails() {
+    if !Path::new("/dev/full").exists() {
+        eprintln!("skipped: no /dev/full");
+        return;
+    }
+    let dir = scratch("diagnose-full");
+    let o = tribodem(&[
+        "diagnose-bench",
+        "--count",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let case = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path().join("case.ron"))
+        .find(|p| p.to_string_lossy().contains("indentation"))
+        .unwrap();
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(bin())
+        .arg("diagnose")
+        .arg(&case)
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("No space left on device"), "{err}");
+}
+
+#[test]
+fn messages_are_readable() {
+    // a 1e308 time step is written in scientific notation, not in 309 digits
+    let dir = scratch("messages");
+    let s = write(
+        &dir,
+        "s.ron",
+        &SMALL.replace("time_step: 1e-6", "time_step: 1e308"),
+    );
+    let o = tribodem(&["run", s.to_str().unwrap(), "--no-record", "-q"]);
+    let t = no_panic(&o);
+    assert!(
+        t.contains("1e308") && !t.contains("100000000000000000000"),
+        "{t}"
+    );
+    // an OS error once
+    let o = tribodem(&["inspect", dir.join("missing.mcap").to_str().unwrap()]);
+    let t = no_panic(&o);
+    assert_eq!(t.matches("No such file").count(), 1, "{t}");
+    // a NaN generator origin is named
+    let nan = SMALL.replace(
+        "particles: [single(position: (0.0, 0.02), radius: 0.01, material: \"a\", velocity: (0.0, -1.0))]",
+        "particles: [jittered_lattice(origin: (NaN, 0.1), columns: 2, rows: 2, spacing: 0.03, diameter: (0.01, 0.02), material: \"a\")]",
+    );
+    refused_scenario("nan-origin", &nan, &["particles[0].origin", "finite"]);
+    // sweep with nothing to run
+    let o = tribodem(&["sweep", s.to_str().unwrap(), "--cycles", "0"]);
+    let t = no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(t.contains("--cycles 0"), "{t}");
+}
+
+#[test]
+fn lab_recordings_beyond_the_sample_limit_are_refused() {
+    let limit = tribodem_diagnose::samples::MAX_SAMPLES;
+    let mut text = String::with_capacity(8 * (limit + 2));
+    text.push_str("time_s,depth_m,force_N\n");
+    for k in 0..=limit {
+        text.push_str(&format!("{k},0,0\n"));
+    }
+    let e = tribodem_diagnose::samples::parse_csv(&text, Path::new("huge.csv")).unwrap_err();
+    assert!(e.contains("more than 1000000 samples"), "{e}");
 }
