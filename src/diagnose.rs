@@ -9,7 +9,9 @@ use tribodem_diagnose::Diagnosis;
 /// Arguments of `tribodem diagnose`.
 #[derive(Args, Debug)]
 pub struct DiagnoseArgs {
-    /// The case file (case.ron): experiment, instrument, materials, baseline and data file.
+    /// The case file (case.ron): experiment, instrument, materials, baseline and data file;
+    /// or a folder, whose every case (`case.ron` in it or below it, other `.ron` files in
+    /// it) is diagnosed in turn, with one summary (a failing case never stops the batch).
     pub case: PathBuf,
     /// Write the diagnosis as JSON.
     #[arg(long)]
@@ -91,6 +93,9 @@ pub fn diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
     if !args.case.exists() {
         bail!("{}: no such case file", args.case.display());
     }
+    if args.case.is_dir() {
+        return batch(&args);
+    }
     let d = match &args.simulation {
         Some(recording) => {
             crate::simulated::diagnose_against(&args.case, recording, args.body.as_deref())?
@@ -107,6 +112,125 @@ pub fn diagnose(args: DiagnoseArgs) -> Result<ExitCode> {
         crate::outln!("wrote {}", dir.join("index.html").display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `tribodem diagnose DIR`: every case of a folder, a line each, then the summary.
+fn batch(args: &DiagnoseArgs) -> Result<ExitCode> {
+    use tribodem_diagnose::batch;
+    if args.simulation.is_some() {
+        bail!("--simulation compares one case with one run; give a case file, not a folder");
+    }
+    let cases = batch::case_files(&args.case)
+        .with_context(|| format!("cannot list {}", args.case.display()))?;
+    if cases.is_empty() {
+        bail!(
+            "{}: no case files (case.ron in it or below it, or .ron files in it)",
+            args.case.display()
+        );
+    }
+    eprintln!(
+        "diagnosing {} case(s) of {}",
+        cases.len(),
+        args.case.display()
+    );
+    let result = batch::diagnose_all(&cases, |e| match (&e.diagnosis, &e.error) {
+        (Some(d), _) => crate::outln!(
+            "{:<40} {:<22} {:<36} {:.1} s",
+            e.case.display(),
+            d.experiment,
+            batch::set_name(&d.mechanisms),
+            e.seconds
+        ),
+        (None, error) => crate::outln!(
+            "{:<40} failed: {}",
+            e.case.display(),
+            error.as_deref().unwrap_or("no diagnosis")
+        ),
+    });
+    crate::outln!(
+        "{} case(s): {} diagnosed, {} without a diagnosis",
+        result.entries.len(),
+        result.entries.len() - result.failed,
+        result.failed
+    );
+    for (set, n) in &result.mechanism_counts {
+        crate::outln!("  {n:>5}  {set}");
+    }
+    if let Some(path) = &args.json {
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&result)?)?;
+        crate::outln!("wrote {}", path.display());
+    }
+    if let Some(dir) = &args.report {
+        batch_report(&result, dir)?;
+        crate::outln!("wrote {}", dir.join("index.html").display());
+    }
+    Ok(if result.failed > 0 {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// The batch report: a report per diagnosed case in a folder of its own, and `index.html`
+/// with the summary table linking to them.
+fn batch_report(result: &tribodem_diagnose::batch::Batch, dir: &std::path::Path) -> Result<()> {
+    use crate::report::escape;
+    use std::fmt::Write as _;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut rows = String::new();
+    for (k, e) in result.entries.iter().enumerate() {
+        let case = escape(&e.case.display().to_string());
+        match &e.diagnosis {
+            Some(d) => {
+                let sub = format!("{k:04}-{}", crate::run::file_name_of(&d.case));
+                let cell = match tribodem_diagnose::report::write(d, &dir.join(&sub)) {
+                    Ok(()) => format!("<a href=\"{sub}/index.html\">{}</a>", escape(&d.case)),
+                    Err(err) => format!(
+                        "{} (report not written: {})",
+                        escape(&d.case),
+                        escape(&err.to_string())
+                    ),
+                };
+                let parameters: Vec<String> = d
+                    .parameters
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v:.4e}"))
+                    .collect();
+                let _ = writeln!(
+                    rows,
+                    "<tr><td>{cell}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td></tr>",
+                    escape(&d.experiment),
+                    escape(&tribodem_diagnose::batch::set_name(&d.mechanisms)),
+                    escape(&parameters.join(", ")),
+                    escape(&d.verdict),
+                    e.seconds
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    rows,
+                    "<tr><td>{case}</td><td></td><td>failed</td><td></td><td>{}</td><td>{:.1}</td></tr>",
+                    escape(e.error.as_deref().unwrap_or("")),
+                    e.seconds
+                );
+            }
+        }
+    }
+    let mut counts = String::new();
+    for (set, n) in &result.mechanism_counts {
+        let _ = writeln!(counts, "<tr><td>{}</td><td>{n}</td></tr>", escape(set));
+    }
+    let html = format!(
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>tribodem diagnose: {} cases</title>\
+         <style>body{{font-family:sans-serif}}td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}}</style></head><body>\
+         <h1>{} cases, {} without a diagnosis</h1><h2>Mechanisms named</h2><table><tr><th>set</th><th>cases</th></tr>{counts}</table>\
+         <h2>Cases</h2><table><tr><th>case</th><th>experiment</th><th>mechanisms</th><th>parameters (SI)</th><th>verdict</th><th>s</th></tr>{rows}</table></body></html>\n",
+        result.entries.len(),
+        result.entries.len(),
+        result.failed
+    );
+    tribodem_io::write_atomic(dir.join("index.html"), html)?;
+    Ok(())
 }
 
 /// Arguments of `tribodem diagnose-bench`.

@@ -7,7 +7,7 @@ use std::fmt::Write;
 use std::path::Path;
 use tribodem_io::Recording;
 
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -372,3 +372,42 @@ fn mcap_recordings_are_read_like_csv() {
         Err(e) => assert!(e.contains("recording.mcap"), "{e}"),
     }
 }
+
+/// `tribodem diagnose DIR`: every case of a folder, one summary, JSON and a report; a
+/// broken case is listed with its reason and the exit status says so (issue 28, item 7).
+#[test]
+fn a_folder_of_cases_is_diagnosed_as_a_batch() {
+    let dir = scratch("batch");
+    let cases = dir.join("cases");
+    for i in [1, 4] {
+        let c = tribodem_diagnose::synth::case(11, i);
+        tribodem_diagnose::synth::write(&c, &cases.join(&c.case.name)).unwrap();
+    }
+    std::fs::create_dir_all(cases.join("broken")).unwrap();
+    std::fs::write(cases.join("broken").join("case.ron"), "(name").unwrap();
+    let json = dir.join("batch.json");
+    let report = dir.join("report");
+    let o = tribodem(&[
+        "diagnose",
+        cases.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{t}");
+    assert!(
+        t.contains("3 case(s): 2 diagnosed, 1 without a diagnosis"),
+        "{t}"
+    );
+    let batch: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(batch["failed"], 1);
+    assert_eq!(batch["entries"].as_array().unwrap().len(), 3);
+    let index = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        index.contains("broken") && index.contains("index.html"),
+        "{index}"
+    );
+}

@@ -11,6 +11,7 @@
 //! verdict, the parameters with uncertainties and the improvement.
 
 pub mod afm;
+pub mod batch;
 pub mod case;
 pub mod degenerate;
 pub mod diagnosis;
