@@ -68,12 +68,18 @@ fn stdout_on_a_full_disk_fails_with_the_cause() {
     let scenario = write(&dir, "s.ron", SMALL);
     let rec = dir.join("r.mcap");
     record(&scenario, &rec);
+    fails_on_a_full_stdout(&["inspect".as_ref(), rec.as_os_str()]);
+}
+
+/// Run the binary with its standard output on /dev/full: it must fail with exit 2 and the
+/// cause, without a panic.
+fn fails_on_a_full_stdout(args: &[&std::ffi::OsStr]) {
     let full = std::fs::OpenOptions::new()
         .write(true)
         .open("/dev/full")
         .unwrap();
     let o = Command::new(bin())
-        .args(["inspect", rec.to_str().unwrap()])
+        .args(args)
         .stdout(full)
         .output()
         .unwrap();
@@ -750,19 +756,7 @@ fn diagnose_to_a_full_stdout_fails() {
         .map(|e| e.unwrap().path().join("case.ron"))
         .find(|p| p.to_string_lossy().contains("indentation"))
         .unwrap();
-    let full = std::fs::OpenOptions::new()
-        .write(true)
-        .open("/dev/full")
-        .unwrap();
-    let o = Command::new(bin())
-        .arg("diagnose")
-        .arg(&case)
-        .stdout(full)
-        .output()
-        .unwrap();
-    let err = no_panic(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("No space left on device"), "{err}");
+    fails_on_a_full_stdout(&["diagnose".as_ref(), case.as_os_str()]);
 }
 
 #[test]
