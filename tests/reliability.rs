@@ -206,7 +206,15 @@ fn sigint_and_sigterm_finish_the_recording_and_the_summary() {
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(1500));
+        // the handlers are installed once the experiment is built, after its recording is
+        // created: wait for that file, then give the run time to be stepping
+        let partial = tribodem_io::atomic::partial_path(&out);
+        let start = std::time::Instant::now();
+        while !partial.exists() {
+            assert!(start.elapsed().as_secs() < 60, "the run never started");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1000));
         let status = Command::new("kill")
             .args([&format!("-{signal}"), &child.id().to_string()])
             .status()
