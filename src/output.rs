@@ -1,7 +1,7 @@
 //! Standard output that survives a closed pipe and reports a full disk.
 //!
 //! `println!` panics when stdout is gone (`tribodem inspect R.mcap | head -1`) and hides
-//! ENOSPC (`> /dev/full`). Every line the CLI prints goes through [`line`]: once the reader
+//! ENOSPC (`> /dev/full`). Every line the CLI prints goes through [`write`]: once the reader
 //! of a pipe has gone, further output is dropped quietly and the command finishes its work
 //! (a `render | head` still renders every frame); any other write error is kept and turned
 //! into a failing exit status by [`finish`], naming the cause.

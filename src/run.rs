@@ -417,6 +417,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         + ledger.bond_failure
         + ledger.external_work.abs())
     .max(f64::MIN_POSITIVE);
+    let balance_error = (ledger.balance() - initial_energy) / scale;
     let (completed, diagnosis) = match &outcome {
         RunOutcome::Completed { .. } => (true, None),
         RunOutcome::Interrupted { .. } => (false, None),
@@ -451,11 +452,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             local_damping: ledger.local_damping,
             bond_failure: ledger.bond_failure,
             external_work: ledger.external_work,
-            balance_error: (ledger.balance() - initial_energy) / scale,
+            balance_error,
         },
-        warnings: energy_warning((ledger.balance() - initial_energy) / scale)
-            .into_iter()
-            .collect(),
+        warnings: energy_warning(balance_error).into_iter().collect(),
         bodies,
         recording: out.as_ref().map(|p| p.display().to_string()),
         cycles: experiment

@@ -97,13 +97,7 @@ fn a_refused_run_leaves_an_existing_output_untouched() {
         &SMALL.replace("time_step: 1e-6", "time_step: 1.0"),
     );
     let out = write(&dir, "keep.mcap", "precious");
-    let o = tribodem(&[
-        "run",
-        bad.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let o = run_to(&bad, &out);
     let t = no_panic(&o);
     assert_eq!(o.status.code(), Some(2), "{t}");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "precious");
@@ -115,7 +109,7 @@ fn outputs_that_name_an_input_are_refused() {
     let dir = scratch("same");
     let scenario = write(&dir, "s.ron", SMALL);
     let s = scenario.to_str().unwrap();
-    let o = tribodem(&["run", s, "--out", s, "-q"]);
+    let o = run_to(&scenario, &scenario);
     let t = no_panic(&o);
     assert_eq!(o.status.code(), Some(2), "{t}");
     assert!(t.contains("is the scenario"), "{t}");

@@ -72,15 +72,20 @@ print(",".join(sorted(names)) + "|" + str(n))
     }
 }
 
-/// `tribodem run SCENARIO --out OUT -q`, asserting that it succeeds.
-pub fn record(scenario: &std::path::Path, out: &std::path::Path) {
-    let o = tribodem(&[
+/// `tribodem run SCENARIO --out OUT -q`.
+pub fn run_to(scenario: &std::path::Path, out: &std::path::Path) -> Output {
+    tribodem(&[
         "run",
         scenario.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "-q",
-    ]);
+    ])
+}
+
+/// `tribodem run SCENARIO --out OUT -q`, asserting that it succeeds.
+pub fn record(scenario: &std::path::Path, out: &std::path::Path) {
+    let o = run_to(scenario, out);
     assert!(o.status.success(), "{}", text(&o));
 }
 

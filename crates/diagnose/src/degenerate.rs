@@ -6,6 +6,7 @@
 
 use crate::case::{Case, Experiment};
 use crate::samples::Samples;
+use crate::stats::median;
 
 /// Smallest contact signal, in units of its noise, that a diagnosis works with.
 pub const MIN_SIGNAL_TO_NOISE: f64 = 10.0;
@@ -17,11 +18,7 @@ pub const MIN_EFFECTIVE_SAMPLES: f64 = 20.0;
 /// standard deviation of white noise; steps and reversals do not move a median).
 pub fn difference_noise(y: &[f64]) -> f64 {
     let mut d: Vec<f64> = y.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
-    if d.is_empty() {
-        return 0.0;
-    }
-    d.sort_by(f64::total_cmp);
-    d[d.len() / 2] / (0.6745 * std::f64::consts::SQRT_2)
+    median(&mut d) / (0.6745 * std::f64::consts::SQRT_2)
 }
 
 fn range(y: &[f64]) -> (f64, f64) {
@@ -29,11 +26,6 @@ fn range(y: &[f64]) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         })
-}
-
-fn median(mut y: Vec<f64>) -> f64 {
-    y.sort_by(f64::total_cmp);
-    y.get(y.len() / 2).copied().unwrap_or(0.0)
 }
 
 fn varies(samples: &Samples, name: &str) -> Result<(), String> {
@@ -64,7 +56,7 @@ fn pushes_at_turn(samples: &Samples, axis: &str, name: &str, what: &str) -> Resu
         .map_or(0, |(k, _)| k);
     let noise = difference_noise(y);
     let head = (y.len() / 10).max(1);
-    let free = median(y[..head].to_vec());
+    let free = median(&mut y[..head].to_vec());
     let push = y[turn] - free;
     if !(push > MIN_SIGNAL_TO_NOISE * noise && push > 0.0) {
         return Err(format!(

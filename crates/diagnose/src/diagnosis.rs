@@ -428,16 +428,7 @@ fn diagnose_model(
             parameters: model.mechanism_readings(&fits[k].set, &fits[k]).0,
         })
         .collect();
-    let refused = refusal(baseline, final_fit, n_eff, n, tau);
-    let warnings: Vec<String> = if final_fit.set.is_empty() {
-        Vec::new()
-    } else {
-        parameters_at_bounds(baseline, final_fit)
-            .into_iter()
-            .map(|p| format!("{p}: poorly constrained beside the mechanisms found"))
-            .chain(few_effective_samples(n_eff, n, tau))
-            .collect()
-    };
+    let (refused, warnings) = doubts(baseline, final_fit, n_eff, n, tau);
     let mut verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
     if let Some(why) = &refused {
         // no mechanism is claimed from data that cannot support a claim
@@ -511,28 +502,34 @@ fn few_effective_samples(n_eff: f64, n: f64, tau: f64) -> Option<String> {
     })
 }
 
-/// Why the fits cannot support a verdict of "the baseline explains it", if they cannot:
-/// too few effective samples, or a baseline fitted onto its bounds (it does not describe
-/// the data). A mechanism found despite them has passed the criterion on the effective
-/// sample size, and is reported with a warning instead.
-fn refusal(
+/// What the fits cannot support: (a refusal, warnings). A verdict of "the baseline explains
+/// it" is refused from too few effective samples or from a baseline fitted onto its bounds
+/// (it does not describe the data). A mechanism found despite them has passed the criterion
+/// on the effective sample size, and the same doubts come as warnings instead.
+fn doubts(
     baseline: &CandidateFit,
     final_fit: &CandidateFit,
     n_eff: f64,
     n: f64,
     tau: f64,
-) -> Option<String> {
+) -> (Option<String>, Vec<String>) {
+    let at_bounds = parameters_at_bounds(baseline, final_fit);
+    let few = few_effective_samples(n_eff, n, tau);
     if final_fit.set.is_empty() {
-        if let Some(few) = few_effective_samples(n_eff, n, tau) {
-            return Some(few);
-        }
-        if let Some(first) = parameters_at_bounds(baseline, final_fit).first() {
-            return Some(format!(
-                "{first}: the baseline model does not describe this recording"
-            ));
-        }
+        let refusal = few.or_else(|| {
+            at_bounds
+                .first()
+                .map(|p| format!("{p}: the baseline model does not describe this recording"))
+        });
+        (refusal, Vec::new())
+    } else {
+        let warnings = at_bounds
+            .into_iter()
+            .map(|p| format!("{p}: poorly constrained beside the mechanisms found"))
+            .chain(few)
+            .collect();
+        (None, warnings)
     }
-    None
 }
 
 /// How far (in noise σ) the prediction moves somewhere when mechanism `m` is switched off

@@ -111,7 +111,14 @@ mod op {
     pub const CHANNEL: u8 = 0x04;
     pub const MESSAGE: u8 = 0x05;
     pub const CHUNK: u8 = 0x06;
+    pub const MESSAGE_INDEX: u8 = 0x07;
+    pub const CHUNK_INDEX: u8 = 0x08;
+    pub const ATTACHMENT: u8 = 0x09;
+    pub const ATTACHMENT_INDEX: u8 = 0x0A;
+    pub const STATISTICS: u8 = 0x0B;
     pub const METADATA: u8 = 0x0C;
+    pub const METADATA_INDEX: u8 = 0x0D;
+    pub const SUMMARY_OFFSET: u8 = 0x0E;
     pub const DATA_END: u8 = 0x0F;
 }
 
@@ -226,18 +233,18 @@ fn check_structure(opcode: u8, c: &mut Cursor) -> Result<(), String> {
         op::FOOTER => {
             c.take(20)?;
         }
-        0x07 => {
+        op::MESSAGE_INDEX => {
             c.u16()?;
             pairs(c, 16)?;
         }
-        0x08 => {
+        op::CHUNK_INDEX => {
             c.take(32)?;
             pairs(c, 10)?;
             c.u64()?;
             c.string()?;
             c.take(16)?;
         }
-        0x09 => {
+        op::ATTACHMENT => {
             c.take(16)?;
             c.string()?;
             c.string()?;
@@ -245,20 +252,20 @@ fn check_structure(opcode: u8, c: &mut Cursor) -> Result<(), String> {
             c.take(n)?;
             c.u32()?;
         }
-        0x0A => {
+        op::ATTACHMENT_INDEX => {
             c.take(40)?;
             c.string()?;
             c.string()?;
         }
-        0x0B => {
+        op::STATISTICS => {
             c.take(8 + 2 + 4 * 4 + 16)?;
             pairs(c, 10)?;
         }
-        0x0D => {
+        op::METADATA_INDEX => {
             c.take(16)?;
             c.string()?;
         }
-        0x0E => {
+        op::SUMMARY_OFFSET => {
             c.take(17)?;
         }
         op::DATA_END => {

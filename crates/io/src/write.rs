@@ -56,8 +56,6 @@ pub struct RecordingWriter {
     sequence: u32,
 }
 
-/// An MCAP error with its causes: the crate's I/O error says only "I/O error from
-/// writing", its source says "No space left on device".
 fn mcap_err(path: &str, e: impl std::fmt::Display) -> IoError {
     IoError::Mcap {
         path: path.to_owned(),
@@ -65,7 +63,9 @@ fn mcap_err(path: &str, e: impl std::fmt::Display) -> IoError {
     }
 }
 
-fn mcap_chain(path: &str, e: &mcap::McapError) -> IoError {
+/// An MCAP error's message with its causes: the crate's I/O error says only "I/O error
+/// from writing", its source says "No space left on device".
+fn with_causes(e: &mcap::McapError) -> String {
     let mut message = e.to_string();
     let mut cause = std::error::Error::source(e);
     while let Some(c) = cause {
@@ -73,7 +73,11 @@ fn mcap_chain(path: &str, e: &mcap::McapError) -> IoError {
         message.push_str(&c.to_string());
         cause = c.source();
     }
-    mcap_err(path, message)
+    message
+}
+
+fn mcap_chain(path: &str, e: &mcap::McapError) -> IoError {
+    mcap_err(path, with_causes(e))
 }
 
 impl RecordingWriter {
@@ -197,7 +201,8 @@ impl RecordingWriter {
                 mcap_err(
                     &self.path,
                     format!(
-                        "{e}; what was written stays in {} (read to its last complete chunk)",
+                        "{}; what was written stays in {} (read to its last complete chunk)",
+                        with_causes(&e),
                         self.partial.display()
                     ),
                 )

@@ -95,7 +95,12 @@ fn readable_number(text: String) -> String {
     }
 }
 
-fn finite_positive(ctx: &Ctx, path: &str, v: f64, what: &str) -> Result<(), ScenarioError> {
+pub(crate) fn finite_positive(
+    ctx: &Ctx,
+    path: &str,
+    v: f64,
+    what: &str,
+) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -633,81 +638,6 @@ fn missing_pair(s: &Scenario, a: &str, b: &str, ctx: &Ctx) -> ScenarioError {
 }
 
 /// Refuse drives whose numbers cannot move anything sensibly (`path` names the drive).
-fn check_drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError> {
-    let unit = |v: Vector, field: &str| {
-        if v.is_finite() && (v.length() - 1.0).abs() < 1e-6 {
-            Ok(())
-        } else {
-            Err(ctx.invalid(
-                format!("{path}.{field}"),
-                format!("{v:?}"),
-                "must be a unit vector, e.g. (0.0, -1.0)",
-            ))
-        }
-    };
-    let non_negative = |v: f64, field: &str| {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(ctx.invalid(format!("{path}.{field}"), v, "must be finite and ≥ 0"))
-        }
-    };
-    match *drive {
-        Drive::Servo {
-            direction,
-            target_force,
-            ramp_time,
-            gain,
-            max_speed,
-        } => {
-            unit(direction, "direction")?;
-            non_negative(target_force, "target_force")?;
-            non_negative(ramp_time, "ramp_time")?;
-            non_negative(gain, "gain")?;
-            finite_positive(
-                ctx,
-                &format!("{path}.max_speed"),
-                max_speed,
-                "the speed limit",
-            )
-        }
-        Drive::Reciprocating {
-            direction,
-            target_force,
-            ramp_time,
-            gain,
-            max_speed,
-            slide,
-            sliding_speed,
-            stroke,
-            dwell,
-            integral_time,
-        } => {
-            unit(direction, "direction")?;
-            unit(slide, "slide")?;
-            non_negative(integral_time, "integral_time")?;
-            non_negative(target_force, "target_force")?;
-            non_negative(ramp_time, "ramp_time")?;
-            non_negative(gain, "gain")?;
-            non_negative(dwell, "dwell")?;
-            finite_positive(
-                ctx,
-                &format!("{path}.max_speed"),
-                max_speed,
-                "the speed limit",
-            )?;
-            finite_positive(
-                ctx,
-                &format!("{path}.sliding_speed"),
-                sliding_speed,
-                "the sliding speed",
-            )?;
-            finite_positive(ctx, &format!("{path}.stroke"), stroke, "the stroke")
-        }
-        _ => Ok(()),
-    }
-}
-
 fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
     for (k, w) in s.walls.iter().enumerate() {
         match w.shape {
@@ -769,11 +699,13 @@ fn check_walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
     Ok(())
 }
 
-fn check_initial_overlaps(seeds: &[Seed], ctx: &Ctx) -> Result<(), ScenarioError> {
-    let positions: Vec<Vector> = seeds.iter().map(|s| s.position).collect();
-    let radii: Vec<f64> = seeds.iter().map(|s| s.radius).collect();
+fn check_initial_overlaps(
+    positions: &[Vector],
+    radii: &[f64],
+    ctx: &Ctx,
+) -> Result<(), ScenarioError> {
     let mut list = NeighbourList::new(NeighbourSettings::default());
-    list.build(&positions, &radii);
+    list.build(positions, radii);
     for (&i, &j) in list.owners.iter().zip(&list.partners) {
         let (i, j) = (i as usize, j as usize);
         let overlap = radii[i] + radii[j] - (positions[i] - positions[j]).length();
@@ -1072,13 +1004,12 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
                 .map(move |(c, d)| (&d.drive, format!("stages[{k}].drives[{c}].drive")))
         }));
     for (drive, path) in drives {
-        check_drive(drive, &path, &ctx)?;
-        crate::checks::drive_numbers(drive, &path, &ctx)?;
+        crate::checks::drive(drive, &path, &ctx)?;
     }
-    check_initial_overlaps(&seeds, &ctx)?;
     {
         let positions: Vec<Vector> = seeds.iter().map(|s| s.position).collect();
         let radii: Vec<f64> = seeds.iter().map(|s| s.radius).collect();
+        check_initial_overlaps(&positions, &radii, &ctx)?;
         crate::checks::wall_overlaps(s, &positions, &radii, &ctx)?;
     }
     // after the checks, whose messages name particles in the listed order

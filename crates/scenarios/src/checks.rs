@@ -3,14 +3,34 @@
 //! one law per pair, no wall through the particles. Each failure names the field and says
 //! what would be valid; a scenario that passes cannot fail later with a wrong cause.
 
-use crate::build::Ctx;
+use crate::build::{finite_positive, Ctx};
 use crate::error::ScenarioError;
 use crate::spec::{DomainSpec, PairGroups, ParticleSpec, Scenario};
 use tribodem_core::{Drive, WallShape};
 use tribodem_geometry::Vector;
 
-/// Finite numbers in every drive, and path points in increasing time.
-pub(crate) fn drive_numbers(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError> {
+/// Every number a drive takes, checked: unit directions, finite non-negative gains, times
+/// and forces, positive speeds and strokes, finite velocities and forces, path points in
+/// increasing time.
+pub(crate) fn drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError> {
+    let unit = |v: Vector, field: &str| {
+        if v.is_finite() && (v.length() - 1.0).abs() < 1e-6 {
+            Ok(())
+        } else {
+            Err(ctx.invalid(
+                format!("{path}.{field}"),
+                format!("{v:?}"),
+                "must be a unit vector, e.g. (0.0, -1.0)",
+            ))
+        }
+    };
+    let non_negative = |v: f64, field: &str| {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(ctx.invalid(format!("{path}.{field}"), v, "must be finite and ≥ 0"))
+        }
+    };
     let finite = |v: Vector, field: &str| {
         if v.is_finite() {
             Ok(())
@@ -22,12 +42,63 @@ pub(crate) fn drive_numbers(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), 
             ))
         }
     };
-    match drive {
+    match *drive {
+        Drive::Servo {
+            direction,
+            target_force,
+            ramp_time,
+            gain,
+            max_speed,
+        } => {
+            unit(direction, "direction")?;
+            non_negative(target_force, "target_force")?;
+            non_negative(ramp_time, "ramp_time")?;
+            non_negative(gain, "gain")?;
+            finite_positive(
+                ctx,
+                &format!("{path}.max_speed"),
+                max_speed,
+                "the speed limit",
+            )
+        }
+        Drive::Reciprocating {
+            direction,
+            target_force,
+            ramp_time,
+            gain,
+            max_speed,
+            slide,
+            sliding_speed,
+            stroke,
+            dwell,
+            integral_time,
+        } => {
+            unit(direction, "direction")?;
+            unit(slide, "slide")?;
+            non_negative(integral_time, "integral_time")?;
+            non_negative(target_force, "target_force")?;
+            non_negative(ramp_time, "ramp_time")?;
+            non_negative(gain, "gain")?;
+            non_negative(dwell, "dwell")?;
+            finite_positive(
+                ctx,
+                &format!("{path}.max_speed"),
+                max_speed,
+                "the speed limit",
+            )?;
+            finite_positive(
+                ctx,
+                &format!("{path}.sliding_speed"),
+                sliding_speed,
+                "the sliding speed",
+            )?;
+            finite_positive(ctx, &format!("{path}.stroke"), stroke, "the stroke")
+        }
         Drive::Velocity {
             velocity,
             angular_velocity,
         } => {
-            finite(*velocity, "velocity")?;
+            finite(velocity, "velocity")?;
             if !angular_velocity.is_finite() {
                 return Err(ctx.invalid(
                     format!("{path}.angular_velocity"),
@@ -37,8 +108,8 @@ pub(crate) fn drive_numbers(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), 
             }
             Ok(())
         }
-        Drive::Force { force } => finite(*force, "force"),
-        Drive::Path { points } => {
+        Drive::Force { force } => finite(force, "force"),
+        Drive::Path { ref points } => {
             if points.is_empty() {
                 return Err(ctx.invalid(
                     format!("{path}.points"),
@@ -68,7 +139,7 @@ pub(crate) fn drive_numbers(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), 
             }
             Ok(())
         }
-        _ => Ok(()),
+        Drive::Free | Drive::Fixed => Ok(()),
     }
 }
 
