@@ -292,3 +292,56 @@ fn issue_bond_strength_test_reports_where_the_stack_breaks() {
     assert_eq!(o.status.code(), Some(2), "{t}");
     assert!(t.contains("specimen.stack"), "{t}");
 }
+
+/// `packing: random(...)`: the specimens are dense random packings (issue 30, item 2). Their
+/// bonded network is the jammed one, about two bonds per disc (z ≈ 4 less the free faces)
+/// instead of the lattice's three, and the test runs to a peak with tensile cracks.
+#[test]
+fn issue_random_packed_specimen_runs_a_compression_test() {
+    let dir = scratch("random-packing");
+    let ron = small_material("").replace(
+        "steps_to_peak: 2500,",
+        "steps_to_peak: 2500,\n        packing: random(stress_ratio: 1.0e-4),",
+    );
+    let file = write(&dir, "small.ron", &ron);
+    let json = dir.join("compression.json");
+    let o = tribodem(&[
+        "material-test",
+        &file,
+        "--test",
+        "compression",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    let head = t.lines().next().unwrap();
+    let number_before = |word: &str| -> f64 {
+        let words: Vec<&str> = head.split_whitespace().collect();
+        let k = words.iter().position(|w| w.starts_with(word)).unwrap();
+        words[k - 1].parse().unwrap()
+    };
+    let (discs, bonds) = (number_before("particles"), number_before("bonds"));
+    assert!(
+        bonds / discs > 1.6 && bonds / discs < 2.1,
+        "{bonds} bonds on {discs} discs: {head}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let reading = |name: &str| {
+        report["readings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["name"] == name)
+            .and_then(|r| r["value"].as_f64())
+            .unwrap()
+    };
+    let (ucs, e) = (reading("compressive_strength"), reading("youngs_modulus"));
+    assert!(ucs > 1e6 && ucs < 500e6, "UCS {ucs}: {t}");
+    assert!(e > 10e9 && e < 500e9, "E {e}: {t}");
+    assert!(
+        report["cracks"][0].as_u64().unwrap() > 0,
+        "no tensile cracks: {t}"
+    );
+}

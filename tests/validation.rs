@@ -61,6 +61,12 @@ case!(bonded_bpm_6_cantilever_chain, "BPM-6");
 case!(bonded_bpm_7_ucs_reading_on_ideal_lattice, "BPM-7");
 case!(bonded_bpm_8_brazilian_formula, "BPM-8");
 case!(bonded_bpm_9_bending_and_senb_formulas, "BPM-9");
+case!(
+    bonded_cb_1_gapped_contact_bond_compression_and_tension,
+    "CB-1"
+);
+case!(bonded_cb_2_gapped_lattice_confined_modulus, "CB-2");
+case!(bonded_cb_3_contact_bond_shear_strength, "CB-3");
 case!(nscd_ns_1_block_on_incline, "NS-1");
 case!(nscd_ns_2_disc_rolling_on_incline, "NS-2");
 case!(nscd_ns_3_column_of_discs, "NS-3");

@@ -13,6 +13,7 @@ pub mod virtual_tests;
 
 pub use calibrate::{calibrate, evaluate, CalibrationReport, MACRO_NAMES};
 pub use spec::{
-    parse, Calibration, Levels, MacroTargets, MicroParameters, PlaneReading, SpecimenSpec,
+    parse, Calibration, Levels, MacroTargets, MicroParameters, PlaneReading, SpecimenPacking,
+    SpecimenSpec,
 };
 pub use virtual_tests::{run_test, TestKind, TestReport};

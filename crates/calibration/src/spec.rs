@@ -114,6 +114,21 @@ pub enum PlaneReading {
     PlaneStrain,
 }
 
+/// How a specimen's discs are placed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum SpecimenPacking {
+    /// A hexagonal lattice of spacing 2 r0 (radii uniform in [smallest_radius · r0, r0]).
+    #[default]
+    Lattice,
+    /// A dense random packing of the same radii jammed to p = `stress_ratio` E* and
+    /// relaxed (`ParticleSpec::DensePacking`); bonds join the discs within 5e-3 r0.
+    Random {
+        /// p/E* of the jammed assembly before relaxation.
+        stress_ratio: f64,
+    },
+}
+
 /// The specimen: particles, thickness, material density, and the test geometries.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -144,6 +159,10 @@ pub struct SpecimenSpec {
     /// How 2D results are read.
     #[serde(default)]
     pub reading: PlaneReading,
+    /// How the specimens are packed: a hexagonal lattice (exact elasticity, for checks) or a
+    /// dense random packing without locked-in stress (PFC's specimen genesis).
+    #[serde(default)]
+    pub packing: SpecimenPacking,
     /// The coating system for the ASTM C633 bond-strength test: this material as the top
     /// coat on a bond coat on a substrate.
     #[serde(default)]

@@ -2,11 +2,12 @@
 //! (the micro-parameters as a parallel bond + linear contact), with the platens, supports
 //! and grips of each test.
 
-use crate::spec::{MicroParameters, SpecimenSpec};
+use crate::spec::{MicroParameters, SpecimenPacking, SpecimenSpec};
 use tribodem_contact_laws::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};
 use tribodem_core::{Drive, WallShape};
 use tribodem_geometry::Vector;
-use tribodem_scenarios::generators::hexagonal_lattice;
+use tribodem_scenarios::generators::{hexagonal_lattice, in_any_box};
+use tribodem_scenarios::packing::{dense_random_packing, DensePacking, CONTACT_TOLERANCE};
 use tribodem_scenarios::*;
 
 /// Material names in the generated scenarios.
@@ -56,14 +57,19 @@ fn tool_law(micro: &MicroParameters, thickness: f64, friction: f64) -> LawSpec {
 /// Friction of supports and loaders.
 const TOOL_FRICTION: f64 = 0.3;
 
-/// The parallel bond with the weak family, installed between lattice neighbours: up to
-/// the widest neighbour gap 2(1 − r_min/r0) r0 (plus 5 % of r0), far below the
-/// second-neighbour gap (2√3 − 2) r0.
+/// The parallel bond with the weak family, installed between neighbours: in a lattice up
+/// to the widest neighbour gap 2(1 − r_min/r0) r0 (plus 5 % of r0), far below the
+/// second-neighbour gap (2√3 − 2) r0; in a random packing between the discs of the jammed
+/// network, within its contact tolerance.
 pub fn sample_bonds(micro: &MicroParameters, spec: &SpecimenSpec) -> BondSpec {
     let r0 = spec.particle_radius;
+    let gap = match spec.packing {
+        SpecimenPacking::Lattice => (2.0 * (1.0 - spec.smallest_radius) + 0.05) * r0,
+        SpecimenPacking::Random { .. } => CONTACT_TOLERANCE * r0,
+    };
     BondSpec {
         pair: (SAMPLE.into(), SAMPLE.into()),
-        gap: (2.0 * (1.0 - spec.smallest_radius) + 0.05) * r0,
+        gap,
         model: BondModelSpec::Parallel {
             bond_modulus: micro.bond_modulus,
             stiffness_ratio: micro.stiffness_ratio,
@@ -157,7 +163,8 @@ pub fn shell(name: &str, spec: &SpecimenSpec, micro: &MicroParameters, seed: u64
     }
 }
 
-/// Lattice sites filling a `width` × `height` box from the origin, with `cutouts`.
+/// The discs filling a `width` × `height` box from the origin, with `cutouts`: a
+/// hexagonal lattice or a dense random packing (`spec.packing`).
 pub fn block(
     spec: &SpecimenSpec,
     width: f64,
@@ -166,6 +173,18 @@ pub fn block(
     cutouts: Vec<(Vector, Vector)>,
 ) -> ParticleSpec {
     let r0 = spec.particle_radius;
+    let radius = (spec.smallest_radius * r0, r0);
+    if let SpecimenPacking::Random { stress_ratio } = spec.packing {
+        return ParticleSpec::DensePacking {
+            origin: Vector::ZERO,
+            size: Vector::new(width, height),
+            radius,
+            material: SAMPLE.into(),
+            stress_ratio,
+            seed: Some(seed),
+            cutouts,
+        };
+    }
     let spacing = 2.0 * r0;
     let columns = ((width - r0) / spacing).floor().max(1.0) as u32;
     let rows = (((height - spacing) / (spacing * 3f64.sqrt() / 2.0)).floor() + 1.0).max(1.0) as u32;
@@ -174,7 +193,7 @@ pub fn block(
         columns,
         rows,
         spacing,
-        radius: (spec.smallest_radius * r0, r0),
+        radius,
         material: SAMPLE.into(),
         seed: Some(seed),
         cutouts,
@@ -183,28 +202,49 @@ pub fn block(
 
 /// The sites a block generates (what the builder will spawn, in the same order).
 pub fn sites(block: &ParticleSpec) -> Vec<(Vector, f64)> {
-    let ParticleSpec::HexagonalLattice {
-        origin,
-        columns,
-        rows,
-        spacing,
-        radius,
-        seed,
-        cutouts,
-        ..
-    } = block
-    else {
-        return Vec::new();
-    };
-    hexagonal_lattice(
-        *origin,
-        *columns,
-        *rows,
-        *spacing,
-        *radius,
-        seed.unwrap_or(0),
-        cutouts,
-    )
+    match block {
+        ParticleSpec::HexagonalLattice {
+            origin,
+            columns,
+            rows,
+            spacing,
+            radius,
+            seed,
+            cutouts,
+            ..
+        } => hexagonal_lattice(
+            *origin,
+            *columns,
+            *rows,
+            *spacing,
+            *radius,
+            seed.unwrap_or(0),
+            cutouts,
+        ),
+        ParticleSpec::DensePacking {
+            origin,
+            size,
+            radius,
+            stress_ratio,
+            seed,
+            cutouts,
+            ..
+        } => {
+            let packed = dense_random_packing(&DensePacking {
+                origin: *origin,
+                size: *size,
+                radius: *radius,
+                stress_ratio: *stress_ratio,
+                seed: seed.unwrap_or(0),
+            });
+            packed
+                .discs
+                .into_iter()
+                .filter(|(x, _)| !in_any_box(*x, cutouts))
+                .collect()
+        }
+        _ => Vec::new(),
+    }
 }
 
 /// Bounding box (min, max) of the discs themselves.

@@ -61,12 +61,14 @@ impl ParallelBond {
     }
 }
 
-/// Contact-bond parameters (PFC `linearcbond`): a point bond carrying tension and shear,
-/// no moment. The bond's springs act in parallel with the contact law; in compression the
-/// normal force is the contact law's alone.
+/// Contact-bond parameters (PFC `linearcbond`): a point bond, no moment. While it is intact
+/// its springs carry the pair's whole force, compression and tension, from the state in
+/// which it was installed (gap or overlap): the pair's contact law is off, so there is no
+/// slip and the shear strength applies to the whole shear force. Once it breaks the contact
+/// law takes over from the current geometry.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactBond {
-    /// Normal stiffness in tension (N/m).
+    /// Normal stiffness (N/m), in compression and tension.
     pub normal_stiffness: f64,
     /// Shear stiffness (N/m).
     pub shear_stiffness: f64,
@@ -94,7 +96,7 @@ pub struct BondState {
     pub shear_force: f64,
     /// Bending moment M̄ on b (N·m).
     pub moment: f64,
-    /// Opening of the bond since it was installed (m); the contact bond's tension spring.
+    /// Opening of the bond since it was installed (m), negative when closed further.
     pub opening: f64,
 }
 
@@ -160,7 +162,7 @@ pub fn advance_bond(
         }
         BondModel::Contact(c) => {
             state.opening += increment.normal;
-            state.normal_force = c.normal_stiffness * state.opening.max(0.0);
+            state.normal_force = c.normal_stiffness * state.opening;
             state.shear_force -= c.shear_stiffness * increment.shear;
             if state.normal_force >= c.tensile_force {
                 return Some(BreakMode::Tension);
@@ -407,41 +409,48 @@ mod tests {
         assert!(rel(bond_strain_energy(&m, &s), expected) < 1e-9);
     }
 
-    #[test]
-    fn contact_bond_carries_tension_only_while_open() {
-        let m = BondModel::Contact(ContactBond {
+    fn contact_bond() -> BondModel {
+        BondModel::Contact(ContactBond {
             normal_stiffness: 1e6,
             shear_stiffness: 4e5,
             tensile_force: 10.0,
             shear_force: 20.0,
-        });
+        })
+    }
+
+    fn step(m: &BondModel, s: &mut BondState, normal: f64, shear: f64) -> Option<BreakMode> {
+        let inc = BondIncrement {
+            normal,
+            shear,
+            rotation: 0.0,
+        };
+        advance_bond(m, s, inc)
+    }
+
+    #[test]
+    fn contact_bond_carries_compression_and_tension_from_its_installed_state() {
+        // PFC linearcbond: F_n = k_n Δδn from the bonded state, either sign (tension +).
+        // Expected: closing by 1 µm → −1 N; then opening to +5 µm → 5 N; break at 10 N.
+        let m = contact_bond();
         let mut s = BondState::default();
-        advance_bond(
-            &m,
-            &mut s,
-            BondIncrement {
-                normal: -1e-6,
-                ..Default::default()
-            },
-        );
-        assert_eq!(s.normal_force, 0.0);
-        advance_bond(
-            &m,
-            &mut s,
-            BondIncrement {
-                normal: 6e-6,
-                ..Default::default()
-            },
-        );
+        assert_eq!(step(&m, &mut s, -1e-6, 0.0), None);
+        assert!(rel(s.normal_force, -1.0) < 1e-12, "{}", s.normal_force);
+        assert!(rel(bond_strain_energy(&m, &s), 0.5e-6) < 1e-12);
+        assert_eq!(step(&m, &mut s, 6e-6, 0.0), None);
         assert!(rel(s.normal_force, 5.0) < 1e-12);
-        let brk = advance_bond(
-            &m,
-            &mut s,
-            BondIncrement {
-                normal: 5.1e-6,
-                ..Default::default()
-            },
-        );
-        assert_eq!(brk, Some(BreakMode::Tension));
+        assert_eq!(step(&m, &mut s, 5.1e-6, 0.0), Some(BreakMode::Tension));
+    }
+
+    #[test]
+    fn contact_bond_shear_strength_does_not_depend_on_the_normal_force() {
+        // A contact bond's shear strength is a force S (PFC cb_shears), compression or not:
+        // Expected: k_s = 4e5 N/m, S = 20 N, 0.12 N a step → break at step ⌈166.7⌉ = 167.
+        let m = contact_bond();
+        for closing in [0.0, -5e-6] {
+            let mut s = BondState::default();
+            step(&m, &mut s, closing, 0.0);
+            let brk = (1..=300).find_map(|k| step(&m, &mut s, 0.0, 0.3e-6).map(|b| (k, b)));
+            assert_eq!(brk, Some((167, BreakMode::Shear)), "closing {closing}");
+        }
     }
 }

@@ -578,6 +578,68 @@ pub struct BondStore {
     pub breaks: [u64; 2],
     /// Strain energy stored in the intact bonds now (J).
     pub strain_energy: f64,
+    /// The contact bonds of each particle, for the contact kernel, which leaves a pair held
+    /// by an intact contact bond to the bond (see [`BondStore::holds`]).
+    pub contact_bonds: ContactBondIndex,
+}
+
+/// The contact bonds of each particle: `entries[offsets[p]..offsets[p + 1]]` are (partner,
+/// bond index) of p's contact bonds, both ends listed; empty when the run has none.
+#[derive(Clone, Debug, Default)]
+pub struct ContactBondIndex {
+    /// Row starts, one per particle and one past the end (or empty).
+    pub offsets: Vec<u32>,
+    /// (partner, bond index) per row.
+    pub entries: Vec<(u32, u32)>,
+}
+
+impl BondStore {
+    /// Index the contact bonds of `particles` particles by particle (after the bonds are
+    /// installed; the index does not change when bonds break: `intact` says which hold).
+    pub fn index_contact_bonds(&mut self, particles: usize) {
+        let contact: Vec<usize> = (0..self.models.len())
+            .filter(|&k| matches!(self.models[k], BondModel::Contact(_)))
+            .collect();
+        if contact.is_empty() {
+            self.contact_bonds = ContactBondIndex::default();
+            return;
+        }
+        let mut count = vec![0u32; particles + 1];
+        for &k in &contact {
+            let (a, b) = self.pairs[k];
+            count[a as usize + 1] += 1;
+            count[b as usize + 1] += 1;
+        }
+        for p in 0..particles {
+            count[p + 1] += count[p];
+        }
+        let mut next = count.clone();
+        let mut entries = vec![(0, 0); 2 * contact.len()];
+        for &k in &contact {
+            let (a, b) = self.pairs[k];
+            for (p, q) in [(a, b), (b, a)] {
+                entries[next[p as usize] as usize] = (q, k as u32);
+                next[p as usize] += 1;
+            }
+        }
+        self.contact_bonds = ContactBondIndex {
+            offsets: count,
+            entries,
+        };
+    }
+
+    /// Whether particles `i` and `j` are held by an intact contact bond: then the bond
+    /// carries their whole force and their contact law is off (PFC `linearcbond`).
+    #[inline]
+    pub fn holds(&self, i: usize, j: usize) -> bool {
+        let index = &self.contact_bonds;
+        let (Some(&lo), Some(&hi)) = (index.offsets.get(i), index.offsets.get(i + 1)) else {
+            return false;
+        };
+        index.entries[lo as usize..hi as usize]
+            .iter()
+            .any(|&(q, k)| q as usize == j && self.intact[k as usize])
+    }
 }
 
 /// A bond break (a crack, in PFC's counting): one record per break.

@@ -1,7 +1,10 @@
 //! Assemble a world and a step schedule from a scenario, refusing what is not physical.
 
 use crate::error::ScenarioError;
-use crate::generators::{columnar_coating, hexagonal_lattice, jittered_lattice, ColumnarCoating};
+use crate::generators::{
+    columnar_coating, hexagonal_lattice, in_any_box, jittered_lattice, ColumnarCoating,
+};
+use crate::packing::{self, DensePacking};
 use crate::spec::*;
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::LogLevel;
@@ -291,6 +294,47 @@ fn particle_seeds(
                     fixed: false,
                     group: 0,
                 }));
+            }
+            ParticleSpec::DensePacking {
+                origin,
+                size,
+                radius,
+                material,
+                stress_ratio,
+                seed,
+                cutouts,
+            } => {
+                let request = DensePacking {
+                    origin: *origin,
+                    size: *size,
+                    radius: *radius,
+                    stress_ratio: *stress_ratio,
+                    seed: seed.unwrap_or(s.seed),
+                };
+                packing::check(&request).map_err(|refusal| {
+                    ctx.invalid(
+                        format!("{path}.{}", refusal.field),
+                        refusal.value,
+                        refusal.reason,
+                    )
+                })?;
+                let m = material_index(table, material, &path, ctx)?;
+                let packed = packing::dense_random_packing(&request);
+                seeds.extend(
+                    packed
+                        .discs
+                        .into_iter()
+                        .filter(|(x, _)| !in_any_box(*x, cutouts))
+                        .map(|(x, r)| Seed {
+                            position: x,
+                            radius: r,
+                            material: m,
+                            velocity: Vector::ZERO,
+                            angular_velocity: 0.0,
+                            fixed: false,
+                            group: 0,
+                        }),
+                );
             }
             ParticleSpec::ColumnarCoating {
                 origin,
@@ -890,7 +934,7 @@ fn spawn_particles(
     }
 }
 
-fn spawn_bonds(world: &mut World, list: Vec<crate::bonds::NewBond>) -> BondStore {
+fn spawn_bonds(world: &mut World, list: Vec<crate::bonds::NewBond>, particles: usize) -> BondStore {
     let mut store = BondStore::default();
     for (k, b) in list.into_iter().enumerate() {
         let entity = world
@@ -908,6 +952,7 @@ fn spawn_bonds(world: &mut World, list: Vec<crate::bonds::NewBond>) -> BondStore
         store.entities.push(entity);
     }
     store.intact_count = store.pairs.len() as u64;
+    store.index_contact_bonds(particles);
     store
 }
 
@@ -1335,7 +1380,7 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
     // particles costs 4 N bytes.
     world.insert_resource(BondStore::default());
     spawn_particles(&mut world, s, &seeds, &masses, &inertias, first_body);
-    *world.resource_mut::<BondStore>() = spawn_bonds(&mut world, bonds.list);
+    *world.resource_mut::<BondStore>() = spawn_bonds(&mut world, bonds.list, seeds.len());
     let mut schedule = new_step_schedule(LogLevel::Ignore);
     if nscd_solver {
         tribodem_solvers::add_nscd_solver(&mut schedule);

@@ -149,6 +149,7 @@ pub(crate) fn generator_origins(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioE
         let origin = match p {
             ParticleSpec::JitteredLattice { origin, .. }
             | ParticleSpec::HexagonalLattice { origin, .. }
+            | ParticleSpec::DensePacking { origin, .. }
             | ParticleSpec::ColumnarCoating { origin, .. } => *origin,
             ParticleSpec::Single { .. } => continue,
         };

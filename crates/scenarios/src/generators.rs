@@ -53,15 +53,19 @@ pub fn hexagonal_lattice(
                     radius.1 + shift + i as f64 * spacing,
                     radius.1 + j as f64 * row_height,
                 );
-            let cut = cutouts
-                .iter()
-                .any(|(lo, hi)| x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y);
-            if !cut {
+            if !in_any_box(x, cutouts) {
                 out.push((x, r));
             }
         }
     }
     out
+}
+
+/// Whether a point lies in one of the boxes ((x_min, y_min), (x_max, y_max)), edges included.
+pub fn in_any_box(x: Vector, boxes: &[(Vector, Vector)]) -> bool {
+    boxes
+        .iter()
+        .any(|(lo, hi)| x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y)
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ mod checks;
 pub mod error;
 pub mod generators;
 pub mod limits;
+pub mod packing;
 pub mod spec;
 
 pub use build::{build, BuildInfo, BuildOptions, Experiment};

@@ -13,14 +13,17 @@ pub const MAX_PARTICLES: f64 = 1.0e9;
 /// for the generators' and the neighbour search's temporary arrays.
 pub const BYTES_PER_PARTICLE: f64 = 2048.0;
 
-/// An upper bound on the particles a generator makes (exact for lattices; for a coating, the
-/// area over the smallest disc's area). Computed in f64 so that no count overflows.
+/// An upper bound on the particles a generator makes (exact for lattices; for a coating or a
+/// packing, the area over the smallest disc's area). Computed in f64 so that no count overflows.
 pub fn particle_upper_bound(p: &ParticleSpec) -> f64 {
     match p {
         ParticleSpec::Single { .. } => 1.0,
         ParticleSpec::JitteredLattice { columns, rows, .. }
         | ParticleSpec::HexagonalLattice { columns, rows, .. } => {
             f64::from(*columns) * f64::from(*rows)
+        }
+        ParticleSpec::DensePacking { size, radius, .. } => {
+            crate::packing::upper_bound(*size, radius.0)
         }
         ParticleSpec::ColumnarCoating {
             length,
@@ -63,6 +66,9 @@ pub fn check_particle_count(s: &Scenario, memory: Option<f64>) -> Result<(), Str
             let (field, how) = match s.particles[k] {
                 ParticleSpec::ColumnarCoating { .. } => {
                     ("length", "length × height over the smallest disc's area")
+                }
+                ParticleSpec::DensePacking { .. } => {
+                    ("size", "the box area over the smallest disc's area")
                 }
                 ParticleSpec::Single { .. } => ("position", "one disc"),
                 _ => ("columns", "columns × rows"),

@@ -367,6 +367,34 @@ pub enum ParticleSpec {
         #[serde(default)]
         cutouts: Vec<(Vector, Vector)>,
     },
+    /// A dense random packing without locked-in stress (PFC's bonded-specimen genesis,
+    /// Potyondy & Cundall 2004 §3.2): radii uniform in `radius`, jammed in the box
+    /// [origin, origin + size] by energy minimisation to the isotropic stress
+    /// p = `stress_ratio` E*, then relaxed so that no two discs overlap and the contacts of
+    /// the jammed network are gaps below 5e-3 r_max (a bond `gap` of that size bonds them);
+    /// rattlers left out (see `packing.rs`). Discs whose centre lies in a `cutouts` box are
+    /// left out after the packing. Isotropic, unlike a lattice: cracks do not follow
+    /// lattice planes.
+    DensePacking {
+        /// Lower-left corner (m).
+        origin: Vector,
+        /// Box size (m), at least 4 r_max on both sides.
+        size: Vector,
+        /// Radius range (r_min, r_max) (m).
+        radius: (f64, f64),
+        /// Material name.
+        material: String,
+        /// Isotropic stress of the jammed assembly over the contact modulus, p/E*, in
+        /// (0, 1e-3]; 1e-4 when absent.
+        #[serde(default = "packing_stress_ratio")]
+        stress_ratio: f64,
+        /// Seed of the stream; the scenario seed when absent.
+        #[serde(default)]
+        seed: Option<u64>,
+        /// Boxes ((x_min, y_min), (x_max, y_max)) (m) whose discs are left out.
+        #[serde(default)]
+        cutouts: Vec<(Vector, Vector)>,
+    },
     /// A columnar coating (the sputtered MoS2 of the MoS2 study, Fig. 7): columns of random
     /// width side by side on a substrate line, each filled with a dense random packing of
     /// discs, with a rough top. Every particle's group is its column (numbered from 1 in x).
@@ -399,6 +427,10 @@ pub enum ParticleSpec {
 
 fn yes() -> bool {
     true
+}
+
+fn packing_stress_ratio() -> f64 {
+    1.0e-4
 }
 
 /// Bonds installed at the start between particles closer than `gap` (PFC `contact method
@@ -444,8 +476,10 @@ pub enum BondModelSpec {
         #[serde(default = "one")]
         radius_multiplier: f64,
     },
-    /// Contact bond (PFC `linearcbond`): a point bond carrying tension and shear, no
-    /// moment, in parallel with the pair's contact law (compression is the law's alone).
+    /// Contact bond (PFC `linearcbond`): a point bond, no moment. While intact it carries
+    /// the pair's whole normal force (compression and tension, from the state in which it
+    /// was installed, gap or overlap) and shear force; the pair's contact law is off, so
+    /// nothing slips. Once broken, the contact law takes over from the current geometry.
     Contact {
         /// Effective modulus E* (Pa): k_n = E* A/(R_a + R_b), A = 2 min(R_a, R_b) t.
         modulus: f64,

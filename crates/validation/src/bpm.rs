@@ -380,6 +380,7 @@ fn ideal_specimen() -> (
         steps_to_peak: 8000,
         local_damping: 0.7,
         reading: tribodem_calibration::PlaneReading::PlaneStress,
+        packing: tribodem_calibration::SpecimenPacking::Lattice,
         stack: None,
     };
     let micro = tribodem_calibration::MicroParameters {

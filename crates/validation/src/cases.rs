@@ -168,7 +168,7 @@ pub fn all() -> Vec<Case> {
             run: crate::hertz::hz6,
         },
     ]);
-    let bpm: [(&str, &str, CaseFn); 9] = [
+    let bpm: [(&str, &str, CaseFn); 12] = [
         ("BPM-1", "parallel bond, tension", crate::bpm::bpm1),
         ("BPM-2", "parallel bond, bending", crate::bpm::bpm2),
         ("BPM-3", "parallel bond, shear", crate::bpm::bpm3),
@@ -178,6 +178,13 @@ pub fn all() -> Vec<Case> {
         ("BPM-7", "UCS reading on an ideal lattice", crate::bpm::bpm7),
         ("BPM-8", "Brazilian disc", crate::bpm::bpm8),
         ("BPM-9", "bending and SENB", crate::bpm::bpm9),
+        ("CB-1", "contact bond across a gap", crate::cbond::cb1),
+        (
+            "CB-2",
+            "gapped lattice, confined modulus",
+            crate::cbond::cb2,
+        ),
+        ("CB-3", "contact-bond shear strength", crate::cbond::cb3),
     ];
     for (id, name, run) in bpm {
         v.push(Case {

@@ -7,6 +7,7 @@
 pub mod adhesion;
 pub mod bpm;
 pub mod cases;
+pub mod cbond;
 pub mod explicit;
 pub mod hertz;
 pub mod nscd;

@@ -163,6 +163,10 @@ impl Sums {
 /// on the item's threads, not in a serial pass of their own (about 460 wall candidates per
 /// step in the 20,000-disc bench took 19 µs a step on one thread). The walls' reactions are
 /// summed in candidate order.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "a system: one parameter per resource it reads or writes"
+)]
 pub fn particle_contact_forces(
     config: Res<IntegratorConfig>,
     table: Res<PairTable>,
@@ -171,6 +175,7 @@ pub fn particle_contact_forces(
     mut contacts: ResMut<ContactStore>,
     mut walls: ResMut<WallStore>,
     mut ledger: ResMut<EnergyLedger>,
+    bonds: Res<BondStore>,
 ) {
     let dt = config.dt;
     let n = store.len();
@@ -253,6 +258,7 @@ pub fn particle_contact_forces(
         inverse_mass,
         offsets: &neighbours.offsets,
         partners: &neighbours.partners,
+        bonds: (!bonds.contact_bonds.offsets.is_empty()).then_some(&*bonds),
         dt,
     };
     let wall_input = WallInputs {
@@ -353,6 +359,8 @@ struct KernelInputs<'a> {
     inverse_mass: &'a [f64],
     offsets: &'a [u32],
     partners: &'a [u32],
+    /// The bonds, when some are contact bonds: a pair they hold is left to its bond.
+    bonds: Option<&'a BondStore>,
     /// Time step (s).
     dt: f64,
 }
@@ -392,8 +400,10 @@ fn contact_kernel(
         inverse_mass,
         offsets,
         partners,
+        bonds,
         dt,
     } = *input;
+    let held = |i: usize, j: usize| bonds.is_some_and(|b| b.holds(i, j));
     let (p0, k0) = (out.first_particle, out.first_contact);
     let (f_out, t_out) = (out.force, out.torque);
     let (hist, pf) = (out.history, out.pair_force);
@@ -425,7 +435,9 @@ fn contact_kernel(
             let dist2 = d.length_squared();
             let (law, range) = law_of(i, j);
             let reach = ri + rj + range;
-            if dist2 >= reach * reach || dist2 == 0.0 {
+            // a pair held by a contact bond has no contact law (PFC `linearcbond`): the bond
+            // carries it, and the law starts afresh from the geometry when the bond breaks
+            if dist2 >= reach * reach || dist2 == 0.0 || held(i, j) {
                 *hist = ContactHistory::default();
                 *pf = Vector::ZERO;
                 if local_j.is_none() {
@@ -449,7 +461,7 @@ fn contact_kernel(
                 relative_velocity: vrel,
                 relative_angular_velocity: wi - angular_velocity[j],
                 effective_radius: ri * rj / (ri + rj),
-                effective_mass: 1.0 / (inv_i + inverse_mass[j]),
+                effective_mass: effective_mass(inv_i, inverse_mass[j]),
                 dt,
             };
             let r = respond(law, &state, hist);
@@ -473,6 +485,20 @@ fn contact_kernel(
         t_out[local_i] += ti;
     }
     sums
+}
+
+/// Effective mass m* = 1/(1/m_i + 1/m_j) (kg) of a pair, given the inverse masses (1/kg,
+/// zero for a fixed particle or a kinematic body). Between two such (both inverse masses
+/// zero) it is taken as zero: neither moves under the contact's force, so a damping force
+/// m*γv would only be an infinite reaction (and ∞·0 = NaN where γ = 0).
+#[inline(always)]
+fn effective_mass(inv_i: f64, inv_j: f64) -> f64 {
+    let inv = inv_i + inv_j;
+    if inv > 0.0 {
+        1.0 / inv
+    } else {
+        0.0
+    }
 }
 
 /// Keep a remote contact's force on the owner (N) and torque on the partner (N·m) in the
@@ -664,4 +690,16 @@ pub fn measure_reactions(
         r.0 = new;
     }
     ledger.external_work += work;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn effective_mass_of_two_immovable_particles_is_zero() {
+        assert_eq!(effective_mass(0.5, 0.5), 1.0);
+        assert_eq!(effective_mass(0.0, 0.25), 4.0);
+        assert_eq!(effective_mass(0.0, 0.0), 0.0);
+    }
 }
