@@ -160,6 +160,9 @@ fn print_report(r: &tribodem_calibration::CalibrationReport) {
             m.unit
         );
     }
+    for line in &r.outside_levels {
+        crate::outln!("warning: {line}");
+    }
     crate::outln!(
         "{}",
         if r.converged {

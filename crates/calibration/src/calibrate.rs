@@ -104,6 +104,22 @@ pub struct CalibrationReport {
     pub reading: crate::spec::PlaneReading,
     /// Out-of-plane thickness (m).
     pub thickness: f64,
+    /// The final micro-parameters outside the design's levels (extrapolated regressions),
+    /// one line each; empty when every one lies within its levels.
+    pub outside_levels: Vec<String>,
+}
+
+/// The micro-parameters outside their levels [lo, hi], as readable lines.
+fn outside_levels(micro: &[f64; 11], lo: &[f64; 11], hi: &[f64; 11]) -> Vec<String> {
+    (0..11)
+        .filter(|&k| micro[k] < lo[k] || micro[k] > hi[k])
+        .map(|k| {
+            format!(
+                "{} = {:.4e} lies outside its levels [{:.4e}, {:.4e}]: the regressions are extrapolated there",
+                MICRO_NAMES[k], micro[k], lo[k], hi[k]
+            )
+        })
+        .collect()
 }
 
 fn targets(c: &Calibration) -> [Option<f64>; 5] {
@@ -190,10 +206,11 @@ fn misfit(e: &Evaluation, t: &[Option<f64>; 5]) -> f64 {
         .sum()
 }
 
-/// Keep micro-parameters physical: ratios and fractions in their ranges, everything > 0.
-fn clamp(micro: &mut [f64; 11], lo: &[f64; 11], hi: &[f64; 11]) {
+/// Keep micro-parameters within the design's levels (or, extrapolating, within one level
+/// range of them) and physical: ratios and fractions in their ranges, everything > 0.
+fn clamp(micro: &mut [f64; 11], lo: &[f64; 11], hi: &[f64; 11], extrapolate: bool) {
     for k in 0..11 {
-        let range = hi[k] - lo[k];
+        let range = if extrapolate { hi[k] - lo[k] } else { 0.0 };
         micro[k] = micro[k].clamp((lo[k] - range).max(0.05 * lo[k]), hi[k] + range);
     }
     micro[7] = micro[7].clamp(0.0, 1.0); // β̄
@@ -324,7 +341,7 @@ pub fn calibrate(
     for k in 0..11 {
         micro[k] += step[k];
     }
-    clamp(&mut micro, &lo, &hi);
+    clamp(&mut micro, &lo, &hi, c.extrapolate);
     progress("inverse solve done; re-running the tests at the solved micro-parameters");
     let mut current = evaluate(c, &micro)?;
     let mut iterations = vec![current.clone()];
@@ -360,7 +377,7 @@ pub fn calibrate(
             // at most one level range per re-run
             next[i] += (lambda * step[i]).clamp(-scale[i], scale[i]);
         }
-        clamp(&mut next, &lo, &hi);
+        clamp(&mut next, &lo, &hi, c.extrapolate);
         current = evaluate(c, &next)?;
         progress(&format!(
             "re-run {k} (step × {lambda}): {}",
@@ -417,6 +434,7 @@ pub fn calibrate(
         iterations,
         reading: c.specimen.reading,
         thickness: c.specimen.thickness,
+        outside_levels: outside_levels(&final_eval.micro, &lo, &hi),
     })
 }
 
@@ -430,4 +448,31 @@ pub fn format_macros(m: &[f64; 5]) -> String {
         m[3] / 1e6,
         m[4] / 1e6
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_inverse_solve_stays_within_the_levels_unless_told_to_extrapolate() {
+        let lo = [0.1; 11];
+        let hi = [0.5; 11];
+        let mut micro = [3.5; 11];
+        micro[6] = 0.05; // below the friction angle's low level
+        let mut kept = micro;
+        clamp(&mut kept, &lo, &hi, false);
+        assert_eq!(kept[0], 0.5);
+        assert_eq!(kept[6], 0.1);
+        assert!(outside_levels(&kept, &lo, &hi).is_empty());
+        let mut extrapolated = micro;
+        clamp(&mut extrapolated, &lo, &hi, true);
+        // at most one level range beyond the levels
+        assert_eq!(extrapolated[0], 0.9);
+        assert_eq!(extrapolated[6], 0.05);
+        let warnings = outside_levels(&extrapolated, &lo, &hi);
+        assert_eq!(warnings.len(), 11);
+        assert!(warnings[0].starts_with("bond_modulus = 9.0000e-1 lies outside"));
+        assert!(warnings[6].starts_with("friction_angle = 5.0000e-2"));
+    }
 }

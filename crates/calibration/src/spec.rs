@@ -245,6 +245,11 @@ pub struct Calibration {
     /// Re-runs after the regression's first inverse solve (fine-tuning).
     #[serde(default = "refinements")]
     pub refinements: u32,
+    /// Let the inverse solve leave the design's levels (by up to one level range; the
+    /// regressions are then extrapolated, and the report lists every micro-parameter
+    /// outside its levels). Off: every micro-parameter stays within [low, high].
+    #[serde(default)]
+    pub extrapolate: bool,
 }
 
 fn ten_percent() -> f64 {
