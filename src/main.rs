@@ -2,6 +2,7 @@
 
 mod analytics;
 mod calibrate;
+mod converge;
 mod diagnose;
 mod inspect;
 mod interrupt;
@@ -49,6 +50,9 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Run a wear scenario over loads × sliding speeds in parallel: mean COF table and plot.
     Sweep(sweep::SweepArgs),
+    /// The numerical error of a wear scenario's results: run it once per value of the mass
+    /// scaling, time step, 2D thickness or seed, and report how each per-cycle quantity moves.
+    Converge(converge::ConvergeArgs),
     /// Run a bead-on-coating scenario for several values of one law parameter and plot the
     /// force–displacement curves together (the MoS2 study's Fig. 10).
     Parametric(parametric::ParametricArgs),
@@ -84,6 +88,7 @@ fn main() -> ExitCode {
         Command::Calibrate(args) => calibrate::calibrate(args),
         Command::Render(args) => render::render(args),
         Command::Sweep(args) => sweep::sweep(args),
+        Command::Converge(args) => converge::converge(args),
         Command::Parametric(args) => parametric::parametric(args),
         Command::Plot(args) => render::plot(args),
         Command::MaterialTest(args) => calibrate::material_test(args),

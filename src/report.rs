@@ -179,15 +179,18 @@ pub fn write_report(recording: &Path, summary: &crate::run::Summary, dir: &Path)
         let _ = write!(
             html,
             "<h2>Wear cycles</h2><table><tr><th>cycle</th><th>COF (force)</th><th>COF (energy)</th>\
+             <th>numerical / friction dissipation</th>\
              <th>new cracks T + S</th><th>cracks</th><th>wear depth (m)</th><th>debris</th></tr>"
         );
         for c in cycles {
+            let flag = if c.numerical_flag { " (above 5 %)" } else { "" };
             let _ = write!(
                 html,
-                "<tr><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{} + {}</td><td>{}</td><td>{:.3e}</td><td>{}</td></tr>",
+                "<tr><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.2} %{flag}</td><td>{} + {}</td><td>{}</td><td>{:.3e}</td><td>{}</td></tr>",
                 c.cycle,
                 c.cof_force_ratio,
                 c.cof_energy,
+                100.0 * c.numerical_share,
                 c.new_cracks_tensile,
                 c.new_cracks_shear,
                 c.cracks,

@@ -63,47 +63,8 @@ pub const PAPER_TREND: [(f64, f64); 2] = [(5.0, 0.58), (25.0, 0.51)];
 
 fn run_one(text: &str, source: &str, load: f64, speed: f64, cycles: u32) -> Result<SweepRun> {
     let mut s = tribodem_scenarios::parse(text, source).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let mut duration = None;
-    for b in &mut s.bodies {
-        if let Drive::Reciprocating {
-            target_force,
-            sliding_speed,
-            stroke,
-            dwell,
-            ..
-        } = &mut b.drive
-        {
-            *target_force = load;
-            *sliding_speed = speed;
-            duration = Some(*dwell + cycles as f64 * 2.0 * *stroke / speed);
-        }
-    }
-    let Some(duration) = duration else {
-        bail!("{source}: no rigid body with a `reciprocating` drive to sweep");
-    };
-    let steps = (duration / s.time_step).ceil() as u64 + 10;
-    s.stages.truncate(1);
-    s.stages[0].steps = steps;
-    let mut e = tribodem_scenarios::build(
-        &s,
-        tribodem_scenarios::BuildOptions {
-            file: source.into(),
-            threads: 1,
-            ..Default::default()
-        },
-    )
-    .map_err(|e| anyhow::anyhow!("{e}"))?;
-    let outcome = e.simulation.run(steps, |_| {});
-    let diagnosis = match outcome {
-        tribodem_core::RunOutcome::Halted { diagnosis, .. } => Some(diagnosis),
-        _ => None,
-    };
-    let probe = e
-        .simulation
-        .world
-        .get_resource::<WearProbe>()
-        .cloned()
-        .with_context(|| format!("{source}: the scenario has no `wear` measurement"))?;
+    let steps = set_cycles(&mut s, source, Some(load), Some(speed), cycles)?;
+    let (probe, diagnosis) = run_wear(&s, source, steps)?;
     let c = &probe.cycles;
     let mean = |f: fn(&CycleRecord) -> f64| {
         if c.is_empty() {
@@ -124,6 +85,73 @@ fn run_one(text: &str, source: &str, load: f64, speed: f64, cycles: u32) -> Resu
         cycles: probe.cycles,
         diagnosis,
     })
+}
+
+/// Set the ball's load and speed (where given) and make the first stage exactly long enough
+/// for the dwell and `cycles` cycles; the later stages are dropped. Returns the steps.
+pub(crate) fn set_cycles(
+    s: &mut tribodem_scenarios::Scenario,
+    source: &str,
+    load: Option<f64>,
+    speed: Option<f64>,
+    cycles: u32,
+) -> Result<u64> {
+    let mut duration = None;
+    for b in &mut s.bodies {
+        if let Drive::Reciprocating {
+            target_force,
+            sliding_speed,
+            stroke,
+            dwell,
+            ..
+        } = &mut b.drive
+        {
+            if let Some(p) = load {
+                *target_force = p;
+            }
+            if let Some(v) = speed {
+                *sliding_speed = v;
+            }
+            duration = Some(*dwell + cycles as f64 * 2.0 * *stroke / *sliding_speed);
+        }
+    }
+    let Some(duration) = duration else {
+        bail!("{source}: no rigid body with a `reciprocating` drive");
+    };
+    let steps = (duration / s.time_step).ceil() as u64 + 10;
+    s.stages.truncate(1);
+    s.stages[0].steps = steps;
+    Ok(steps)
+}
+
+/// Build and run a wear scenario on one thread without recording; its wear probe and why
+/// it stopped early, if it did.
+pub(crate) fn run_wear(
+    s: &tribodem_scenarios::Scenario,
+    source: &str,
+    steps: u64,
+) -> Result<(WearProbe, Option<String>)> {
+    let mut e = tribodem_scenarios::build(
+        s,
+        tribodem_scenarios::BuildOptions {
+            file: source.into(),
+            threads: 1,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let outcome = e.simulation.run(steps, |_| {});
+    let diagnosis = match outcome {
+        tribodem_core::RunOutcome::Halted { diagnosis, .. } => Some(diagnosis),
+        _ => None,
+    };
+    let probe = e
+        .simulation
+        .world
+        .get_resource::<WearProbe>()
+        .cloned()
+        .with_context(|| format!("{source}: the scenario has no `wear` measurement"))?;
+    Ok((probe, diagnosis))
 }
 
 pub fn sweep(args: SweepArgs) -> Result<ExitCode> {

@@ -345,3 +345,68 @@ fn issue_random_packed_specimen_runs_a_compression_test() {
         "no tensile cracks: {t}"
     );
 }
+
+/// The size effect a calibration must respect (issue 30, item 3): the same micro-parameters
+/// on a specimen ten times smaller, discs included, give the same strengths but a fracture
+/// toughness √10 smaller (a bonded-particle model's K_IC ∝ σ̄c √R, Potyondy & Cundall 2004
+/// §5.2), so a material calibrated on 0.1 mm discs is not the same material on 10 µm discs.
+#[test]
+fn issue_fracture_toughness_scales_with_the_root_of_the_particle_size() {
+    let dir = scratch("size-effect");
+    let large = small_material("");
+    let mut small = large.clone();
+    for (from, to) in [
+        ("particle_radius: 0.1e-3", "particle_radius: 0.01e-3"),
+        (
+            "compression: (1.6e-3, 3.2e-3)",
+            "compression: (1.6e-4, 3.2e-4)",
+        ),
+        ("bending: (4.8e-3, 1.2e-3)", "bending: (4.8e-4, 1.2e-4)"),
+        (
+            "width: 1.6e-3, top_coat: 0.8e-3, bond_coat: 0.6e-3, substrate: 0.8e-3",
+            "width: 1.6e-4, top_coat: 0.8e-4, bond_coat: 0.6e-4, substrate: 0.8e-4",
+        ),
+    ] {
+        assert!(small.contains(from), "{from}");
+        small = small.replace(from, to);
+    }
+    let reading = |file: &str, test: &str, name: &str| -> f64 {
+        let stem = std::path::Path::new(file)
+            .file_stem()
+            .unwrap()
+            .to_str()
+            .unwrap();
+        let json = dir.join(format!("{stem}-{test}.json"));
+        let o = tribodem(&[
+            "material-test",
+            file,
+            "--test",
+            test,
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        report["readings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["name"] == name)
+            .and_then(|r| r["value"].as_f64())
+            .unwrap()
+    };
+    let (large, small) = (
+        write(&dir, "large.ron", &large),
+        write(&dir, "small-discs.ron", &small),
+    );
+    let k = |f: &str| reading(f, "notched_bending", "fracture_toughness");
+    let ratio = k(&large) / k(&small);
+    assert!(
+        (ratio / 10f64.sqrt() - 1.0).abs() < 0.05,
+        "K_IC(R) / K_IC(R/10) = {ratio}, √10 = 3.162"
+    );
+    let s = |f: &str| reading(f, "bending", "flexural_strength");
+    let strength = s(&large) / s(&small);
+    assert!((strength - 1.0).abs() < 0.05, "σbb ratio {strength}");
+}

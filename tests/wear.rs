@@ -299,3 +299,66 @@ fn issue_wear_restart_continues_the_servo_bit_for_bit() {
     let common = same_frames_from(&rec, &out, 12000);
     assert!(common.len() >= 4, "{common:?}");
 }
+
+/// `tribodem converge` (issue 30, item 4): two seeds of the short case, one cycle each; the
+/// table and the JSON carry every per-cycle quantity per run with its change against the
+/// last run and the mean ± sd; the energy COF leaves local damping out and reports its share.
+#[test]
+fn issue_converge_reports_each_quantity_per_run() {
+    let dir = scratch("wear-converge");
+    let file = dir.join("wear.ron");
+    std::fs::write(
+        &file,
+        short_case().replace("stroke: 0.5e-4", "stroke: 0.1e-4"),
+    )
+    .unwrap();
+    let json = dir.join("converge.json");
+    let o = tribodem(&[
+        "converge",
+        file.to_str().unwrap(),
+        "--parameter",
+        "seed",
+        "--values",
+        "17,18",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    assert!(
+        t.contains("mean ± sd") && t.contains("numerical_share"),
+        "{t}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["parameter"], "seed");
+    let runs = report["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for r in runs {
+        let c = &r["cycles"][0];
+        let share = c["numerical_share"].as_f64().unwrap();
+        // the local damping (α = 0.3) dissipates a little beside friction
+        assert!(share > 0.0 && share < 0.5, "{c}");
+        assert_eq!(c["numerical_flag"].as_bool().unwrap(), share > 0.05);
+    }
+    let q = report["quantities"].as_array().unwrap();
+    let cof = q
+        .iter()
+        .find(|q| q["quantity"] == "cof_force_ratio")
+        .unwrap();
+    assert_eq!(cof["values"].as_array().unwrap().len(), 2);
+    assert_eq!(cof["relative_change"][1].as_f64().unwrap(), 0.0);
+    assert!(cof["standard_deviation"].as_f64().unwrap() >= 0.0);
+
+    // a bad value is refused, naming it
+    let o = tribodem(&[
+        "converge",
+        file.to_str().unwrap(),
+        "--parameter",
+        "mass_scaling",
+        "--values",
+        "1e4,-1",
+    ]);
+    let t = text(&o);
+    assert!(!o.status.success() && t.contains("-1"), "{t}");
+}

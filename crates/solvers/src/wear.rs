@@ -5,8 +5,12 @@
 //! At the end of every cycle (one stroke forward and one back, from the ball's
 //! `reciprocating` drive), on `/wear/cycles` and in [`WearProbe::cycles`]:
 //! * `cof_force_ratio`: mean |F_t| / mean |F_n| over the cycle's sliding;
-//! * `cof_energy`: energy dissipated over the cycle (friction, damping, bond failure) /
-//!   (mean F_n × sliding distance), friction from energy;
+//! * `cof_energy`: energy dissipated physically over the cycle (friction, contact damping,
+//!   bond failure) / (mean F_n × sliding distance), friction from energy; the local
+//!   (numerical) damping is left out and reported beside it: `numerical_dissipation`, its
+//!   share of the frictional dissipation `numerical_share`, and `numerical_flag` where that
+//!   share exceeds [`NUMERICAL_SHARE_LIMIT`] (the energy COF then rests on a numerical
+//!   term as large as a physical one);
 //! * `loss_factor`: that dissipated energy / the energy stored at the cycle's end (bond and
 //!   contact strain, kinetic): Q1/Q2 of the study's eq. 21 (its eq. 20, which turns the loss
 //!   factor into a friction coefficient, is not legible in our copy);
@@ -38,8 +42,16 @@ pub struct CycleRecord {
     pub cycle: u64,
     /// Mean |F_t| / mean |F_n| over the cycle.
     pub cof_force_ratio: f64,
-    /// Dissipated energy / (mean F_n × sliding distance).
+    /// Physically dissipated energy (friction, contact damping, bond failure) / (mean F_n ×
+    /// sliding distance); local damping left out.
     pub cof_energy: f64,
+    /// Energy dissipated by local (numerical) damping over the cycle (J).
+    pub numerical_dissipation: f64,
+    /// `numerical_dissipation` / the frictional dissipation over the cycle (infinite, null
+    /// in JSON, where numerical damping dissipated but friction did not).
+    pub numerical_share: f64,
+    /// Whether `numerical_share` exceeds [`NUMERICAL_SHARE_LIMIT`].
+    pub numerical_flag: bool,
     /// Dissipated energy / stored energy at the cycle's end.
     pub loss_factor: f64,
     /// Mean normal force on the ball (N).
@@ -133,11 +145,42 @@ struct CycleSums {
     samples: u64,
     sliding_distance: f64,
     dissipated_at_start: f64,
+    friction_at_start: f64,
+    local_damping_at_start: f64,
     breaks_at_start: [u64; 2],
 }
 
+impl CycleSums {
+    /// Start the cycle's energy counts at the ledger's present values.
+    fn start_energy(&mut self, l: &EnergyLedger) {
+        self.dissipated_at_start = dissipated(l);
+        self.friction_at_start = l.friction;
+        self.local_damping_at_start = l.local_damping;
+    }
+}
+
+/// Share of the frictional dissipation above which a cycle's numerical (local) damping is
+/// flagged.
+pub const NUMERICAL_SHARE_LIMIT: f64 = 0.05;
+
+/// Energy dissipated by the physics (J): friction, contact damping and bond failure; the
+/// local damping, a numerical device, is not.
 fn dissipated(l: &EnergyLedger) -> f64 {
-    l.friction + l.damping + l.local_damping + l.bond_failure
+    l.friction + l.damping + l.bond_failure
+}
+
+/// Numerical dissipation over a cycle (J) and its share of the frictional one.
+fn numerical_share(l: &EnergyLedger, s: &CycleSums) -> (f64, f64) {
+    let numerical = l.local_damping - s.local_damping_at_start;
+    let friction = l.friction - s.friction_at_start;
+    let share = if friction > 0.0 {
+        numerical / friction
+    } else if numerical > 0.0 {
+        f64::INFINITY
+    } else {
+        0.0
+    };
+    (numerical, share)
 }
 
 /// For each particle, whether it belongs to the largest cluster of intact bonds between
@@ -401,7 +444,7 @@ pub fn measure_wear(
 ) {
     if probe.bins.is_none() {
         probe.initialise(&store);
-        probe.current.dissipated_at_start = dissipated(&ledger);
+        probe.current.start_energy(&ledger);
     }
     let Some(b) = ball(&probe, &clock, &bodies) else {
         return;
@@ -434,7 +477,7 @@ pub fn measure_wear(
             });
         }
         // still in the dwell: the cycle's energy count starts when sliding starts
-        probe.current.dissipated_at_start = dissipated(&ledger);
+        probe.current.start_energy(&ledger);
         probe.current.breaks_at_start = bonds.breaks;
     }
     recorder.scalars(
@@ -509,6 +552,7 @@ pub fn measure_wear(
     let dissipated_now = dissipated(&ledger);
     let q1 = dissipated_now - s.dissipated_at_start;
     let q2 = ledger.stored + ledger.kinetic;
+    let (numerical, share) = numerical_share(&ledger, &s);
     let record = CycleRecord {
         cycle: finished + 1,
         cof_force_ratio: if s.normal > 0.0 {
@@ -521,6 +565,9 @@ pub fn measure_wear(
         } else {
             0.0
         },
+        numerical_dissipation: numerical,
+        numerical_share: share,
+        numerical_flag: share > NUMERICAL_SHARE_LIMIT,
         loss_factor: if q2 > 0.0 { q1 / q2 } else { 0.0 },
         normal_force: mean_normal,
         new_cracks_tensile: bonds.breaks[0] - s.breaks_at_start[0],
@@ -554,15 +601,43 @@ pub fn measure_wear(
     }
     probe.cycles.push(record);
     probe.current = CycleSums {
-        dissipated_at_start: dissipated_now,
         breaks_at_start: bonds.breaks,
         ..Default::default()
     };
+    probe.current.start_energy(&ledger);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_energy_cof_leaves_the_local_damping_out_and_reports_its_share() {
+        let start = EnergyLedger {
+            friction: 1.0,
+            local_damping: 0.5,
+            damping: 0.1,
+            bond_failure: 0.2,
+            ..Default::default()
+        };
+        let mut sums = CycleSums::default();
+        sums.start_energy(&start);
+        assert_eq!(sums.dissipated_at_start, 1.3);
+        let end = EnergyLedger {
+            friction: 3.0,
+            local_damping: 0.7,
+            ..start
+        };
+        let (numerical, share) = numerical_share(&end, &sums);
+        assert!((numerical - 0.2).abs() < 1e-12 && (share - 0.1).abs() < 1e-12);
+        assert!(share > NUMERICAL_SHARE_LIMIT);
+        // a cycle with no friction but numerical damping: an infinite share, flagged
+        let still = EnergyLedger {
+            friction: 1.0,
+            ..end
+        };
+        assert_eq!(numerical_share(&still, &sums).1, f64::INFINITY);
+    }
 
     #[test]
     fn the_bulk_is_the_largest_bonded_cluster() {
