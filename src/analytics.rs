@@ -5,7 +5,9 @@ use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use tribodem_contact_laws::hertz::{analyse, HertzGeometry};
+use tribodem_contact_laws::hertz::{
+    analyse, line_thickness_for_point_peak_pressure, HertzGeometry,
+};
 use tribodem_materials::{effective_modulus, Material};
 use tribodem_validation::Tolerance;
 
@@ -134,6 +136,13 @@ pub fn hertz(a: HertzArgs) -> Result<ExitCode> {
         r.max_shear_stress
     );
     crate::outln!("  {:<34} {:>14.6e} m", "depth of τ1", r.max_shear_depth);
+    if !a.line {
+        crate::outln!(
+            "  {:<34} {:>14.6e} m (the 2D thickness whose line contact has this p0 at this load)",
+            "equivalent 2D thickness",
+            line_thickness_for_point_peak_pressure(a.load, a.radius, e_star)
+        );
+    }
     match r.indentation {
         Some(d) => crate::outln!("  {:<34} {:>14.6e} m", "indentation δ", d),
         None => crate::outln!(

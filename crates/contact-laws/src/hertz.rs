@@ -88,6 +88,29 @@ pub fn line_max_shear() -> (f64, f64) {
     maximise(tau, 0.05, 3.0)
 }
 
+/// The 2D thickness t (m) at which a line contact of the same R* and E* carries a ball's
+/// load P (N) with the ball's Hertz peak pressure: p0_line = √(P' E*/(π R*)) = p0_point
+/// gives the line load P' = π R* p0²/E* and t = P/P'. A stated principle for choosing a 2D
+/// model's thickness (issue 30): the 2D contact is then as severe at its peak as the 3D one.
+/// With a = (3PR*/(4E*))^{1/3}, t = π a / 3.
+pub fn line_thickness_for_point_peak_pressure(
+    load: f64,
+    effective_radius: f64,
+    effective_modulus: f64,
+) -> f64 {
+    let p0 = analyse(
+        HertzGeometry::Point,
+        load,
+        effective_radius,
+        effective_modulus,
+        0.0,
+        None,
+    )
+    .max_pressure;
+    let line_load = std::f64::consts::PI * effective_radius * p0 * p0 / effective_modulus;
+    load / line_load
+}
+
 /// Cone-crack length c = (χ P / K_IC)^{2/3} (m) for load P (N), K_IC (Pa·√m), χ (–).
 pub fn cone_crack_length(load: f64, fracture_toughness: f64, chi: f64) -> f64 {
     (chi * load / fracture_toughness).powf(2.0 / 3.0)
@@ -295,6 +318,26 @@ pub fn fit_line_profile(points: &[(f64, f64)], thickness: f64) -> Option<LinePro
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_equivalent_thickness_gives_the_line_contact_the_ball_peak_pressure() {
+        // the TBC study's WC ball (R = 0.15 mm) on LZO, E* = 144.49 GPa, at 5 N: p0 ≈ 9.6 GPa
+        let (r, e) = (1.5e-4, 144.49e9);
+        let t = line_thickness_for_point_peak_pressure(5.0, r, e);
+        let point = analyse(HertzGeometry::Point, 5.0, r, e, 0.28, None).max_pressure;
+        let line = analyse(HertzGeometry::Line, 5.0 / t, r, e, 0.28, None).max_pressure;
+        assert!((line / point - 1.0).abs() < 1e-12, "{line} vs {point}");
+        assert!((point - 9.65e9).abs() < 0.05e9, "p0 = {point}");
+        // P' = π R p0²/E* ≈ 3.0e5 N/m, so t ≈ 16 µm: far thinner than any disc model's
+        assert!((t - 16.4e-6).abs() < 0.5e-6, "t = {t}");
+        // t = P E*/(π R p0²) = π a / 3 with a the point contact's radius
+        let a = analyse(HertzGeometry::Point, 5.0, r, e, 0.28, None).contact_radius;
+        assert!((t / (std::f64::consts::PI * a / 3.0) - 1.0).abs() < 1e-12);
+        // t ∝ P / p0² ∝ P^(1/3)
+        let t25 = line_thickness_for_point_peak_pressure(25.0, r, e);
+        assert!((t25 / t - 5f64.cbrt()).abs() < 1e-9);
+    }
+
     use super::*;
 
     /// SPEC.md HZ-3 and HZ-5: τ1 = 0.3146 p0 at 0.4742a (ν = 0.28), 0.3100 p0 at 0.4809a
