@@ -130,8 +130,40 @@ pub fn upper_bound(size: Vector, r_min: f64) -> f64 {
     }
 }
 
-/// Pack the box (see the module docs). Call [`check`] first.
+/// Pack the box (see the module docs). Call [`check`] first. A packing is a pure function
+/// of its request and costs seconds, while a calibration builds the same specimen dozens of
+/// times: the last few packings of the process are kept and handed out again.
 pub fn dense_random_packing(spec: &DensePacking) -> Packed {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    /// Packings kept at most (a calibration uses one per specimen shape).
+    const KEPT: usize = 32;
+    static CACHE: OnceLock<Mutex<HashMap<[u64; 8], Packed>>> = OnceLock::new();
+    let key = [
+        spec.origin.x.to_bits(),
+        spec.origin.y.to_bits(),
+        spec.size.x.to_bits(),
+        spec.size.y.to_bits(),
+        spec.radius.0.to_bits(),
+        spec.radius.1.to_bits(),
+        spec.stress_ratio.to_bits(),
+        spec.seed,
+    ];
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(p) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+        return p;
+    }
+    let packed = pack(spec);
+    if let Ok(mut c) = cache.lock() {
+        if c.len() >= KEPT {
+            c.clear();
+        }
+        c.insert(key, packed.clone());
+    }
+    packed
+}
+
+fn pack(spec: &DensePacking) -> Packed {
     let unit = spec.radius.1;
     let size = spec.size / unit;
     let range = (spec.radius.0 / unit, 1.0);
@@ -552,11 +584,14 @@ mod tests {
 
     #[test]
     fn a_seed_gives_the_same_packing_and_another_seed_another() {
-        let a = dense_random_packing(&small(5));
-        let b = dense_random_packing(&small(5));
-        let c = dense_random_packing(&small(6));
+        // computed twice (not from the cache), and then handed out again
+        let a = pack(&small(5));
+        let b = pack(&small(5));
+        let c = pack(&small(6));
         assert_eq!(a, b);
         assert_ne!(a.discs, c.discs);
+        assert_eq!(dense_random_packing(&small(5)), a);
+        assert_eq!(dense_random_packing(&small(5)), a);
     }
 
     #[test]
