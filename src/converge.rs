@@ -275,7 +275,17 @@ fn print_table(args: &ConvergeArgs, runs: &[ConvergeRun], quantities: &[Quantity
             r.diagnosis.as_deref().unwrap_or_default()
         );
     }
-    let heads: Vec<String> = args.values.iter().map(|v| format!("{v:e}")).collect();
+    let heads: Vec<String> = args
+        .values
+        .iter()
+        .map(|v| {
+            if args.parameter == Parameter::Seed {
+                format!("seed {v}")
+            } else {
+                format!("{v:e}")
+            }
+        })
+        .collect();
     crate::out!("{:>5} {:<20}", "cycle", "quantity");
     for h in &heads {
         crate::out!(" {h:>12}");
