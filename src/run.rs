@@ -519,6 +519,26 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 );
             }
         }
+        for c in summary.cycles.iter().flatten() {
+            eprintln!(
+                "  wear cycle {}: COF {:.3} (force ratio), {:.3} (energy), new cracks {} + {} (tension + shear), wear depth {:.3e} m, debris {}, numerical damping {:.1} % of friction",
+                c.cycle,
+                c.cof_force_ratio,
+                c.cof_energy,
+                c.new_cracks_tensile,
+                c.new_cracks_shear,
+                c.wear_depth_max,
+                c.debris_particles,
+                100.0 * c.numerical_share
+            );
+            if c.numerical_flag {
+                eprintln!(
+                    "  warning: in cycle {} local (numerical) damping dissipated more than {:.0} % of the frictional dissipation: that cycle's energy COF rests on a numerical term; read its force-ratio COF",
+                    c.cycle,
+                    100.0 * tribodem_solvers::wear::NUMERICAL_SHARE_LIMIT
+                );
+            }
+        }
         if let Some(p) = &summary.recording {
             eprintln!("recording: {p}");
         }

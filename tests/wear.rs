@@ -362,3 +362,40 @@ fn issue_converge_reports_each_quantity_per_run() {
     let t = text(&o);
     assert!(!o.status.success() && t.contains("-1"), "{t}");
 }
+
+/// `tribodem run` prints each wear cycle with its numerical share, and warns where the
+/// local damping dissipated more than 5 % of the friction (issue 30, item 4).
+#[test]
+fn issue_run_prints_each_wear_cycle_and_its_numerical_share() {
+    let dir = scratch("wear-run-lines");
+    let file = dir.join("wear.ron");
+    std::fs::write(
+        &file,
+        short_case()
+            .replace("stroke: 0.5e-4", "stroke: 0.1e-4")
+            .replace("steps: 35200", "steps: 13600"),
+    )
+    .unwrap();
+    let o = tribodem(&["run", file.to_str().unwrap(), "--no-record"]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    let line = t
+        .lines()
+        .find(|l| l.contains("wear cycle 1: COF"))
+        .unwrap_or_else(|| panic!("no cycle line: {t}"));
+    assert!(
+        line.contains("numerical damping") && line.contains("% of friction"),
+        "{line}"
+    );
+    let share: f64 = line
+        .rsplit("numerical damping ")
+        .next()
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert_eq!(
+        t.contains("warning: in cycle 1 local (numerical) damping"),
+        share > 5.0,
+        "{t}"
+    );
+}
