@@ -58,6 +58,17 @@ fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
     path.to_str().unwrap().to_owned()
 }
 
+/// The value of the reading `name` in a `material-test --json` report.
+fn reading(report: &serde_json::Value, name: &str) -> f64 {
+    report["readings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == name)
+        .and_then(|r| r["value"].as_f64())
+        .unwrap_or_else(|| panic!("no reading `{name}` in {report}"))
+}
+
 #[test]
 fn issue_material_test_reports_strength_cracks_curve_and_a_runnable_scenario() {
     let dir = scratch("material-test");
@@ -86,13 +97,7 @@ fn issue_material_test_reports_strength_cracks_curve_and_a_runnable_scenario() {
     assert!(svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("load (N)"));
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let strength = report["readings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["name"] == "flexural_strength")
-        .and_then(|r| r["value"].as_f64())
-        .unwrap();
+    let strength = reading(&report, "flexural_strength");
     // a bonded beam of σ̄c = 60 MPa bonds fails in bending at tens of MPa
     assert!(strength > 5e6 && strength < 500e6, "σbb = {strength}");
     let cracks = report["cracks"].as_array().unwrap();
@@ -156,15 +161,7 @@ fn issue_calibration_recovers_a_known_material_and_resumes() {
     assert!(o.status.success(), "{}", text(&o));
     let r: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&readings).unwrap()).unwrap();
-    let get = |name: &str| {
-        r["readings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|x| x["name"] == name)
-            .and_then(|x| x["value"].as_f64())
-            .unwrap()
-    };
+    let get = |name: &str| reading(&r, name);
     let (e, nu) = (get("youngs_modulus"), get("poisson_ratio"));
     let file = write(
         &dir,
@@ -328,16 +325,10 @@ fn issue_random_packed_specimen_runs_a_compression_test() {
     );
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let reading = |name: &str| {
-        report["readings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|r| r["name"] == name)
-            .and_then(|r| r["value"].as_f64())
-            .unwrap()
-    };
-    let (ucs, e) = (reading("compressive_strength"), reading("youngs_modulus"));
+    let (ucs, e) = (
+        reading(&report, "compressive_strength"),
+        reading(&report, "youngs_modulus"),
+    );
     assert!(ucs > 1e6 && ucs < 500e6, "UCS {ucs}: {t}");
     assert!(e > 10e9 && e < 500e9, "E {e}: {t}");
     assert!(
@@ -370,7 +361,7 @@ fn issue_fracture_toughness_scales_with_the_root_of_the_particle_size() {
         assert!(small.contains(from), "{from}");
         small = small.replace(from, to);
     }
-    let reading = |file: &str, test: &str, name: &str| -> f64 {
+    let measure = |file: &str, test: &str, name: &str| -> f64 {
         let stem = std::path::Path::new(file)
             .file_stem()
             .unwrap()
@@ -388,25 +379,19 @@ fn issue_fracture_toughness_scales_with_the_root_of_the_particle_size() {
         assert!(o.status.success(), "{}", text(&o));
         let report: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-        report["readings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|r| r["name"] == name)
-            .and_then(|r| r["value"].as_f64())
-            .unwrap()
+        reading(&report, name)
     };
     let (large, small) = (
         write(&dir, "large.ron", &large),
         write(&dir, "small-discs.ron", &small),
     );
-    let k = |f: &str| reading(f, "notched_bending", "fracture_toughness");
+    let k = |f: &str| measure(f, "notched_bending", "fracture_toughness");
     let ratio = k(&large) / k(&small);
     assert!(
         (ratio / 10f64.sqrt() - 1.0).abs() < 0.05,
         "K_IC(R) / K_IC(R/10) = {ratio}, √10 = 3.162"
     );
-    let s = |f: &str| reading(f, "bending", "flexural_strength");
+    let s = |f: &str| measure(f, "bending", "flexural_strength");
     let strength = s(&large) / s(&small);
     assert!((strength - 1.0).abs() < 0.05, "σbb ratio {strength}");
 }

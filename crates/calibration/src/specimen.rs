@@ -6,8 +6,8 @@ use crate::spec::{MicroParameters, SpecimenPacking, SpecimenSpec};
 use tribodem_contact_laws::{DampingSpec, LawSpec, NormalSpec, RollingSpec, TangentialSpec};
 use tribodem_core::{Drive, WallShape};
 use tribodem_geometry::Vector;
-use tribodem_scenarios::generators::{hexagonal_lattice, in_any_box};
-use tribodem_scenarios::packing::{dense_random_packing, DensePacking, CONTACT_TOLERANCE};
+use tribodem_scenarios::generators::generated_sites;
+use tribodem_scenarios::packing::CONTACT_TOLERANCE;
 use tribodem_scenarios::*;
 
 /// Material names in the generated scenarios.
@@ -202,49 +202,7 @@ pub fn block(
 
 /// The sites a block generates (what the builder will spawn, in the same order).
 pub fn sites(block: &ParticleSpec) -> Vec<(Vector, f64)> {
-    match block {
-        ParticleSpec::HexagonalLattice {
-            origin,
-            columns,
-            rows,
-            spacing,
-            radius,
-            seed,
-            cutouts,
-            ..
-        } => hexagonal_lattice(
-            *origin,
-            *columns,
-            *rows,
-            *spacing,
-            *radius,
-            seed.unwrap_or(0),
-            cutouts,
-        ),
-        ParticleSpec::DensePacking {
-            origin,
-            size,
-            radius,
-            stress_ratio,
-            seed,
-            cutouts,
-            ..
-        } => {
-            let packed = dense_random_packing(&DensePacking {
-                origin: *origin,
-                size: *size,
-                radius: *radius,
-                stress_ratio: *stress_ratio,
-                seed: seed.unwrap_or(0),
-            });
-            packed
-                .discs
-                .into_iter()
-                .filter(|(x, _)| !in_any_box(*x, cutouts))
-                .collect()
-        }
-        _ => Vec::new(),
-    }
+    generated_sites(block, 0).unwrap_or_default()
 }
 
 /// Bounding box (min, max) of the discs themselves.

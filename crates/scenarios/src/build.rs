@@ -1,10 +1,8 @@
 //! Assemble a world and a step schedule from a scenario, refusing what is not physical.
 
 use crate::error::ScenarioError;
-use crate::generators::{
-    columnar_coating, hexagonal_lattice, in_any_box, jittered_lattice, ColumnarCoating,
-};
-use crate::packing::{self, DensePacking};
+use crate::generators::{columnar_coating, generated_sites, packing_request, ColumnarCoating};
+use crate::packing;
 use crate::spec::*;
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::LogLevel;
@@ -138,6 +136,21 @@ struct Seed {
     group: u32,
 }
 
+impl Seed {
+    /// A free particle at rest, in no group (what the lattice and packing generators make).
+    fn at_rest((position, radius): (Vector, f64), material: u16) -> Self {
+        Self {
+            position,
+            radius,
+            material,
+            velocity: Vector::ZERO,
+            angular_velocity: 0.0,
+            fixed: false,
+            group: 0,
+        }
+    }
+}
+
 /// Reorder the grains by [`ParticleOrder::Spatial`]: strips two largest diameters wide.
 fn sort_in_space(grains: &mut [Seed]) {
     let positions: Vec<Vector> = grains.iter().map(|g| g.position).collect();
@@ -215,13 +228,10 @@ fn particle_seeds(
                 });
             }
             ParticleSpec::JitteredLattice {
-                origin,
-                columns,
-                rows,
                 spacing,
                 diameter,
                 material,
-                seed,
+                ..
             } => {
                 size_range(ctx, &format!("{path}.diameter"), *diameter, "d")?;
                 if spacing.is_nan() || *spacing < diameter.1 {
@@ -235,34 +245,14 @@ fn particle_seeds(
                     ));
                 }
                 let m = material_index(table, material, &path, ctx)?;
-                for (x, r) in jittered_lattice(
-                    *origin,
-                    *columns,
-                    *rows,
-                    *spacing,
-                    *diameter,
-                    seed.unwrap_or(s.seed),
-                ) {
-                    seeds.push(Seed {
-                        position: x,
-                        radius: r,
-                        material: m,
-                        velocity: Vector::ZERO,
-                        angular_velocity: 0.0,
-                        fixed: false,
-                        group: 0,
-                    });
-                }
+                let sites = generated_sites(p, s.seed).unwrap_or_default();
+                seeds.extend(sites.into_iter().map(|site| Seed::at_rest(site, m)));
             }
             ParticleSpec::HexagonalLattice {
-                origin,
-                columns,
-                rows,
                 spacing,
                 radius,
                 material,
-                seed,
-                cutouts,
+                ..
             } => {
                 size_range(ctx, &format!("{path}.radius"), *radius, "r")?;
                 if spacing.is_nan() || *spacing < 2.0 * radius.1 * (1.0 - 1e-12) {
@@ -276,65 +266,22 @@ fn particle_seeds(
                     ));
                 }
                 let m = material_index(table, material, &path, ctx)?;
-                let sites = hexagonal_lattice(
-                    *origin,
-                    *columns,
-                    *rows,
-                    *spacing,
-                    *radius,
-                    seed.unwrap_or(s.seed),
-                    cutouts,
-                );
-                seeds.extend(sites.into_iter().map(|(x, r)| Seed {
-                    position: x,
-                    radius: r,
-                    material: m,
-                    velocity: Vector::ZERO,
-                    angular_velocity: 0.0,
-                    fixed: false,
-                    group: 0,
-                }));
+                let sites = generated_sites(p, s.seed).unwrap_or_default();
+                seeds.extend(sites.into_iter().map(|site| Seed::at_rest(site, m)));
             }
-            ParticleSpec::DensePacking {
-                origin,
-                size,
-                radius,
-                material,
-                stress_ratio,
-                seed,
-                cutouts,
-            } => {
-                let request = DensePacking {
-                    origin: *origin,
-                    size: *size,
-                    radius: *radius,
-                    stress_ratio: *stress_ratio,
-                    seed: seed.unwrap_or(s.seed),
-                };
-                packing::check(&request).map_err(|refusal| {
-                    ctx.invalid(
-                        format!("{path}.{}", refusal.field),
-                        refusal.value,
-                        refusal.reason,
-                    )
-                })?;
+            ParticleSpec::DensePacking { material, .. } => {
+                if let Some(request) = packing_request(p, s.seed) {
+                    packing::check(&request).map_err(|refusal| {
+                        ctx.invalid(
+                            format!("{path}.{}", refusal.field),
+                            refusal.value,
+                            refusal.reason,
+                        )
+                    })?;
+                }
                 let m = material_index(table, material, &path, ctx)?;
-                let packed = packing::dense_random_packing(&request);
-                seeds.extend(
-                    packed
-                        .discs
-                        .into_iter()
-                        .filter(|(x, _)| !in_any_box(*x, cutouts))
-                        .map(|(x, r)| Seed {
-                            position: x,
-                            radius: r,
-                            material: m,
-                            velocity: Vector::ZERO,
-                            angular_velocity: 0.0,
-                            fixed: false,
-                            group: 0,
-                        }),
-                );
+                let sites = generated_sites(p, s.seed).unwrap_or_default();
+                seeds.extend(sites.into_iter().map(|site| Seed::at_rest(site, m)));
             }
             ParticleSpec::ColumnarCoating {
                 origin,

@@ -1,5 +1,7 @@
 //! Deterministic particle generators.
 
+use crate::packing::{dense_random_packing, DensePacking};
+use crate::spec::ParticleSpec;
 use tribodem_geometry::Vector;
 
 pub use tribodem_geometry::random::SplitMix64;
@@ -59,6 +61,78 @@ pub fn hexagonal_lattice(
         }
     }
     out
+}
+
+/// Centres (m) and radii (m) of the free particles a site generator makes — a jittered or
+/// hexagonal lattice or a dense packing, in the order the builder spawns them; `None` for
+/// the other particle specs. `scenario_seed` stands in for an absent `seed`. The spec's
+/// numbers are taken as they are: the builder checks them first.
+pub fn generated_sites(p: &ParticleSpec, scenario_seed: u64) -> Option<Vec<(Vector, f64)>> {
+    Some(match p {
+        ParticleSpec::JitteredLattice {
+            origin,
+            columns,
+            rows,
+            spacing,
+            diameter,
+            seed,
+            ..
+        } => jittered_lattice(
+            *origin,
+            *columns,
+            *rows,
+            *spacing,
+            *diameter,
+            seed.unwrap_or(scenario_seed),
+        ),
+        ParticleSpec::HexagonalLattice {
+            origin,
+            columns,
+            rows,
+            spacing,
+            radius,
+            seed,
+            cutouts,
+            ..
+        } => hexagonal_lattice(
+            *origin,
+            *columns,
+            *rows,
+            *spacing,
+            *radius,
+            seed.unwrap_or(scenario_seed),
+            cutouts,
+        ),
+        ParticleSpec::DensePacking { cutouts, .. } => {
+            dense_random_packing(&packing_request(p, scenario_seed)?)
+                .discs
+                .into_iter()
+                .filter(|(x, _)| !in_any_box(*x, cutouts))
+                .collect()
+        }
+        ParticleSpec::Single { .. } | ParticleSpec::ColumnarCoating { .. } => return None,
+    })
+}
+
+/// The packing a `dense_packing` spec asks for; `None` for the other specs.
+pub fn packing_request(p: &ParticleSpec, scenario_seed: u64) -> Option<DensePacking> {
+    match p {
+        ParticleSpec::DensePacking {
+            origin,
+            size,
+            radius,
+            stress_ratio,
+            seed,
+            ..
+        } => Some(DensePacking {
+            origin: *origin,
+            size: *size,
+            radius: *radius,
+            stress_ratio: *stress_ratio,
+            seed: seed.unwrap_or(scenario_seed),
+        }),
+        _ => None,
+    }
 }
 
 /// Whether a point lies in one of the boxes ((x_min, y_min), (x_max, y_max)), edges included.

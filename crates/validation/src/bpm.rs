@@ -227,10 +227,21 @@ fn lattice(stiffness_ratio: f64) -> Scenario {
 /// Stress (N/m, per unit thickness) around the central particle after one step of the
 /// affine strain `strain` (εxx, εyy), imposed as velocities ε·x/h from the centre.
 fn lattice_stress(stiffness_ratio: f64, strain: (f64, f64)) -> (f64, f64) {
-    let s = lattice(stiffness_ratio);
-    let mut sim = probe::build(&s);
+    bond_stress_at_centre(&lattice(stiffness_ratio), 4 * 9 + 4, 1.0, strain)
+}
+
+/// The bond stress (σxx, σyy) (N/m, per unit thickness) around particle `centre_id` of a
+/// hexagonal lattice of centre spacing `spacing` (m), after one step of the affine strain
+/// `strain` (εxx, εyy) imposed as velocities ε·x/h from that particle: the virial of its six
+/// bonds, each shared by two particles, over twice the area per particle (√3/2) l².
+pub(crate) fn bond_stress_at_centre(
+    s: &Scenario,
+    centre_id: u32,
+    spacing: f64,
+    strain: (f64, f64),
+) -> (f64, f64) {
+    let mut sim = probe::build(s);
     let h = s.time_step;
-    let centre_id = 4 * 9 + 4;
     let centre = probe::particle(&mut sim, centre_id).position;
     let mut q = sim.world.query::<(&Position, &mut Velocity)>();
     for (x, mut v) in q.iter_mut(&mut sim.world) {
@@ -250,8 +261,7 @@ fn lattice_stress(stiffness_ratio: f64, strain: (f64, f64)) -> (f64, f64) {
         sxx -= on_b.x * l.x;
         syy -= on_b.y * l.y;
     }
-    // six bonds around one particle, each shared by two: area per particle (√3/2) l²
-    let area = 2.0 * 3f64.sqrt() / 2.0;
+    let area = 3f64.sqrt() * spacing * spacing;
     (sxx / area, syy / area)
 }
 

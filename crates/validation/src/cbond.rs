@@ -254,30 +254,9 @@ fn gapped_lattice() -> Scenario {
 }
 
 /// σxx (N/m, per unit thickness) around the central particle after one step of the affine
-/// strain (εxx, 0), imposed as velocities εxx·x/h from the centre.
+/// strain (εxx, 0).
 fn confined_stress(strain: f64) -> f64 {
-    let s = gapped_lattice();
-    let mut sim = probe::build(&s);
-    let h = s.time_step;
-    let centre_id = 4 * 9 + 4;
-    let centre = probe::particle(&mut sim, centre_id).position;
-    let mut q = sim.world.query::<(&Position, &mut Velocity)>();
-    for (x, mut v) in q.iter_mut(&mut sim.world) {
-        v.0 = Vector::new(strain * (x.0.x - centre.x), 0.0) / h;
-    }
-    sim.step();
-    let store = sim.world.resource::<ParticleStore>();
-    let bonds = sim.world.resource::<BondStore>();
-    let mut sxx = 0.0;
-    for (k, &(a, b)) in bonds.pairs.iter().enumerate() {
-        if a == centre_id || b == centre_id {
-            let l = store.position[b as usize] - store.position[a as usize];
-            sxx -= bonds.states[k].force_on_b(l.normalize()).x * l.x;
-        }
-    }
-    // the six bonds of one particle, each shared by two: twice the area (√3/2) l² per
-    // particle
-    sxx / (3f64.sqrt() * SPACING * SPACING)
+    crate::bpm::bond_stress_at_centre(&gapped_lattice(), 4 * 9 + 4, SPACING, (strain, 0.0)).0
 }
 
 /// CB-2: the confined modulus M = λ + 2μ of a hexagonal lattice bonded across gaps, in
