@@ -242,87 +242,102 @@ pub struct DiagnoseBenchArgs {
     /// Seed of the suite.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Only the cases of one experiment: afm, indentation or tribometer (the suite's other
+    /// cases are skipped, so the same seed gives the same cases).
+    #[arg(long)]
+    pub experiment: Option<String>,
     /// Also write each case (case.ron, recording.csv, truth.json) under this folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write the scores as JSON.
+    /// Write the scores and the summary as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
 }
 
-/// Run `tribodem diagnose-bench`: attribution and false-positive rates on generated cases.
+/// Run `tribodem diagnose-bench`: the confusion of true and reported mechanism sets, the
+/// parameter errors, the false positives on controls, the coverage of the 90 % intervals
+/// and the time per case, on generated cases.
 pub fn bench(args: DiagnoseBenchArgs) -> Result<ExitCode> {
-    use tribodem_diagnose::synth;
+    use tribodem_diagnose::{bench, synth};
     if args.count == 0 {
         bail!("--count 0: give the number of cases to generate (at least 1)");
     }
+    let kinds = ["afm", "indentation", "tribometer"];
+    let only = match &args.experiment {
+        None => None,
+        Some(k) => Some(kinds.iter().position(|x| x == k).with_context(|| {
+            format!("--experiment {k}: give one of afm, indentation, tribometer")
+        })?),
+    };
     let mut scores = Vec::new();
-    for i in 0..args.count {
+    for i in (0..)
+        .filter(|i| only.is_none_or(|k| i % 3 == k))
+        .take(args.count)
+    {
         let case = synth::case(args.seed, i);
         if let Some(dir) = &args.out {
             synth::write(&case, &dir.join(&case.case.name))?;
         }
         let start = std::time::Instant::now();
         let d = tribodem_diagnose::diagnose(&case.case, &case.samples);
-        let s = synth::score(&case, &d);
+        let s = bench::score(&case, &d, start.elapsed().as_secs_f64());
         if let Some(why) = &d.refused {
             eprintln!("{}: no verdict: {why}", s.case);
         }
         crate::outln!(
-            "{:<32} truth {:<40} found {:<40} {} {} ({:.1} s)",
+            "{:<30} a={:.2} truth {:<38} found {:<38} {}{} ({:.1} s)",
             s.case,
+            s.artefact_level,
             format!("{:?}", s.truth),
             format!("{:?}", s.found),
             if s.attributed { "ok" } else { "WRONG" },
             if s.parameters_ok {
-                "params ok"
-            } else if s.attributed {
-                "params off"
+                " params ok"
+            } else if s.attributed && !s.truth.is_empty() {
+                " params off"
+            } else if !s.above_limit {
+                " (below limit)"
             } else {
                 ""
             },
-            start.elapsed().as_secs_f64()
+            s.seconds
         );
         scores.push(s);
     }
-    let effects: Vec<_> = scores.iter().filter(|s| !s.truth.is_empty()).collect();
-    let controls: Vec<_> = scores.iter().filter(|s| s.truth.is_empty()).collect();
-    let rate = |n: usize, d: usize| {
-        if d == 0 {
-            f64::NAN
-        } else {
-            n as f64 / d as f64
+    let summary = bench::summarise(&scores);
+    print_summary("all", &summary);
+    for kind in kinds {
+        let of: Vec<_> = scores.iter().filter(|s| s.kind == kind).cloned().collect();
+        if !of.is_empty() && only.is_none() {
+            print_summary(kind, &bench::summarise(&of));
         }
-    };
-    let attributed = effects.iter().filter(|s| s.attributed).count();
-    let params = effects.iter().filter(|s| s.parameters_ok).count();
-    let false_pos = controls.iter().filter(|s| !s.found.is_empty()).count();
-    crate::outln!(
-        "attribution rate {attributed}/{} = {:.2}; parameters within tolerance {params}/{} = {:.2}; false-positive rate on controls {false_pos}/{} = {:.2}",
-        effects.len(),
-        rate(attributed, effects.len()),
-        effects.len(),
-        rate(params, effects.len()),
-        controls.len(),
-        rate(false_pos, controls.len())
-    );
-    for kind in ["afm", "indentation", "tribometer"] {
-        let of: Vec<_> = scores.iter().filter(|s| s.case.contains(kind)).collect();
-        let eff: Vec<_> = of.iter().filter(|s| !s.truth.is_empty()).collect();
-        let ctl = of.len() - eff.len();
-        crate::outln!(
-            "  {kind:<12} attributed {}/{}, parameters {}/{}, false positives {}/{ctl}",
-            eff.iter().filter(|s| s.attributed).count(),
-            eff.len(),
-            eff.iter().filter(|s| s.parameters_ok).count(),
-            eff.len(),
-            of.iter()
-                .filter(|s| s.truth.is_empty() && !s.found.is_empty())
-                .count()
-        );
+    }
+    crate::outln!("confusion (truth -> reported: cases):");
+    for (truth, row) in &summary.confusion {
+        let cells: Vec<String> = row.iter().map(|(f, n)| format!("{f}: {n}")).collect();
+        crate::outln!("  {truth:<40} -> {}", cells.join(", "));
+    }
+    crate::outln!("parameter |relative error| where the set is right (median, 90th percentile):");
+    for (name, [median, p90]) in &summary.parameter_errors {
+        crate::outln!("  {name:<24} {median:.3}  {p90:.3}");
     }
     if let Some(path) = &args.json {
-        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&scores)?)?;
+        let json = serde_json::json!({ "summary": summary, "scores": scores });
+        tribodem_io::write_atomic(path, serde_json::to_string_pretty(&json)?)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn print_summary(label: &str, s: &tribodem_diagnose::bench::Summary) {
+    crate::outln!(
+        "{label:<12} {} cases: controls clean {}; exact set above the limit {}, parameters there {}; exact set at any strength {}; 90 % intervals cover {}; time per case median {:.1} s, max {:.1} s",
+        s.cases,
+        s.controls_clean,
+        s.attributed_above_limit,
+        s.parameters_above_limit,
+        s.attributed_all,
+        s.coverage_90,
+        s.seconds[0],
+        s.seconds[1]
+    );
 }

@@ -31,8 +31,8 @@ fn sorted(mut v: Vec<String>) -> Vec<String> {
 #[test]
 fn controls_get_no_mechanism() {
     for (name, case) in [
-        ("indentation", synth::case(2, 1)),
-        ("tribometer", synth::case(2, 14)),
+        ("indentation", synth::case(1, 4)),
+        ("tribometer", synth::case(1, 2)),
     ] {
         assert!(
             case.truth.mechanisms.is_empty(),
@@ -45,15 +45,15 @@ fn controls_get_no_mechanism() {
     }
 }
 
-/// Generated effects are named and their parameters recovered (25 %), with the residual
-/// RMS falling, and the mismatch located in the phase where each acts.
+/// Generated effects are named and their parameters recovered (20 %), with the residual
+/// RMS falling, the mismatch located, and 90 % intervals and detection limits stated.
 #[test]
 fn generated_effects_are_attributed_and_refitted() {
     let cases = [
-        synth::case(1, 1),
-        synth::case(1, 2),
         synth::case(1, 7),
-        synth::case(1, 11),
+        synth::case(1, 16),
+        synth::case(1, 8),
+        synth::case(1, 14),
     ];
     for case in &cases {
         assert!(
@@ -62,7 +62,7 @@ fn generated_effects_are_attributed_and_refitted() {
             case.case.name
         );
         let d = tribodem_diagnose::diagnose(&case.case, &case.samples);
-        let s = synth::score(case, &d);
+        let s = tribodem_diagnose::bench::score(case, &d, 0.0);
         assert!(
             s.attributed,
             "{}: truth {:?}, found {:?}",
@@ -81,15 +81,110 @@ fn generated_effects_are_attributed_and_refitted() {
                     d.uncertainties.get(u).is_some_and(|s| s.is_finite()),
                     "{u} has no uncertainty"
                 );
+                let [lo, hi] = d.intervals_90[u];
+                assert!(
+                    lo <= d.parameters[u] && d.parameters[u] <= hi,
+                    "{u}: [{lo}, {hi}]"
+                );
             }
         }
+        assert!(s.above_limit, "{}: {:?}", s.case, d.detection_limits);
+        for m in &case.truth.mechanisms {
+            assert!(d.detection_limits.contains_key(m), "{m}: no limit stated");
+        }
     }
+}
+
+/// The first `count` cases of suite `seed` of one experiment (`index % 3 == kind`) that
+/// `pick` accepts, among the first 600.
+fn cases_where(
+    seed: u64,
+    kind: usize,
+    count: usize,
+    pick: impl Fn(&synth::SynthCase) -> bool,
+) -> Vec<synth::SynthCase> {
+    (0..600)
+        .filter(|i| i % 3 == kind)
+        .map(|i| synth::case(seed, i))
+        .filter(|c| pick(c))
+        .take(count)
+        .collect()
+}
+
+/// Issue 28: indentation controls whose depth signal creeps and whose depth sensor is noisy
+/// (twice to three times the public cases' levels) are not called plastic.
+#[test]
+fn drifting_noisy_indentation_controls_stay_clean() {
+    let cases = cases_where(7, 1, 4, |c| {
+        c.truth.mechanisms.is_empty()
+            && c.truth.artefact_level > 2.0
+            && c.truth.artefacts["depth_drift_per_s"].abs() > 5e-11
+    });
+    assert_eq!(cases.len(), 4);
+    for c in &cases {
+        let d = tribodem_diagnose::diagnose(&c.case, &c.samples);
+        assert!(
+            d.mechanisms.is_empty(),
+            "{}: {:?}",
+            c.case.name,
+            d.mechanisms
+        );
+        let drift = d.instrument["depth_drift"];
+        let truth = c.truth.artefacts["depth_drift_per_s"];
+        assert!(
+            (drift - truth).abs() < 0.2 * truth.abs(),
+            "drift {drift} vs {truth}"
+        );
+        let limit = d.detection_limits["plasticity"]["residual_depth"];
+        assert!(
+            limit >= 3.0 * 0.9 * c.truth.artefacts["depth_noise"],
+            "{limit}"
+        );
+    }
+}
+
+/// Issue 28: a rigid-holder friction test with viscous friction alone, on a tilted sample,
+/// with mains hum and crosstalk at twice to three times the public cases' levels, is
+/// diagnosed as viscous friction, nothing unexplained.
+#[test]
+fn viscous_friction_on_a_tilted_humming_rig_is_found() {
+    let cases = cases_where(7, 2, 2, |c| {
+        c.truth.mechanisms == ["viscous_friction"]
+            && c.truth.artefact_level > 1.5
+            && c.truth.artefacts["load_tilt"].abs() > 0.03
+    });
+    assert_eq!(cases.len(), 2);
+    for c in &cases {
+        let d = tribodem_diagnose::diagnose(&c.case, &c.samples);
+        assert_eq!(d.mechanisms, ["viscous_friction"], "{}", c.case.name);
+        let s = tribodem_diagnose::bench::score(c, &d, 0.0);
+        assert!(s.parameters_ok, "{}: {:?}", c.case.name, s.errors);
+    }
+}
+
+/// An effect below the detection limit the diagnosis states is not named: "not detected,
+/// limit X" instead.
+#[test]
+fn an_effect_below_its_limit_is_reported_as_not_detected() {
+    let cases = cases_where(1, 1, 1, |c| c.case.name == "synthetic-indentation-1001");
+    let c = &cases[0];
+    assert_eq!(c.truth.mechanisms, ["adhesion"]);
+    let d = tribodem_diagnose::diagnose(&c.case, &c.samples);
+    let limit = d.detection_limits["adhesion"]["work_of_adhesion"];
+    assert!(c.truth.parameters["work_of_adhesion"] < limit, "{limit}");
+    assert!(d.mechanisms.is_empty(), "{:?}", d.mechanisms);
+    assert!(
+        d.verdict
+            .contains("not detected: adhesion (limit work_of_adhesion"),
+        "{}",
+        d.verdict
+    );
 }
 
 /// An AFM curve with adhesion: the Derjaguin work of adhesion W = F_ad / (2π ΣR*).
 #[test]
 fn afm_adhesion_gives_the_derjaguin_work_of_adhesion() {
-    let case = synth::case(1, 6);
+    let case = synth::case(1, 15);
     assert_eq!(case.truth.mechanisms, vec!["adhesion".to_string()]);
     let d = tribodem_diagnose::diagnose(&case.case, &case.samples);
     assert_eq!(d.mechanisms, vec!["adhesion".to_string()]);
@@ -124,7 +219,7 @@ fn noise_correlation_is_estimated_from_the_data() {
 #[test]
 fn diagnose_command_writes_json_and_report() {
     let dir = scratch("diagnose-cli");
-    let case = synth::case(1, 2);
+    let case = synth::case(1, 8);
     synth::write(&case, &dir.join("case")).unwrap();
     let json = dir.join("d.json");
     let report = dir.join("report");
@@ -150,6 +245,8 @@ fn diagnose_command_writes_json_and_report() {
         "rms_after",
         "noise",
         "candidates",
+        "intervals_90",
+        "detection_limits",
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }

@@ -16,6 +16,7 @@ use crate::model::{
 };
 use crate::samples::Samples;
 use crate::stats::{least_squares, robust_sigma};
+use std::f64::consts::PI;
 use tribodem_contact_laws::{
     work_of_adhesion_dmt, work_of_adhesion_jkr, SphereContact, SphereHistory,
 };
@@ -96,6 +97,7 @@ impl AfmModel {
                 observed: deflection,
                 weights,
                 regressors,
+                ..Default::default()
             },
             turn,
             z_range: (zmin, 0.0),
@@ -171,6 +173,58 @@ impl AfmModel {
             },
             attraction_range: get("attraction_range").unwrap_or(0.0),
         }
+    }
+
+    /// The yield pressure whose contact, loaded to the turn (quasi-static, k d = F(δ) with
+    /// the lever's deflection d and the travel past the contact point split between them),
+    /// unloads to residual depth `s` by Thornton–Ning, δ_r = δ_max − 3 F_max / (4 E* a_max):
+    /// a yielding contact is softer, so the tip goes deeper than the elastic one would.
+    /// Returns (p_y, δ_r); δ_r is the largest reachable where `s` is not.
+    fn yield_for_residual_depth(&self, s: f64, params: &[Param], values: &[f64]) -> (f64, f64) {
+        let get = |name: &str| {
+            params
+                .iter()
+                .position(|p| p.name == name)
+                .map(|k| values[k])
+        };
+        let travel = self.data.axis[self.turn] - values[0];
+        let e_star =
+            self.effective_modulus(get("sample_youngs_modulus").unwrap_or(self.nominal_modulus));
+        let r = self.radius;
+        let pull =
+            tribodem_contact_laws::dmt_pull_off_force(r, get("work_of_adhesion").unwrap_or(0.0));
+        let loading = |py: f64, d: f64| {
+            tribodem_contact_laws::hertz_sphere_force(e_star, r, d).min(PI * py * r * d)
+        };
+        // the depth at the turn: F(δ) − pull = k (travel − δ), F increasing
+        let deepest = |py: f64| {
+            let g = |d: f64| loading(py, d) - pull - self.stiffness * (travel - d);
+            root_increasing(g, 0.0, travel.max(1e-15) + pull / self.stiffness)
+        };
+        let residual = |py: f64| {
+            let d = deepest(py).max(1e-15);
+            let f = loading(py, d);
+            if f >= tribodem_contact_laws::hertz_sphere_force(e_star, r, d) {
+                return 0.0;
+            }
+            (d - 3.0 * f / (4.0 * e_star * (r * d).sqrt())).max(0.0)
+        };
+        let elastic = deepest(f64::INFINITY).max(1e-15);
+        let hertz_mean = 4.0 * e_star / (3.0 * PI) * (elastic / r).sqrt();
+        // δ_r falls as p_y rises: bisection on ln p_y
+        let (mut lo, mut hi) = (1e3f64.ln(), hertz_mean.max(1e3).ln());
+        if residual(lo.exp()) <= s {
+            return (lo.exp(), residual(lo.exp()));
+        }
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if residual(mid.exp()) > s {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        (hi.exp(), s)
     }
 
     /// Deflection (m) and contact flag at every sample.
@@ -479,6 +533,20 @@ impl ExperimentModel for AfmModel {
 
     fn physics(&self, set: &[Mechanism], values: &[f64]) -> Vec<f64> {
         self.solve(set, values).0
+    }
+
+    fn probe(&self, m: Mechanism, s: f64, set: &[Mechanism], values: &mut [f64]) -> bool {
+        let params = self.params(set);
+        match m {
+            Mechanism::Adhesion => crate::limits::set(&params, values, "work_of_adhesion", s),
+            Mechanism::Plasticity => {
+                let (py, residual) = self.yield_for_residual_depth(s, &params, values);
+                crate::limits::set(&params, values, "yield_pressure", py);
+                crate::limits::set(&params, values, "residual_depth", residual);
+            }
+            _ => return false,
+        }
+        true
     }
 
     fn phases(&self, set: &[Mechanism], values: &[f64]) -> Vec<&'static str> {

@@ -39,20 +39,21 @@ fn varies(samples: &Samples, name: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The signal at the turning point of the drive (the sample where `axis` is farthest from
-/// its start: the deepest push) must stand [`MIN_SIGNAL_TO_NOISE`] noise levels above its
-/// free level. An adhesive pull-off does not count: it comes after the turn, and with a
-/// flipped sign it would look like a push.
+/// The signal at the turning point of the drive (the sample where `axis`, positive toward
+/// the sample, is largest: the deepest push) must stand [`MIN_SIGNAL_TO_NOISE`] noise levels
+/// above its free level. An adhesive pull-off does not count: it comes after the turn, and
+/// with a flipped sign it would look like a push; nor does a retract that goes back past the
+/// start farther than the approach went (the pull-off travel of a strong adhesion).
 fn pushes_at_turn(samples: &Samples, axis: &str, name: &str, what: &str) -> Result<(), String> {
     let x = samples.column(axis).unwrap_or_default();
     let y = samples.column(name).unwrap_or_default();
-    let Some(&x0) = x.first() else {
+    if x.is_empty() {
         return Ok(());
-    };
+    }
     let turn = x
         .iter()
         .enumerate()
-        .max_by(|a, b| (a.1 - x0).abs().total_cmp(&(b.1 - x0).abs()))
+        .max_by(|a, b| a.1.total_cmp(b.1))
         .map_or(0, |(k, _)| k);
     let noise = difference_noise(y);
     let head = (y.len() / 10).max(1);

@@ -6,6 +6,7 @@
 use crate::afm::AfmModel;
 use crate::case::{Case, Experiment};
 use crate::indentation::IndentationModel;
+use crate::limits::{detection_limit, Limit, Noise};
 use crate::locate::{windows_folded, windows_in_order, Window};
 use crate::model::{fit_candidate, CandidateFit, ExperimentModel, Mechanism, Readings};
 use crate::samples::{read_samples, spikes, Samples};
@@ -48,6 +49,9 @@ pub struct Diagnosis {
     pub parameters: Readings,
     /// One-sigma uncertainties, inflated for correlated noise.
     pub uncertainties: Readings,
+    /// 90 % intervals [low, high] of the mechanism parameters, from the profile likelihood
+    /// on the effective samples (see [`crate::profile`]).
+    pub intervals_90: std::collections::BTreeMap<String, [f64; 2]>,
     /// The calibrated baseline's own parameters.
     pub baseline_parameters: Readings,
     /// The instrument model as calibrated (offsets, drifts, hum, hysteresis, crosstalk).
@@ -82,6 +86,11 @@ pub struct Diagnosis {
     /// What a reader of the verdict should know (a parameter poorly constrained, ...).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// Per mechanism of the experiment, the smallest strength this recording would let the
+    /// diagnosis name (SI; `tangential_stiffness`: the stiffest holder whose compliance
+    /// shows; `friction_change`: initial minus steady friction), beside the mechanisms named;
+    /// a mechanism whose limit is absent could not be detected at any strength.
+    pub detection_limits: std::collections::BTreeMap<String, Readings>,
     /// The simulation run again with the fitted mechanism (`--simulation` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub resimulation: Option<Resimulation>,
@@ -224,6 +233,34 @@ pub fn diagnose(case: &Case, samples: &Samples) -> Diagnosis {
     )
 }
 
+/// Widen the one-sigma uncertainties and the 90 % intervals of the `parameters` by a spread
+/// from outside the fit's likelihood (added in quadrature).
+fn widen(
+    parameters: &Readings,
+    uncertainties: &mut Readings,
+    intervals: &mut std::collections::BTreeMap<String, [f64; 2]>,
+    spread: &Readings,
+) {
+    for (name, s) in spread {
+        let reading = if name == "friction_coefficient" {
+            "initial_friction"
+        } else {
+            name.as_str()
+        };
+        let Some(&value) = parameters.get(reading) else {
+            continue;
+        };
+        if let Some(u) = uncertainties.get_mut(reading) {
+            *u = u.hypot(*s);
+        }
+        if let Some([lo, hi]) = intervals.get_mut(reading) {
+            let z = 1.645 * s;
+            *lo = value - (value - *lo).hypot(z);
+            *hi = value + (*hi - value).hypot(z);
+        }
+    }
+}
+
 /// Diagnose an indentation recording against a tribodem simulation of the test (see
 /// [`crate::simulated`]); the error says why the two cannot be compared.
 pub fn diagnose_against_simulation(
@@ -330,7 +367,18 @@ fn diagnose_model(
             .iter()
             .all(|m| effect(model, f, *m, sigma_noise) >= MIN_EFFECT)
     };
-    let chosen = select(&fits, &criterion, &active);
+    let noise = Noise {
+        sigma: sigma_noise,
+        tau,
+        n_eff,
+    };
+    let mut chosen = select(&fits, &criterion, &active);
+    // a mechanism below its detection limit, or not significant, is not named: the set
+    // without it is taken instead
+    while let Some(k) = weakest_below_limit(model, &fits, chosen, noise) {
+        chosen = k;
+    }
+    let detection_limits = limits_beside(model, &fits, chosen, noise);
     let baseline = &fits[0];
     let final_fit = &fits[chosen];
     let sigma = final_fit.rms(w);
@@ -378,6 +426,16 @@ fn diagnose_model(
         }
         parameters.insert("work_of_adhesion_is_lower_bound".into(), 1.0);
     }
+    let mut intervals_90 = crate::profile::intervals(model, final_fit, &parameters, noise, 0.90);
+    if parameters.contains_key("work_of_adhesion_is_lower_bound") {
+        // the fit's W is not the reported lower bound
+        intervals_90.remove("work_of_adhesion");
+    }
+    let mut uncertainties = uncertainties;
+    if !final_fit.set.is_empty() {
+        let spread = crate::profile::input_spread(model, final_fit);
+        widen(&parameters, &mut uncertainties, &mut intervals_90, &spread);
+    }
     let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
     if let Some(spikes_afm) = afm_spikes {
         // the sample's modulus as AFM analysis software reads it: the approach segment after
@@ -412,6 +470,7 @@ fn diagnose_model(
     for (name, value) in model.regressor_names().iter().zip(&final_fit.linear) {
         instrument.insert(name.to_string(), *value);
     }
+    instrument.extend(model.instrument_readings());
     for name in ["piezo_hysteresis"] {
         if let Some(h) = final_fit.value(name) {
             instrument.insert(name.into(), h);
@@ -430,6 +489,10 @@ fn diagnose_model(
         .collect();
     let (refused, warnings) = doubts(baseline, final_fit, n_eff, n, tau);
     let mut verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
+    let missing = not_detected(model.library(), &final_fit.set, &detection_limits);
+    if !missing.is_empty() {
+        verdict.push_str(&format!("; not detected: {}", missing.join(", ")));
+    }
     if let Some(why) = &refused {
         // no mechanism is claimed from data that cannot support a claim
         verdict = format!("no verdict: {why}");
@@ -444,6 +507,7 @@ fn diagnose_model(
         mechanisms,
         parameters,
         uncertainties,
+        intervals_90,
         baseline_parameters,
         instrument,
         mismatch,
@@ -459,6 +523,7 @@ fn diagnose_model(
         axis: model.axis().into(),
         refused,
         warnings,
+        detection_limits,
         resimulation: None,
         curves: Curves {
             time: model.time().to_vec(),
@@ -553,6 +618,89 @@ fn effect(model: &dyn ExperimentModel, fit: &CandidateFit, m: Mechanism, sigma: 
         / sigma.max(1e-300)
 }
 
+/// How many (correlation-inflated) standard deviations a named mechanism's strength must be
+/// from zero.
+pub const MIN_SIGNIFICANCE: f64 = 3.0;
+
+/// The fit of `fits` whose set is `set`.
+fn fit_of(fits: &[CandidateFit], set: &[Mechanism]) -> Option<usize> {
+    fits.iter()
+        .position(|f| f.set.len() == set.len() && set.iter().all(|m| f.set.contains(m)))
+}
+
+/// The fit without the first mechanism of `fits[chosen]` whose fitted strength is below its
+/// detection limit or less than [`MIN_SIGNIFICANCE`] standard deviations.
+fn weakest_below_limit(
+    model: &dyn ExperimentModel,
+    fits: &[CandidateFit],
+    chosen: usize,
+    noise: Noise,
+) -> Option<usize> {
+    let fit = &fits[chosen];
+    fit.set.iter().find_map(|&m| {
+        let reduced: Vec<Mechanism> = fit.set.iter().copied().filter(|x| *x != m).collect();
+        let k = fit_of(fits, &reduced)?;
+        let (value, sigma) = crate::limits::fitted_strength(m, fit)?;
+        let insignificant =
+            sigma.is_some_and(|s| value < MIN_SIGNIFICANCE * s * noise.tau.max(1.0).sqrt());
+        let below = match detection_limit(model, &fits[k], m, noise) {
+            Limit::At(limit) => value < limit,
+            Limit::Undetectable => true,
+            Limit::NoProbe => false,
+        };
+        (insignificant || below).then_some(k)
+    })
+}
+
+/// The detection limit of every mechanism of the experiment beside the others of
+/// `fits[chosen]`, in the mechanism's reported parameter.
+fn limits_beside(
+    model: &dyn ExperimentModel,
+    fits: &[CandidateFit],
+    chosen: usize,
+    noise: Noise,
+) -> std::collections::BTreeMap<String, Readings> {
+    let fit = &fits[chosen];
+    model
+        .library()
+        .par_iter()
+        .filter_map(|&m| {
+            let reduced: Vec<Mechanism> = fit.set.iter().copied().filter(|x| *x != m).collect();
+            let reference = &fits[fit_of(fits, &reduced)?];
+            let strength = crate::limits::strength(m);
+            let mut readings = Readings::new();
+            match detection_limit(model, reference, m, noise) {
+                Limit::At(s) => {
+                    let value = if strength.inverse { 1.0 / s } else { s };
+                    readings.insert(strength.name.to_string(), value);
+                }
+                Limit::Undetectable => {}
+                Limit::NoProbe => return None,
+            }
+            Some((m.name().to_string(), readings))
+        })
+        .collect()
+}
+
+/// "m (limit p = X)" for each mechanism of `library` not in `found`.
+fn not_detected(
+    library: &[Mechanism],
+    found: &[Mechanism],
+    limits: &std::collections::BTreeMap<String, Readings>,
+) -> Vec<String> {
+    library
+        .iter()
+        .filter(|m| !found.contains(m))
+        .filter_map(|m| {
+            let readings = limits.get(m.name())?;
+            Some(match readings.iter().next() {
+                Some((name, value)) => format!("{} (limit {name} = {value:.3e})", m.name()),
+                None => format!("{} (undetectable in this recording)", m.name()),
+            })
+        })
+        .collect()
+}
+
 /// The smallest indentation / deflection ratio at which an AFM curve's approach segment
 /// gives the sample's modulus: below it the contact is far stiffer than the lever, and the
 /// piezo hysteresis and virtual deflection (a few nm) pass for an indentation.
@@ -614,6 +762,7 @@ fn locate(
             model.time(),
             residual,
             model.weights(),
+            model.input_variance(),
             amplitude,
             frequency,
             sigma,

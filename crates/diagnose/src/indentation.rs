@@ -3,7 +3,14 @@
 //!
 //! Instrument model: the depth sensor's noise is removed by fitting the commanded motion (a
 //! continuous two-segment ramp in time, load then unload); the contact point (depth offset)
-//! is fitted; measured force = contact force + offset + drift × t.
+//! and the apex time of the ramp are fitted; the thermal drift of the depth signal (a constant rate v_d through the test,
+//! as ISO 14577-1 corrects it: true depth = measured depth − v_d t) is measured from the
+//! ramp, whose true loading and unloading speeds are equal: v_d = (s_load + s_unload)/2 of
+//! the two fitted slopes. Measured force = contact force + offset + drift × t.
+//!
+//! Without a hold segment, a drift that the depth channel does not show (a controller that
+//! follows the drifting sensor) moves the unloading curve as a residual depth does, and
+//! cannot be told from it; the model assumes the depth channel shows the drift.
 
 use crate::case::{Case, Experiment};
 use crate::fit::Param;
@@ -27,16 +34,46 @@ pub struct IndentationModel {
     max_depth: f64,
     /// (largest force, depth where the unloading force first falls to zero)
     guess: (f64, f64),
+    /// Thermal drift rate of the depth signal, from the ramp's two slopes (m/s).
+    pub depth_drift: f64,
+    /// RMS of the depth signal about the fitted ramp: the depth sensor's noise (m).
+    pub depth_noise: f64,
+    ramp: Ramp,
+    /// What the model was built from, to build it again with another depth channel.
+    source: (Case, Samples, Vec<usize>),
+}
+
+/// The fitted ramp's apex and slopes, to move its apex in time.
+#[derive(Clone, Copy, Debug)]
+struct Ramp {
+    /// Apex time (s).
+    apex: f64,
+    /// Loading and unloading slopes (m/s).
+    up: f64,
+    down: f64,
+    /// Sample interval (s).
+    sample_time: f64,
+}
+
+impl Ramp {
+    fn kink(&self, x: f64) -> f64 {
+        self.up * x.min(0.0) + self.down * x.max(0.0)
+    }
+    /// The change of the ramp at time t when its apex moves by `shift` (s) at the same depth.
+    fn moved(&self, t: f64, shift: f64) -> f64 {
+        self.kink(t - self.apex - shift) - self.kink(t - self.apex)
+    }
 }
 
 pub(crate) const LIBRARY: &[Mechanism] = &[Mechanism::Adhesion, Mechanism::Plasticity];
 
 /// The continuous two-segment ramp (load, unload) that best fits `depth(t)`, with its apex
 /// time searched to a tenth of a sample around the sample `turn`: an apex placed a few
-/// samples late would pass for a faster unloading.
-fn commanded_motion(time: &[f64], depth: &[f64], turn: usize) -> Vec<f64> {
+/// samples late would pass for a faster unloading. Returns the ramp and its (loading,
+/// unloading) slopes (m/s) and its apex time (s).
+fn commanded_motion(time: &[f64], depth: &[f64], turn: usize) -> (Vec<f64>, f64, f64, f64) {
     let n = time.len();
-    let ramp = |t0: f64| -> (f64, Vec<f64>) {
+    let ramp = |t0: f64| -> (f64, Vec<f64>, f64, f64, f64) {
         let up: Vec<f64> = time.iter().map(|t| (t - t0).min(0.0)).collect();
         let down: Vec<f64> = time.iter().map(|t| (t - t0).max(0.0)).collect();
         let beta = least_squares(
@@ -48,7 +85,7 @@ fn commanded_motion(time: &[f64], depth: &[f64], turn: usize) -> Vec<f64> {
             .map(|i| beta[0] + beta[1] * up[i] + beta[2] * down[i])
             .collect();
         let rss = fit.iter().zip(depth).map(|(f, d)| (f - d) * (f - d)).sum();
-        (rss, fit)
+        (rss, fit, beta[1], beta[2], t0)
     };
     let dt = (time[n - 1] - time[0]) / (n - 1).max(1) as f64;
     let mut best = ramp(time[turn]);
@@ -58,7 +95,7 @@ fn commanded_motion(time: &[f64], depth: &[f64], turn: usize) -> Vec<f64> {
             best = candidate;
         }
     }
-    best.1
+    (best.1, best.2, best.3, best.4)
 }
 
 impl IndentationModel {
@@ -86,7 +123,15 @@ impl IndentationModel {
         let turn = (0..n)
             .max_by(|&a, &b| smooth[a].total_cmp(&smooth[b]))
             .unwrap_or(0);
-        let commanded = commanded_motion(&time, &depth, turn);
+        let (commanded, up, down, apex) = commanded_motion(&time, &depth, turn);
+        let sample_time = (time[n - 1] - time[0]) / (n - 1).max(1) as f64;
+        let depth_noise = (depth
+            .iter()
+            .zip(&commanded)
+            .map(|(d, c)| (d - c) * (d - c))
+            .sum::<f64>()
+            / n.max(1) as f64)
+            .sqrt();
         let mut weights = vec![1.0; n];
         for &i in spikes {
             weights[i] = 0.0;
@@ -107,6 +152,7 @@ impl IndentationModel {
                 axis: depth,
                 observed: force,
                 weights,
+                ..Default::default()
             },
             commanded,
             turn,
@@ -116,6 +162,15 @@ impl IndentationModel {
             nominal_modulus: case.sample.youngs_modulus.unwrap_or(1e9),
             max_depth,
             guess: (fmax, zero),
+            depth_drift: 0.5 * (up + down),
+            depth_noise,
+            ramp: Ramp {
+                apex,
+                up,
+                down,
+                sample_time,
+            },
+            source: (case.clone(), samples.clone(), spikes.to_vec()),
         }
     }
 
@@ -148,8 +203,10 @@ impl IndentationModel {
         let mut history = SphereHistory::default();
         let mut f = Vec::with_capacity(self.data.time.len());
         let mut touching = Vec::with_capacity(self.data.time.len());
-        for &c in &self.commanded {
-            f.push(law.force(c - v[0], &mut history));
+        let t0 = self.data.time[0];
+        for (&c, &t) in self.commanded.iter().zip(&self.data.time) {
+            let depth = c + self.ramp.moved(t, v[2]) - v[0] - self.depth_drift * (t - t0);
+            f.push(law.force(depth, &mut history));
             touching.push(history.in_contact);
         }
         (f, touching)
@@ -178,6 +235,17 @@ impl ExperimentModel for IndentationModel {
         let mut p = vec![
             Param::contact_point(d),
             Param::positive("sample_youngs_modulus", self.nominal_modulus, 1.0, 1e13),
+            // the apex placed by the force, whose unloading is far stiffer than the depth
+            // sensor's noise over a sample
+            Param {
+                name: "apex_shift",
+                initial: 0.0,
+                lower: -3.0 * self.ramp.sample_time,
+                upper: 3.0 * self.ramp.sample_time,
+                log: false,
+                scale: 1e-2 * self.ramp.sample_time,
+                neutral: None,
+            },
         ];
         if set.contains(&Mechanism::Adhesion) {
             p.push(Param::positive("work_of_adhesion", 0.1, 1e-6, 100.0).neutral_at(1e-6));
@@ -248,6 +316,60 @@ impl ExperimentModel for IndentationModel {
             .take(2)
             .map(|(p, v)| (p.name.to_string(), *v))
             .collect()
+    }
+
+    fn probe(&self, m: Mechanism, s: f64, set: &[Mechanism], values: &mut [f64]) -> bool {
+        let params = self.params(set);
+        match m {
+            Mechanism::Adhesion => crate::limits::set(&params, values, "work_of_adhesion", s),
+            Mechanism::Plasticity => {
+                let t0 = self.data.time[0];
+                let deepest = self
+                    .commanded
+                    .iter()
+                    .zip(&self.data.time)
+                    .map(|(c, t)| {
+                        c + self.ramp.moved(*t, values[2]) - values[0] - self.depth_drift * (t - t0)
+                    })
+                    .fold(0.0f64, f64::max);
+                let e_star = self.effective_modulus(values[1]);
+                crate::limits::plastic_probe(&params, values, s, deepest, e_star, self.radius);
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    fn with_input(&self, input: &[f64]) -> Option<Box<dyn ExperimentModel>> {
+        let (case, samples, spikes) = &self.source;
+        let resampled = samples.with_column("depth_m", input)?;
+        Some(Box::new(IndentationModel::new(case, &resampled, spikes)))
+    }
+
+    fn input(&self) -> Option<(&[f64], &[f64])> {
+        Some((&self.data.axis, &self.commanded))
+    }
+
+    fn instrument_readings(&self) -> Readings {
+        [
+            ("depth_drift".to_string(), self.depth_drift),
+            ("depth_noise".to_string(), self.depth_noise),
+        ]
+        .into_iter()
+        .collect()
+    }
+
+    fn limit_floor(&self, m: Mechanism, sigma: f64) -> f64 {
+        match m {
+            // a residual depth a few times the depth sensor's noise
+            Mechanism::Plasticity => crate::limits::MIN_FEATURE_SIGMA * self.depth_noise,
+            // a pull-off a few times the force noise
+            Mechanism::Adhesion => tribodem_contact_laws::work_of_adhesion_dmt(
+                crate::limits::MIN_FEATURE_SIGMA * sigma,
+                self.radius,
+            ),
+            _ => 0.0,
+        }
     }
 
     fn mechanism_readings(&self, _set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings) {

@@ -12,13 +12,16 @@
 
 pub mod afm;
 pub mod batch;
+pub mod bench;
 pub mod case;
 pub mod degenerate;
 pub mod diagnosis;
 pub mod fit;
 pub mod indentation;
+pub mod limits;
 pub mod locate;
 pub mod model;
+pub mod profile;
 pub mod report;
 pub mod samples;
 pub mod simulated;

@@ -29,6 +29,12 @@ pub struct Window {
 /// The smallest significance a window is reported with.
 pub const Z_LOCATE: f64 = 5.0;
 
+/// Samples either side of a phase boundary left out of the running means: where the model
+/// jumps (an AFM tip snapping into or off contact), a jump placed a few samples early or
+/// late (thermal noise triggers a snap before the instability; a sampled record places it
+/// to a sample) leaves a residual of the jump's size that is not a finding.
+pub const BOUNDARY_SAMPLES: usize = 8;
+
 /// Windows along the sample order: within each run of one phase, a running mean over L
 /// samples whose z-score exceeds `Z_LOCATE`; consecutive marked samples form a window.
 #[allow(clippy::too_many_arguments)]
@@ -52,7 +58,16 @@ pub fn windows_in_order(
         while end < n && phases[end] == phases[start] {
             end += 1;
         }
-        let z = running_z(&residual[start..end], &weights[start..end], len, sigma, tau);
+        let mut w = weights[start..end].to_vec();
+        let edge = BOUNDARY_SAMPLES.min(w.len() / 4);
+        if start > 0 {
+            w[..edge].iter_mut().for_each(|x| *x = 0.0);
+        }
+        if end < n {
+            let k = w.len();
+            w[k - edge..].iter_mut().for_each(|x| *x = 0.0);
+        }
+        let z = running_z(&residual[start..end], &w, len, sigma, tau);
         let mut i = 0;
         while i < z.len() {
             if z[i].abs() < Z_LOCATE {
@@ -120,7 +135,9 @@ fn running_z(r: &[f64], w: &[f64], len: usize, sigma: f64, tau: f64) -> Vec<f64>
 /// Windows of a reciprocating test, folded over the cycles: the residual binned by stroke
 /// direction and position (forward, backward strokes and reversals), and the cycle-by-cycle
 /// mean of residual × slip direction (an evolution over the test), each against its
-/// standard error.
+/// standard error. `input_variance` is the prediction's variance per sample from the
+/// smoothed input (the load read at each position), the same in every cycle, so it adds to
+/// a bin mean's variance undiminished by the cycles.
 #[allow(clippy::too_many_arguments)]
 pub fn windows_folded(
     channel: &str,
@@ -128,6 +145,7 @@ pub fn windows_folded(
     time: &[f64],
     residual: &[f64],
     weights: &[f64],
+    input_variance: Option<&[f64]>,
     amplitude: f64,
     frequency: f64,
     sigma: f64,
@@ -138,11 +156,13 @@ pub fn windows_folded(
     let mut sum = vec![[0.0f64; 2]; bins];
     let mut cnt = vec![[0.0f64; 2]; bins];
     let mut times = vec![[(f64::INFINITY, f64::NEG_INFINITY); 2]; bins];
+    let mut systematic = vec![[0.0f64; 2]; bins];
     for i in 1..n {
         let dir = usize::from(position[i] < position[i - 1]);
         let b = (((position[i] / amplitude + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1);
         sum[b][dir] += weights[i] * residual[i];
         cnt[b][dir] += weights[i];
+        systematic[b][dir] += weights[i] * input_variance.map_or(0.0, |v| v[i]);
         times[b][dir].0 = times[b][dir].0.min(time[i]);
         times[b][dir].1 = times[b][dir].1.max(time[i]);
     }
@@ -154,7 +174,9 @@ pub fn windows_folded(
                     return 0.0;
                 }
                 let mean = sum[b][dir] / cnt[b][dir];
-                finite_or_zero(mean / (sigma / (cnt[b][dir] / tau).max(1.0).sqrt()))
+                let variance =
+                    sigma * sigma / (cnt[b][dir] / tau).max(1.0) + systematic[b][dir] / cnt[b][dir];
+                finite_or_zero(mean / variance.sqrt())
             })
             .collect();
         let mut b = 0;
@@ -260,7 +282,7 @@ mod tests {
         let phases = vec!["load"; n];
         assert!(windows_in_order("f", "d", &x, &x, &zero, &w, &phases, 0.0, 1.0).is_empty());
         let pos: Vec<f64> = x.iter().map(|t| (t * 0.1).sin()).collect();
-        let folded = windows_folded("f", &pos, &x, &zero, &w, 1.0, 1e12, 0.0, 1.0);
+        let folded = windows_folded("f", &pos, &x, &zero, &w, None, 1.0, 1e12, 0.0, 1.0);
         assert!(folded.is_empty());
     }
 }

@@ -51,6 +51,23 @@ pub struct Fitted {
     pub weights: Vec<f64>,
     /// Instrument terms that enter linearly, one column each.
     pub regressors: Vec<Vec<f64>>,
+    /// An orthonormal basis of the regressors under the weights, made on first use.
+    pub basis: std::sync::OnceLock<Vec<Vec<f64>>>,
+}
+
+impl Fitted {
+    /// The regressors' orthonormal basis under the weights (modified Gram–Schmidt, twice;
+    /// a column that adds less than 1e-9 of its own norm is dropped as dependent).
+    pub fn basis(&self) -> &[Vec<f64>] {
+        self.basis
+            .get_or_init(|| crate::stats::orthonormal_basis(&self.regressors, &self.weights))
+    }
+
+    /// `y` less its weighted least-squares fit by the regressors: O(m n), for the fits'
+    /// inner loop.
+    pub fn project_out(&self, y: Vec<f64>) -> Vec<f64> {
+        crate::stats::project_out(self.basis(), &self.weights, y)
+    }
 }
 
 /// One experiment (AFM force curve, indentation, tribometer) as the diagnosis sees it.
@@ -101,6 +118,39 @@ pub trait ExperimentModel: Sync {
     fn baseline_readings(&self, params: &[Param], values: &[f64]) -> Readings;
     /// The mechanism parameters in vocabulary names: (values, uncertainties).
     fn mechanism_readings(&self, set: &[Mechanism], fit: &CandidateFit) -> (Readings, Readings);
+    /// Set the parameters of mechanism `m` in `values` (those of `params(set)`, `set`
+    /// containing `m`, the other values fitted) so that `m` acts at strength `s` (see
+    /// [`crate::limits::strength`]); false where this model offers no probe of `m`.
+    fn probe(&self, _m: Mechanism, _s: f64, _set: &[Mechanism], _values: &mut [f64]) -> bool {
+        false
+    }
+    /// Instrument terms measured outside the fits (a drift read from the depth channel, a
+    /// sensor's noise), in SI units.
+    fn instrument_readings(&self) -> Readings {
+        Readings::new()
+    }
+    /// The smallest strength of `m` a single feature of the recording resolves whatever the
+    /// fit's averaging (a residual depth against the depth noise, a pull-off against the
+    /// noise `sigma` of the channel), in strength units (see [`crate::limits::strength`]).
+    fn limit_floor(&self, _m: Mechanism, _sigma: f64) -> f64 {
+        0.0
+    }
+    /// The model built again from the recording with its measured input channel (the depth
+    /// of an indentation, the load of a friction test) replaced by `input`; None where the
+    /// model has no measured input (an AFM curve's piezo travel is commanded).
+    fn with_input(&self, _input: &[f64]) -> Option<Box<dyn ExperimentModel>> {
+        None
+    }
+    /// The measured input channel and the model's smooth reading of it (the fitted ramp, the
+    /// fitted load), whose difference is the input's noise.
+    fn input(&self) -> Option<(&[f64], &[f64])> {
+        None
+    }
+    /// Per sample, the variance of the prediction that the noise of the smoothed input
+    /// leaves (channel units²), systematic over the cycles; None: negligible.
+    fn input_variance(&self) -> Option<&[f64]> {
+        None
+    }
 }
 
 /// The fitted values and uncertainties of the parameters `names` that `fit` has.
@@ -218,13 +268,19 @@ fn scan(param: &Param, values: &mut [f64], j: usize, objective: &dyn Fn(&[f64]) 
 
 /// The weighted residual of `set` at `values` after projecting out the instrument terms,
 /// divided by `scale` (a noise level) so that the fit works on numbers of order one.
-fn scaled_residual(
+pub(crate) fn scaled_residual(
     model: &dyn ExperimentModel,
     set: &[Mechanism],
     values: &[f64],
     scale: f64,
 ) -> Vec<f64> {
-    let (_, r) = project(model, &model.physics(set, values));
+    let y: Vec<f64> = model
+        .observed()
+        .iter()
+        .zip(model.physics(set, values))
+        .map(|(o, p)| o - p)
+        .collect();
+    let r = model.data().project_out(y);
     r.iter()
         .zip(model.weights())
         .map(|(x, wi)| x * wi.sqrt() / scale)

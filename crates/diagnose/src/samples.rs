@@ -36,6 +36,14 @@ impl Samples {
         Some(&self.columns[k])
     }
 
+    /// A copy with column `name` replaced by `values`; None when there is no such column.
+    pub fn with_column(&self, name: &str, values: &[f64]) -> Option<Samples> {
+        let k = self.names.iter().position(|n| n == name)?;
+        let mut copy = self.clone();
+        copy.columns[k] = values.to_vec();
+        Some(copy)
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)

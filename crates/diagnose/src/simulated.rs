@@ -320,6 +320,7 @@ impl SimulatedIndentationModel {
                 axis: depth,
                 observed: force,
                 weights,
+                ..Default::default()
             },
             commanded,
             turn,

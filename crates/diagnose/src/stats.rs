@@ -144,6 +144,46 @@ pub fn inverse(a: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     )
 }
 
+/// An orthonormal basis of `columns` under the inner product Σ wᵢ aᵢ bᵢ (modified
+/// Gram–Schmidt, each column orthogonalised twice); a column that keeps less than 1e-9 of
+/// its norm is dependent on the others and dropped.
+pub fn orthonormal_basis(columns: &[Vec<f64>], w: &[f64]) -> Vec<Vec<f64>> {
+    let dot = |a: &[f64], b: &[f64]| -> f64 {
+        a.iter().zip(b).zip(w).map(|((x, y), wi)| wi * x * y).sum()
+    };
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    for c in columns {
+        let norm = dot(c, c).sqrt();
+        if norm == 0.0 || !norm.is_finite() {
+            continue;
+        }
+        let mut v = c.clone();
+        for _ in 0..2 {
+            for q in &basis {
+                let k = dot(q, &v);
+                for (x, y) in v.iter_mut().zip(q) {
+                    *x -= k * y;
+                }
+            }
+        }
+        let left = dot(&v, &v).sqrt();
+        if left > 1e-9 * norm {
+            v.iter_mut().for_each(|x| *x /= left);
+            basis.push(v);
+        }
+    }
+    basis
+}
+
+/// `y` less its weighted projection on the orthonormal `basis` (of [`orthonormal_basis`]).
+pub fn project_out(basis: &[Vec<f64>], w: &[f64], mut y: Vec<f64>) -> Vec<f64> {
+    for q in basis {
+        let c: f64 = q.iter().zip(&y).zip(w).map(|((a, b), wi)| wi * a * b).sum();
+        y.iter_mut().zip(q).for_each(|(v, a)| *v -= c * a);
+    }
+    y
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -157,6 +197,30 @@ mod tests {
             (beta[0] - 2.0).abs() < 1e-6 && (beta[1] - 0.5).abs() < 1e-8,
             "{beta:?}"
         );
+    }
+
+    #[test]
+    fn projection_on_the_orthonormal_basis_is_the_least_squares_residual() {
+        // three columns, one of them dependent (dropped); a spike weighted out
+        let n = 200;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 / n as f64).collect();
+        let columns = vec![
+            vec![1.0; n],
+            t.clone(),
+            t.iter().map(|x| 3.0 - 2.0 * x).collect(),
+            t.iter().map(|x| (7.0 * x).sin()).collect(),
+        ];
+        let mut w = vec![1.0; n];
+        w[17] = 0.0;
+        let y: Vec<f64> = t.iter().map(|x| x * x + 0.1 * (3.0 * x).cos()).collect();
+        let basis = orthonormal_basis(&columns, &w);
+        assert_eq!(basis.len(), 3, "the dependent column is dropped");
+        let projected = project_out(&basis, &w, y.clone());
+        let beta = least_squares(&columns, &y, &w);
+        for i in 0..n {
+            let fit: f64 = columns.iter().zip(&beta).map(|(c, b)| c[i] * b).sum();
+            assert!((projected[i] - (y[i] - fit)).abs() < 1e-8, "sample {i}");
+        }
     }
 
     #[test]

@@ -2,9 +2,15 @@
 //! diagnosis names the right mechanisms (and how often it invents one) on cases it was not
 //! tuned on: random experiment settings, random instrument artefacts — correlated (AR(1))
 //! noise, offsets and drifts, spikes, virtual deflection and a piezo hysteresis whose shape
-//! (a half sine) is not the diagnosis's parabola, mains hum with its 100 Hz harmonic (the
-//! diagnosis fits 50 and 60 Hz only), load runout, crosstalk — and zero, one or two effects
-//! of random strength.
+//! (a half sine) is not the diagnosis's parabola, mains hum at 50 or 60 Hz with two
+//! harmonics, depth-sensor noise and thermal drift, load runout at the stroke frequency or
+//! at its own, a tilted or wavy sample, crosstalk — and zero, one or two effects of random
+//! strength.
+//!
+//! Every case draws an artefact level `a` uniformly in [0, 3]: each artefact's amplitude is
+//! `a` times a draw at the public cases' level (noise at least a fifth of it), so that the
+//! suite runs from clean recordings to three times the public cases' artefacts. The
+//! mechanism set is drawn among the controls (30 %), every mechanism alone and every pair.
 //!
 //! The effects are produced with the toolkit's own contact and friction laws, so these cases
 //! test the instrument model, the noise handling and the model selection, not a mismatch of
@@ -25,6 +31,38 @@ pub struct Truth {
     pub mechanisms: Vec<String>,
     /// Their parameters (SI).
     pub parameters: BTreeMap<String, f64>,
+    /// The baseline's own true parameters (`sample_youngs_modulus`, `friction_coefficient`).
+    pub baseline_parameters: BTreeMap<String, f64>,
+    /// The artefact level: 0 none, 1 the public cases', 3 three times theirs.
+    pub artefact_level: f64,
+    /// The instrument artefacts put in (SI), for inspection.
+    pub artefacts: BTreeMap<String, f64>,
+}
+
+/// Share of the generated cases that are controls (no mechanism).
+pub const CONTROL_SHARE: f64 = 0.3;
+
+/// The highest artefact level, in multiples of the public cases'.
+pub const MAX_ARTEFACT_LEVEL: f64 = 3.0;
+
+/// A control with probability [`CONTROL_SHARE`], else one of `sets` (every mechanism alone and
+/// every compatible pair) with equal chance.
+fn pick_set(rng: &mut Rng, sets: &[&[&'static str]]) -> Vec<&'static str> {
+    if rng.chance(CONTROL_SHARE) || sets.is_empty() {
+        return Vec::new();
+    }
+    let k = ((rng.uniform() * sets.len() as f64) as usize).min(sets.len() - 1);
+    sets[k].to_vec()
+}
+
+/// The level of noise artefacts: never quite zero, as no sensor is noiseless.
+fn noise_level(a: f64) -> f64 {
+    a.max(0.2)
+}
+
+/// A draw in ±`x`.
+fn signed(rng: &mut Rng, x: f64) -> f64 {
+    rng.range(-x, x)
 }
 
 /// A generated case: its file text, its samples and what is in it.
@@ -109,6 +147,9 @@ pub fn afm(seed: u64) -> SynthCase {
     let e_star = effective_modulus(200e9, 0.28, e_true, 0.25);
     let trigger = k * rng.range(40e-9, 70e-9);
     let mut truth = Truth::default();
+    truth
+        .baseline_parameters
+        .insert("sample_youngs_modulus".into(), e_true);
     let mut law = SphereContact {
         effective_modulus: e_star,
         radius,
@@ -117,14 +158,20 @@ pub fn afm(seed: u64) -> SynthCase {
         work_of_adhesion: 0.0,
         attraction_range: 0.0,
     };
-    if rng.chance(0.5) {
+    let a = rng.range(0.0, MAX_ARTEFACT_LEVEL);
+    truth.artefact_level = a;
+    let set = pick_set(
+        &mut rng,
+        &[&["adhesion"], &["plasticity"], &["adhesion", "plasticity"]],
+    );
+    if set.contains(&"adhesion") {
         let w = rng.log_range(0.03, 0.3);
         law.work_of_adhesion = w;
         law.attraction_range = rng.range(2e-10, 1e-9);
         truth.mechanisms.push("adhesion".into());
         truth.parameters.insert("work_of_adhesion".into(), w);
     }
-    if rng.chance(0.3) {
+    if set.contains(&"plasticity") {
         // yield below the Hertz mean pressure at the trigger force
         let a = (3.0 * trigger * radius / (4.0 * e_star)).cbrt();
         let mean = trigger / (PI * a * a);
@@ -148,7 +195,7 @@ pub fn afm(seed: u64) -> SynthCase {
     let n = z.len();
     let dt = dz / 2e-7;
     let time: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
-    let hysteresis = rng.range(0.0, 5e-9);
+    let hysteresis = a * rng.range(0.0, 5e-9);
     let mut history = SphereHistory::default();
     let mut deflection = Vec::with_capacity(n);
     let mut in_contact = false;
@@ -214,14 +261,25 @@ pub fn afm(seed: u64) -> SynthCase {
             .parameters
             .insert("residual_depth".into(), law.residual_depth(&history));
     }
-    let sigma = rng.range(1e-10, 3e-10);
-    let (rho, count) = (rng.range(0.0, 0.6), (rng.uniform() * 5.0) as usize);
+    let sigma = noise_level(a) * rng.range(1e-10, 3e-10);
+    let (rho, count) = (rng.range(0.0, 0.6), (rng.uniform() * 5.0 * a) as usize);
     let e = noise(&mut rng, n, sigma, rho, count);
     let (offset, virtual_d, drift) = (
-        rng.range(-3e-9, 3e-9),
-        rng.range(-1e-2, 1e-2),
-        rng.range(-2e-9, 2e-9),
+        a * signed(&mut rng, 3e-9),
+        a * signed(&mut rng, 1e-2),
+        a * signed(&mut rng, 2e-9),
     );
+    for (name, value) in [
+        ("deflection_noise", sigma),
+        ("noise_correlation", rho),
+        ("spikes", count as f64),
+        ("deflection_offset", offset),
+        ("virtual_deflection", virtual_d),
+        ("deflection_drift_per_s", drift),
+        ("piezo_hysteresis", hysteresis),
+    ] {
+        truth.artefacts.insert(name.into(), value);
+    }
     let measured: Vec<f64> = (0..n)
         .map(|i| deflection[i] + offset + virtual_d * z[i] + drift * time[i] + e[i])
         .collect();
@@ -235,7 +293,9 @@ pub fn afm(seed: u64) -> SynthCase {
     )
 }
 
-/// A spherical indentation.
+/// A spherical indentation. The depth signal creeps (thermal drift, a constant rate through
+/// the test as ISO 14577 assumes): the stage follows a symmetric ramp and the sensor reads it
+/// with the drift.
 pub fn indentation(seed: u64) -> SynthCase {
     let mut rng = Rng::new(seed);
     let radius = rng.log_range(1e-6, 5e-6);
@@ -244,6 +304,9 @@ pub fn indentation(seed: u64) -> SynthCase {
     let e_true = 60e9 * rng.range(0.5, 1.5);
     let e_star = effective_modulus(1.14e12, 0.07, e_true, 0.25);
     let mut truth = Truth::default();
+    truth
+        .baseline_parameters
+        .insert("sample_youngs_modulus".into(), e_true);
     let mut law = SphereContact {
         effective_modulus: e_star,
         radius,
@@ -252,7 +315,13 @@ pub fn indentation(seed: u64) -> SynthCase {
         work_of_adhesion: 0.0,
         attraction_range: 0.0,
     };
-    if rng.chance(0.5) {
+    let a = rng.range(0.0, MAX_ARTEFACT_LEVEL);
+    truth.artefact_level = a;
+    let set = pick_set(
+        &mut rng,
+        &[&["adhesion"], &["plasticity"], &["adhesion", "plasticity"]],
+    );
+    if set.contains(&"plasticity") {
         // yield well inside the test: below the Hertz mean pressure at the deepest point
         let hertz_mean = 4.0 * e_star / (3.0 * PI) * (max_depth / radius).sqrt();
         let py = hertz_mean * rng.range(0.15, 0.6);
@@ -260,7 +329,7 @@ pub fn indentation(seed: u64) -> SynthCase {
         truth.mechanisms.push("plasticity".into());
         truth.parameters.insert("yield_pressure".into(), py);
     }
-    if rng.chance(0.5) {
+    if set.contains(&"adhesion") {
         let w = rng.log_range(0.1, 0.5);
         law.work_of_adhesion = w;
         law.attraction_range = rng.range(3e-10, 2e-9);
@@ -273,7 +342,7 @@ pub fn indentation(seed: u64) -> SynthCase {
     let t_up = (max_depth - start) / speed;
     let n = (2.0 * t_up / dt) as usize;
     let time: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
-    let depth: Vec<f64> = time
+    let ramp: Vec<f64> = time
         .iter()
         .map(|t| {
             if *t <= t_up {
@@ -283,6 +352,13 @@ pub fn indentation(seed: u64) -> SynthCase {
             }
         })
         .collect();
+    let depth_drift = a * signed(&mut rng, 5e-11);
+    let depth = ramp;
+    let sensor: Vec<f64> = depth
+        .iter()
+        .zip(&time)
+        .map(|(d, t)| d + depth_drift * t)
+        .collect();
     let mut history = SphereHistory::default();
     let force: Vec<f64> = depth.iter().map(|d| law.force(*d, &mut history)).collect();
     if law.yield_pressure.is_some() {
@@ -290,15 +366,32 @@ pub fn indentation(seed: u64) -> SynthCase {
             .parameters
             .insert("residual_depth".into(), law.residual_depth(&history));
     }
-    let sigma = rng.range(0.5e-6, 2e-6);
-    let (rho, count) = (rng.range(0.0, 0.5), (rng.uniform() * 4.0) as usize);
+    let sigma = noise_level(a) * rng.range(0.5e-6, 2e-6);
+    let (rho, count) = (rng.range(0.0, 0.5), (rng.uniform() * 4.0 * a) as usize);
     let e = noise(&mut rng, n, sigma, rho, count);
-    let (offset, drift) = (rng.range(-3e-6, 3e-6), rng.range(-5e-8, 5e-8));
+    let (offset, drift) = (a * signed(&mut rng, 3e-6), a * signed(&mut rng, 5e-8));
     let measured: Vec<f64> = (0..n)
         .map(|i| force[i] + offset + drift * time[i] + e[i])
         .collect();
-    let depth_noise = noise(&mut rng, n, 2e-10, 0.0, 0);
-    let depth_m: Vec<f64> = depth.iter().zip(&depth_noise).map(|(d, e)| d + e).collect();
+    let depth_sigma = noise_level(a) * rng.range(1e-10, 3e-10);
+    let depth_rho = rng.range(0.0, 0.3);
+    let depth_noise = noise(&mut rng, n, depth_sigma, depth_rho, 0);
+    let depth_m: Vec<f64> = sensor
+        .iter()
+        .zip(&depth_noise)
+        .map(|(d, e)| d + e)
+        .collect();
+    for (name, value) in [
+        ("force_noise", sigma),
+        ("noise_correlation", rho),
+        ("spikes", count as f64),
+        ("force_offset", offset),
+        ("force_drift_per_s", drift),
+        ("depth_noise", depth_sigma),
+        ("depth_drift_per_s", depth_drift),
+    ] {
+        truth.artefacts.insert(name.into(), value);
+    }
     let case_ron = format!(
         "(\n    name: \"synthetic-indentation-{seed}\",\n    experiment: Indentation(indenter_radius: {radius:e}, max_depth: {max_depth:e}, speed: {speed:e}),\n    probe: (material: \"diamond\", youngs_modulus: 1.14e12, poisson_ratio: 0.07),\n    sample: (material: \"coating\", youngs_modulus: 6e10, poisson_ratio: 0.25),\n    baseline: \"hertz\",\n    data: \"recording.csv\",\n)\n"
     );
@@ -334,24 +427,43 @@ pub fn tribometer(seed: u64) -> SynthCase {
     };
     let position: Vec<f64> = time.iter().map(|t| amplitude * wave(*t)).collect();
     let mut truth = Truth::default();
+    truth
+        .baseline_parameters
+        .insert("friction_coefficient".into(), mu);
     let mut law = SlidingFriction {
         friction_coefficient: mu,
         viscous_coefficient: 0.0,
         third_body: None,
         tangential_stiffness: None,
     };
-    let options: &[&str] = if sine {
-        &["machine_compliance", "viscous_friction", "third_body"]
+    let a = rng.range(0.0, MAX_ARTEFACT_LEVEL);
+    truth.artefact_level = a;
+    let set = if sine {
+        pick_set(
+            &mut rng,
+            &[
+                &["machine_compliance"],
+                &["viscous_friction"],
+                &["third_body"],
+                &["machine_compliance", "viscous_friction"],
+                &["machine_compliance", "third_body"],
+                &["third_body", "viscous_friction"],
+            ],
+        )
     } else {
-        &["machine_compliance", "third_body"]
+        // at one sliding speed a viscous term is a larger Coulomb coefficient
+        pick_set(
+            &mut rng,
+            &[
+                &["machine_compliance"],
+                &["third_body"],
+                &["machine_compliance", "third_body"],
+            ],
+        )
     };
-    for m in options {
-        // at most two effects, the most the diagnosis considers at once (the draw is made anyway)
-        if !rng.chance(0.3) || truth.mechanisms.len() == 2 {
-            continue;
-        }
+    for m in set {
         truth.mechanisms.push(m.to_string());
-        match *m {
+        match m {
             "machine_compliance" => {
                 let k = 2.0 * mu * load / (amplitude * rng.range(0.03, 0.2));
                 law.tangential_stiffness = Some(k);
@@ -366,17 +478,39 @@ pub fn tribometer(seed: u64) -> SynthCase {
                 let steady = mu * rng.range(0.6, 0.85);
                 let decay = rng.range(3.0, 12.0);
                 law.third_body = Some((steady, decay));
+                truth.parameters.insert("initial_friction".into(), mu);
                 truth.parameters.insert("steady_friction".into(), steady);
                 truth.parameters.insert("decay_cycles".into(), decay);
             }
         }
     }
     truth.mechanisms.sort();
-    let runout = rng.range(0.0, 0.02);
+    // the load: runout periodic in time (at the stroke frequency or at a spindle's own),
+    // a tilted sample (linear in position) and a wavy one
+    let runout = a * rng.range(0.0, 0.02);
+    let runout_frequency = if rng.chance(0.5) {
+        frequency
+    } else {
+        frequency * rng.range(0.3, 3.0)
+    };
     let phase = rng.range(0.0, 2.0 * PI);
+    let tilt = a * signed(&mut rng, 0.05);
+    let waviness = if rng.chance(0.5) {
+        a * rng.range(0.0, 0.02)
+    } else {
+        0.0
+    };
+    let wavelength = amplitude * rng.range(0.5, 2.0);
+    let wave_phase = rng.range(0.0, 2.0 * PI);
     let normal_true: Vec<f64> = time
         .iter()
-        .map(|t| load * (1.0 + runout * (2.0 * PI * frequency * t + phase).sin()))
+        .zip(&position)
+        .map(|(t, x)| {
+            load * (1.0
+                + runout * (2.0 * PI * runout_frequency * t + phase).sin()
+                + tilt * x / amplitude
+                + waviness * (2.0 * PI * x / wavelength + wave_phase).sin())
+        })
         .collect();
     let mut state = SlidingState::default();
     let mut friction = vec![0.0; n];
@@ -389,25 +523,44 @@ pub fn tribometer(seed: u64) -> SynthCase {
             4.0 * amplitude,
         );
     }
-    let sigma_f = rng.range(0.01, 0.05);
-    let (rho, count) = (rng.range(0.0, 0.5), (rng.uniform() * 4.0) as usize);
+    let sigma_f = noise_level(a) * rng.range(0.01, 0.05);
+    let (rho, count) = (rng.range(0.0, 0.5), (rng.uniform() * 4.0 * a) as usize);
     let ef = noise(&mut rng, n, sigma_f, rho, count);
-    let sigma_n = load * rng.range(0.005, 0.03);
+    let sigma_n = noise_level(a) * load * rng.range(0.005, 0.03);
     let en = noise(&mut rng, n, sigma_n, 0.0, 0);
     let (offset, offset_drift, crosstalk, hum) = (
-        rng.range(-0.5, 0.5),
-        rng.range(-0.01, 0.01),
-        rng.range(-0.03, 0.03),
-        rng.range(0.0, 0.03),
+        a * signed(&mut rng, 0.5),
+        a * signed(&mut rng, 0.01),
+        a * signed(&mut rng, 0.03),
+        a * rng.range(0.0, 0.03),
     );
+    let mains_frequency = if rng.chance(0.5) { 50.0 } else { 60.0 };
     let measured_f: Vec<f64> = (0..n)
         .map(|i| {
             let t = time[i];
-            let mains =
-                hum * ((2.0 * PI * 50.0 * t).sin() + 0.3 * (2.0 * PI * 100.0 * t + 0.4).sin());
+            let w = 2.0 * PI * mains_frequency * t;
+            let mains = hum * (w.sin() + 0.3 * (2.0 * w + 0.4).sin() + 0.1 * (3.0 * w + 1.1).sin());
             friction[i] + offset + offset_drift * t + crosstalk * normal_true[i] + mains + ef[i]
         })
         .collect();
+    for (name, value) in [
+        ("friction_noise", sigma_f),
+        ("noise_correlation", rho),
+        ("spikes", count as f64),
+        ("load_noise", sigma_n),
+        ("friction_offset", offset),
+        ("friction_offset_drift_per_s", offset_drift),
+        ("load_crosstalk", crosstalk),
+        ("mains_hum", hum),
+        ("mains_frequency", mains_frequency),
+        ("load_runout", runout),
+        ("runout_frequency", runout_frequency),
+        ("load_tilt", tilt),
+        ("load_waviness", waviness),
+        ("waviness_wavelength", wavelength),
+    ] {
+        truth.artefacts.insert(name.into(), value);
+    }
     let measured_n: Vec<f64> = (0..n).map(|i| normal_true[i] + en[i]).collect();
     let motion = if sine { "sine" } else { "triangle" };
     let case_ron = format!(
@@ -464,47 +617,6 @@ pub fn write(case: &SynthCase, dir: &std::path::Path) -> std::io::Result<()> {
         dir.join("truth.json"),
         serde_json::to_string_pretty(&case.truth).unwrap_or_default(),
     )
-}
-
-/// How a diagnosis scored against the truth.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Score {
-    /// Case name.
-    pub case: String,
-    /// What was put in.
-    pub truth: Vec<String>,
-    /// What the diagnosis named.
-    pub found: Vec<String>,
-    /// Exact set named.
-    pub attributed: bool,
-    /// Every true parameter within tolerance (relative 25 %, `steady_friction` 0.06 absolute,
-    /// `residual_depth` 20 %), given the set is right.
-    pub parameters_ok: bool,
-}
-
-/// Score a diagnosis.
-pub fn score(case: &SynthCase, d: &crate::Diagnosis) -> Score {
-    let mut found = d.mechanisms.clone();
-    found.sort();
-    let attributed = found == case.truth.mechanisms;
-    let parameters_ok = attributed
-        && case.truth.parameters.iter().all(|(k, v)| {
-            let Some(got) = d.parameters.get(k) else {
-                return false;
-            };
-            match k.as_str() {
-                "steady_friction" => (got - v).abs() <= 0.06,
-                "residual_depth" => (got - v).abs() <= 0.2 * v.abs(),
-                _ => (got - v).abs() <= 0.25 * v.abs(),
-            }
-        });
-    Score {
-        case: case.case.name.clone(),
-        truth: case.truth.mechanisms.clone(),
-        found,
-        attributed,
-        parameters_ok,
-    }
 }
 
 /// Write a case's samples as an MCAP lab recording: one JSON channel `/lab/samples` with a
