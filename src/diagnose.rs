@@ -47,7 +47,20 @@ pub fn print(d: &Diagnosis) {
             .uncertainties
             .get(k)
             .map_or(String::new(), |s| format!(" ± {s:.2e}"));
-        let _ = writeln!(out, "  {k} = {v:.4e}{s}");
+        let interval = d.intervals_90.get(k).map_or(String::new(), |[lo, hi]| {
+            format!(", 90 % [{lo:.4e}, {hi:.4e}]")
+        });
+        let _ = writeln!(out, "  {k} = {v:.4e}{s}{interval}");
+    }
+    for (k, v) in &d.instrument {
+        let _ = writeln!(out, "  instrument {k} = {v:.4e}");
+    }
+    for (m, limit) in &d.detection_limits {
+        let text = match limit.iter().next() {
+            Some((p, v)) => format!("{p} = {v:.3e}"),
+            None => "undetectable in this recording".into(),
+        };
+        let _ = writeln!(out, "  detection limit {m}: {text}");
     }
     for w in &d.warnings {
         let _ = writeln!(out, "  warning: {w}");

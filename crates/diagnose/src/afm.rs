@@ -233,7 +233,9 @@ impl AfmModel {
         let law = self.law(set, &params, v);
         let zc = v[0];
         let hysteresis = v[2];
-        let (zmin, zmax) = self.z_range;
+        // the loop spans the approach, from its start to the turn: a retract that goes back
+        // past the start (a long pull-off travel) leaves the loop there
+        let (zmin, zmax) = (self.data.axis[0].max(self.z_range.0), self.z_range.1);
         let mut history = SphereHistory::default();
         let mut d = vec![0.0; self.data.axis.len()];
         let mut touching = vec![false; self.data.axis.len()];

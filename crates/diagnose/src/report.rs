@@ -161,6 +161,9 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
                 d.uncertainties
                     .get(k)
                     .map_or("–".into(), |s| format!("{s:.2e}")),
+                d.intervals_90
+                    .get(k)
+                    .map_or("–".into(), |[lo, hi]| format!("{lo:.4e} … {hi:.4e}")),
             ]
         })
         .collect();
@@ -173,7 +176,20 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
             d.mechanisms.join(", ")
         }
     );
-    html.push_str(&table(&params, &["parameter (SI)", "value", "± 1σ"]));
+    html.push_str(&table(
+        &params,
+        &["parameter (SI)", "value", "± 1σ", "90 % interval"],
+    ));
+    let limits: Vec<Vec<String>> = d
+        .detection_limits
+        .iter()
+        .map(|(m, limit)| match limit.iter().next() {
+            Some((p, v)) => vec![m.clone(), p.clone(), format!("{v:.3e}")],
+            None => vec![m.clone(), "–".into(), "undetectable here".into()],
+        })
+        .collect();
+    html.push_str("<h2>Detection limits (the smallest effect this recording resolves)</h2>");
+    html.push_str(&table(&limits, &["mechanism", "parameter", "limit (SI)"]));
     let _ = write!(
         html,
         "<p>Residual RMS: calibrated baseline {:.4e}, final model {:.4e}.</p>",
