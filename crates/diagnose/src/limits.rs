@@ -160,90 +160,177 @@ fn probe_exists(model: &dyn ExperimentModel, reference: &CandidateFit, m: Mechan
     model.probe(m, strength(m).range.1, &set, &mut values)
 }
 
-/// The smallest detectable strength of `m` in its search range, if any.
+/// The smallest detectable strength of `m` in its search range, if any: first with the
+/// reference linearised ([`Probe::linear_test`]), a log scan then bisection; then from that
+/// strength up, with the reference refitted ([`Probe::refitted_test`]), which absorbs at
+/// least as much.
 fn search(
     model: &dyn ExperimentModel,
     reference: &CandidateFit,
     m: Mechanism,
     noise: Noise,
 ) -> Option<f64> {
-    let w = model.weights();
-    let base = model.physics(&reference.set, &reference.values);
-    let absorbed = absorbable(model, reference, &base);
-    let probe_set = probe_set(model, reference, m);
-    let probe_params = model.params(&probe_set);
-    let added = probe_params.len().saturating_sub(reference.params.len());
-    let threshold = MIN_EVIDENCE + added as f64 * noise.n_eff.max(2.0).ln();
-    let sigma = noise.sigma.max(1e-300);
-    // the parameters of the probe set with `m` at strength s, the others as fitted
-    let probe_values = |s: f64| -> Option<Vec<f64>> {
-        let mut values: Vec<f64> = probe_params
+    let probe = Probe::new(model, reference, m, noise);
+    let (lo, hi) = strength(m).range;
+    let linear = first_detectable_on_log_grid(lo, hi, 24, 12, |s| probe.linear_test(s))?;
+    first_detectable_doubling(linear, hi, 6, |s| probe.refitted_test(s))
+}
+
+/// The first strength on a log grid of `steps` over [lo, hi] that `test` accepts, refined by
+/// `bisections` in its cell.
+fn first_detectable_on_log_grid(
+    lo: f64,
+    hi: f64,
+    steps: usize,
+    bisections: usize,
+    test: impl Fn(f64) -> bool,
+) -> Option<f64> {
+    let at = |k: usize| (lo.ln() + (hi.ln() - lo.ln()) * k as f64 / steps as f64).exp();
+    let first = (0..=steps).find(|&k| test(at(k)))?;
+    if first == 0 {
+        return Some(lo);
+    }
+    Some(bisect_log(at(first - 1), at(first), bisections, test))
+}
+
+/// The first strength from `start` up by factors of two (at most `hi`) that `test`
+/// accepts, refined by `bisections` below it.
+fn first_detectable_doubling(
+    start: f64,
+    hi: f64,
+    bisections: usize,
+    test: impl Fn(f64) -> bool,
+) -> Option<f64> {
+    let mut upper = start;
+    let mut below = None;
+    for _ in 0..30 {
+        if upper > hi {
+            return None;
+        }
+        if test(upper) {
+            break;
+        }
+        below = Some(upper);
+        upper *= 2.0;
+    }
+    Some(match below {
+        None => upper,
+        Some(a) => bisect_log(a, upper, bisections, test),
+    })
+}
+
+/// Bisection in ln s between a rejected `a` and an accepted `b`: the accepted end.
+fn bisect_log(mut a: f64, mut b: f64, bisections: usize, test: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..bisections {
+        let mid = (a * b).sqrt();
+        if test(mid) {
+            b = mid
+        } else {
+            a = mid
+        }
+    }
+    b
+}
+
+/// Mechanism `m` added at trial strengths to a reference fit without it.
+struct Probe<'a> {
+    model: &'a dyn ExperimentModel,
+    reference: &'a CandidateFit,
+    m: Mechanism,
+    noise: Noise,
+    set: Vec<Mechanism>,
+    params: Vec<Param>,
+    /// The reference's prediction.
+    base: Vec<f64>,
+    /// The reference linearised: what it absorbs.
+    absorbed: Vec<Vec<f64>>,
+    /// The criterion gain needed: [`MIN_EVIDENCE`] + k ln n_eff.
+    threshold: f64,
+}
+
+impl<'a> Probe<'a> {
+    fn new(
+        model: &'a dyn ExperimentModel,
+        reference: &'a CandidateFit,
+        m: Mechanism,
+        noise: Noise,
+    ) -> Probe<'a> {
+        let base = model.physics(&reference.set, &reference.values);
+        let absorbed = absorbable(model, reference, &base);
+        let set = probe_set(model, reference, m);
+        let params = model.params(&set);
+        let added = params.len().saturating_sub(reference.params.len());
+        Probe {
+            model,
+            reference,
+            m,
+            noise: Noise {
+                sigma: noise.sigma.max(1e-300),
+                ..noise
+            },
+            threshold: MIN_EVIDENCE + added as f64 * noise.n_eff.max(2.0).ln(),
+            set,
+            params,
+            base,
+            absorbed,
+        }
+    }
+
+    /// The prediction with `m` at strength s and the other parameters as fitted.
+    fn prediction(&self, s: f64) -> Option<Vec<f64>> {
+        let mut values: Vec<f64> = self
+            .params
             .iter()
             .map(|p| {
-                reference
+                self.reference
                     .value(p.name)
                     .unwrap_or(p.neutral.unwrap_or(p.initial))
             })
             .collect();
-        model.probe(m, s, &probe_set, &mut values).then_some(values)
-    };
-    let detectable = |s: f64| -> Option<bool> {
-        let values = probe_values(s)?;
-        let g: Vec<f64> = model
-            .physics(&probe_set, &values)
+        self.model
+            .probe(self.m, s, &self.set, &mut values)
+            .then(|| self.model.physics(&self.set, &values))
+    }
+
+    /// The largest change of the prediction, in noise levels.
+    fn effect(&self, prediction: &[f64]) -> f64 {
+        prediction
             .iter()
-            .zip(&base)
-            .map(|(a, b)| a - b)
-            .collect();
-        let effect = g
-            .iter()
-            .zip(w)
-            .filter(|(_, wi)| **wi > 0.0)
-            .fold(0.0f64, |a, (x, _)| a.max(x.abs()))
-            / sigma;
-        let unabsorbed = crate::stats::project_out(&absorbed, w, g);
-        let scaled: Vec<f64> = unabsorbed.iter().map(|x| x / sigma).collect();
-        let chi2 = capped_chi2(&scaled, w) / noise.tau.max(1.0);
-        Some(chi2 >= threshold && effect >= MIN_EFFECT)
-    };
-    let (lo, hi) = strength(m).range;
-    // a log scan for the first detectable strength, then bisection in its cell
-    let steps = 24;
-    let at = |k: usize| (lo.ln() + (hi.ln() - lo.ln()) * k as f64 / steps as f64).exp();
-    let first = (0..=steps).find(|&k| detectable(at(k)) == Some(true))?;
-    let linear = if first == 0 {
-        lo
-    } else {
-        let (mut a, mut b) = (at(first - 1), at(first));
-        for _ in 0..12 {
-            let mid = (a * b).sqrt();
-            if detectable(mid) == Some(true) {
-                b = mid
-            } else {
-                a = mid
-            }
-        }
-        b
-    };
-    // the reference model refitted, not linearised, absorbs at least as much: from the
-    // linear limit up by factors of two until the refitted model leaves enough, then
-    // bisection
-    let refitted = |s: f64| -> bool {
-        let Some(values) = probe_values(s) else {
-            return false;
-        };
-        let target = model.physics(&probe_set, &values);
-        let effect = target
-            .iter()
-            .zip(&base)
-            .zip(w)
+            .zip(&self.base)
+            .zip(self.model.weights())
             .filter(|(_, wi)| **wi > 0.0)
             .fold(0.0f64, |a, ((x, y), _)| a.max((x - y).abs()))
-            / sigma;
+            / self.noise.sigma
+    }
+
+    /// Both tests of the selection on what the reference leaves of `m` at strength s, the
+    /// reference linearised.
+    fn linear_test(&self, s: f64) -> bool {
+        let Some(prediction) = self.prediction(s) else {
+            return false;
+        };
+        let w = self.model.weights();
+        let g: Vec<f64> = prediction
+            .iter()
+            .zip(&self.base)
+            .map(|(a, b)| a - b)
+            .collect();
+        let unabsorbed = crate::stats::project_out(&self.absorbed, w, g);
+        let scaled: Vec<f64> = unabsorbed.iter().map(|x| x / self.noise.sigma).collect();
+        let chi2 = capped_chi2(&scaled, w) / self.noise.tau.max(1.0);
+        chi2 >= self.threshold && self.effect(&prediction) >= MIN_EFFECT
+    }
+
+    /// The same tests with the reference refitted to the prediction with `m`.
+    fn refitted_test(&self, s: f64) -> bool {
+        let Some(target) = self.prediction(s) else {
+            return false;
+        };
+        let (model, w, sigma) = (self.model, self.model.weights(), self.noise.sigma);
         let left = |v: &[f64]| -> Vec<f64> {
             let y: Vec<f64> = target
                 .iter()
-                .zip(model.physics(&reference.set, v))
+                .zip(model.physics(&self.reference.set, v))
                 .map(|(t, p)| t - p)
                 .collect();
             model
@@ -254,34 +341,10 @@ fn search(
                 .map(|(x, wi)| x * wi.sqrt() / sigma)
                 .collect()
         };
-        let fit = levenberg_marquardt(&reference.params, &reference.values, left, 30);
-        let chi2 = capped_chi2(&left(&fit.values), &vec![1.0; w.len()]) / noise.tau.max(1.0);
-        chi2 >= threshold && effect >= MIN_EFFECT
-    };
-    let mut upper = linear;
-    let mut below = None;
-    for _ in 0..30 {
-        if upper > hi {
-            return None;
-        }
-        if refitted(upper) {
-            break;
-        }
-        below = Some(upper);
-        upper *= 2.0;
+        let fit = levenberg_marquardt(&self.reference.params, &self.reference.values, left, 30);
+        let chi2 = capped_chi2(&left(&fit.values), &vec![1.0; w.len()]) / self.noise.tau.max(1.0);
+        chi2 >= self.threshold && self.effect(&target) >= MIN_EFFECT
     }
-    let Some(mut a) = below else {
-        return Some(upper);
-    };
-    for _ in 0..6 {
-        let mid = (a * upper).sqrt();
-        if refitted(mid) {
-            upper = mid
-        } else {
-            a = mid
-        }
-    }
-    Some(upper)
 }
 
 /// The largest contribution one sample makes to a limit's χ², in noise levels: a
