@@ -241,13 +241,8 @@ fn widen(
     intervals: &mut std::collections::BTreeMap<String, [f64; 2]>,
     spread: &Readings,
 ) {
-    for (name, s) in spread {
-        let reading = if name == "friction_coefficient" {
-            "initial_friction"
-        } else {
-            name.as_str()
-        };
-        let Some(&value) = parameters.get(reading) else {
+    for (reading, &value) in parameters {
+        let Some(s) = spread.get(crate::profile::fitted_name(reading)) else {
             continue;
         };
         if let Some(u) = uncertainties.get_mut(reading) {

@@ -23,7 +23,7 @@ fn chi2_quantile(level: f64) -> f64 {
 }
 
 /// The fit parameter a reported reading is the value of.
-fn fitted_name(reading: &str) -> &str {
+pub(crate) fn fitted_name(reading: &str) -> &str {
     match reading {
         "initial_friction" => "friction_coefficient",
         other => other,
