@@ -43,6 +43,22 @@ pub struct RunArgs {
     /// scenario, so replay and restart run what was run.
     #[arg(long = "law", value_name = "A,B[,BETWEEN],NAME=VALUE")]
     pub laws: Vec<String>,
+    /// NSCD runs: write the contact problem of these steps (1-based, comma-separated) to
+    /// `--dump-nscd DIR/step-N.fc2d`, in Siconos' fc2d form with our own solutions at
+    /// `--dump-tolerances`, for `bench/siconos.sh`. The run itself is unchanged.
+    #[arg(long, value_delimiter = ',', requires = "dump_nscd")]
+    pub dump_nscd_steps: Vec<u64>,
+    /// Folder of the NSCD problem files (see `--dump-nscd-steps`).
+    #[arg(long, requires = "dump_nscd_steps")]
+    pub dump_nscd: Option<PathBuf>,
+    /// Tolerances (LMGC90 norm) at which our NLGS also solves each written problem from the
+    /// same warm start, at most 100,000 sweeps each.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1.666e-4,1.666e-5,1.666e-6"
+    )]
+    pub dump_tolerances: Vec<f64>,
 }
 
 /// Apply `--law A,B[,BETWEEN],NAME=VALUE` changes to a scenario text; the changed scenario
@@ -346,6 +362,24 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let info = experiment.info.clone();
     let sim = &mut experiment.simulation;
     let threads = sim.pool.current_num_threads();
+    if let Some(dir) = &args.dump_nscd {
+        if !matches!(scenario.solver, tribodem_scenarios::SolverSpec::Nscd { .. }) {
+            anyhow::bail!("--dump-nscd: scenario {source} is not run by solver nscd");
+        }
+        if let Some(bad) = args
+            .dump_tolerances
+            .iter()
+            .find(|t| !(t.is_finite() && **t > 0.0))
+        {
+            anyhow::bail!("--dump-tolerances {bad}: a tolerance must be a positive number");
+        }
+        sim.world.insert_resource(tribodem_solvers::nscd::NscdDump {
+            steps: args.dump_nscd_steps.clone(),
+            dir: dir.clone(),
+            tolerances: args.dump_tolerances.clone(),
+            max_sweeps: 100_000,
+        });
+    }
     if !args.quiet {
         let limit = if info.critical_time_step.is_finite() {
             format!(

@@ -318,3 +318,119 @@ fn nscd_replay_verifies_and_restarts_bit_for_bit() {
         assert!(a[&step] == b[&step], "frames differ at step {step}");
     }
 }
+
+/// `run --dump-nscd-steps` writes a step's contact problem in Siconos' fc2d form with our
+/// solutions at the asked tolerances (the tighter one with the smaller residual), and leaves
+/// the run unchanged; `/nscd` records the natural-map residual and the force balance.
+#[test]
+fn a_step_problem_is_written_for_a_peer_solver_and_the_run_is_unchanged() {
+    let dir = scratch("nscd-dump");
+    let file = dir.join("s.ron");
+    std::fs::write(&file, coating(10e-9, NSCD)).unwrap();
+    let run = |extra: &[&str], name: &str| {
+        let json = dir.join(format!("{name}.json"));
+        let out = dir.join(format!("{name}.mcap"));
+        let mut args = vec![
+            "run",
+            file.to_str().unwrap(),
+            "--quiet",
+            "--steps",
+            "80",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = tribodem(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+        (v, out)
+    };
+    let problems = dir.join("problems");
+    let (plain, plain_out) = run(&[], "plain");
+    let (dumped, _) = run(
+        &[
+            "--dump-nscd-steps",
+            "60",
+            "--dump-nscd",
+            problems.to_str().unwrap(),
+            "--dump-tolerances",
+            "1e-2,1e-5",
+        ],
+        "dumped",
+    );
+    assert_eq!(plain["max_force"], dumped["max_force"]);
+    assert_eq!(plain["energy"], dumped["energy"]);
+    let text = std::fs::read_to_string(problems.join("step-60.fc2d")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("tribodem-fc2d 1"));
+    assert_eq!(lines.next(), Some("step 60"));
+    let count = |l: Option<&str>, key: &str| -> usize {
+        let l = l.unwrap();
+        assert!(l.starts_with(key), "{l}");
+        l[key.len()..].trim().parse().unwrap()
+    };
+    let contacts = count(lines.next(), "contacts");
+    let blocks = count(lines.next(), "blocks");
+    assert!(contacts > 100 && blocks > contacts, "{contacts} {blocks}");
+    // mu, q, r0 (one line per contact each), W (one per block), then the solutions
+    let solutions: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("solution "))
+        .collect();
+    assert_eq!(solutions.len(), 2, "{solutions:?}");
+    let residual = |l: &str| -> f64 {
+        let words: Vec<&str> = l.split_whitespace().collect();
+        let k = words.iter().position(|w| *w == "residual").unwrap();
+        words[k + 1].parse().unwrap()
+    };
+    let (loose, tight) = (residual(solutions[0]), residual(solutions[1]));
+    assert!(tight < loose && tight > 0.0, "{loose:e} {tight:e}");
+    assert_eq!(
+        text.lines().count(),
+        6 + 3 * (contacts + 1) + blocks + 2 * (contacts + 1)
+    );
+    // /nscd carries the solver-independent residual and the force balance
+    let csv = dir.join("csv");
+    let o = tribodem(&[
+        "replay",
+        plain_out.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let nscd = std::fs::read_to_string(csv.join("nscd.csv")).unwrap();
+    let header: Vec<&str> = nscd.lines().next().unwrap().split(',').collect();
+    for field in ["residual", "net_force", "driven_force"] {
+        let k = header.iter().position(|h| *h == field).unwrap_or_else(|| {
+            panic!("/nscd has no {field}: {header:?}");
+        });
+        let last: f64 = nscd
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(k)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(last.is_finite() && last >= 0.0, "{field} = {last}");
+    }
+    // the bundled `--dump-nscd` needs an NSCD scenario
+    let o = tribodem(&[
+        "run",
+        "bundled:default",
+        "--no-record",
+        "--quiet",
+        "--steps",
+        "1",
+        "--dump-nscd-steps",
+        "1",
+        "--dump-nscd",
+        problems.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not run by solver nscd"));
+}

@@ -209,7 +209,7 @@ impl Increments {
 
     /// Local velocity change at contact c.
     #[inline]
-    fn local(&self, c: &Contact) -> Local {
+    pub fn local(&self, c: &Contact) -> Local {
         let (t, n) = (c.tangent(), c.normal);
         let a = c.a as usize;
         let ua = local_velocity(self.velocity[a], self.angular[a], c.arm_a, t, n);
@@ -239,6 +239,82 @@ fn dot(a: Local, b: Local) -> f64 {
 pub fn local_velocity_now(c: &Contact, dv: &Increments) -> Local {
     let du = dv.local(c);
     [c.u_free[0] + du[0], c.u_free[1] + du[1]]
+}
+
+/// The Euclidean projection of z = (t, n) onto the Coulomb cone |t| ≤ μ n.
+pub fn project_on_cone(z: Local, mu: f64) -> Local {
+    let (t, n) = (z[0], z[1]);
+    if t.abs() <= mu * n {
+        z
+    } else if n <= -mu * t.abs() {
+        [0.0, 0.0]
+    } else {
+        // onto the boundary ray e = (±μ, 1)/√(1 + μ²)
+        let e = [mu * t.signum(), 1.0];
+        let s = (z[0] * e[0] + z[1] * e[1]) / (1.0 + mu * mu);
+        [s * e[0], s * e[1]]
+    }
+}
+
+/// The natural-map residual of one contact, in velocity units (m/s): with the cone's apex
+/// moved by the cohesion, R̄ = r + (0, c), the De Saxcé velocity Û = U + (0, μ|U_t|) (U with
+/// the law's shift) and the scale d (1/kg) that makes impulses velocities,
+/// F = d R̄ − d P_K(R̄ − Û/d). F = 0 exactly when r satisfies the local law given U, whatever
+/// solver found r (Siconos' `fc2d_compute_error` measures the same on the problem scaled by d).
+pub fn natural_map(r: Local, u: Local, problem: &LocalProblem, d: f64) -> Local {
+    let rbar = [r[0], r[1] + problem.cohesion];
+    let u_hat = [u[0], u[1] + problem.friction * u[0].abs()];
+    let z = [rbar[0] - u_hat[0] / d, rbar[1] - u_hat[1] / d];
+    let p = project_on_cone(z, problem.friction);
+    [d * (rbar[0] - p[0]), d * (rbar[1] - p[1])]
+}
+
+/// The natural-map residual of a problem's impulses (see [`natural_map`]), relative as
+/// Siconos' `fc2d_compute_error` (4.4) makes it: sqrt(Σ |F_α|²) / max(|d R̄|, |U|, |q|), with
+/// d the mean diagonal of W, U the local velocities (with the laws' shifts) and q = U_free +
+/// shift − W (0, c) the free velocities of the problem with the cohesive apex moved. Zero for
+/// no contacts. `increments` holds M⁻¹ Σ H r of the impulses; `apex` is scratch.
+pub fn natural_map_residual(
+    contacts: &[Contact],
+    increments: &Increments,
+    apex: &mut Increments,
+    inv: &Inverse,
+) -> f64 {
+    let n = contacts.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let d = contacts
+        .iter()
+        .map(|c| 0.5 * (c.w[0][0] + c.w[1][1]))
+        .sum::<f64>()
+        / n as f64;
+    apex.reset(increments.velocity.len());
+    for c in contacts {
+        if c.problem.cohesion != 0.0 {
+            apex.apply(c, [0.0, c.problem.cohesion], inv);
+        }
+    }
+    let norm2 = |x: Local| x[0] * x[0] + x[1] * x[1];
+    let (mut f2, mut r2, mut u2, mut q2) = (0.0, 0.0, 0.0, 0.0);
+    for c in contacts {
+        let u = local_velocity_now(c, increments);
+        let u = [u[0] + c.problem.shift[0], u[1] + c.problem.shift[1]];
+        f2 += norm2(natural_map(c.r, u, &c.problem, d));
+        r2 += norm2([d * c.r[0], d * (c.r[1] + c.problem.cohesion)]);
+        u2 += norm2(u);
+        let du = apex.local(c);
+        q2 += norm2([
+            c.u_free[0] + c.problem.shift[0] - du[0],
+            c.u_free[1] + c.problem.shift[1] - du[1],
+        ]);
+    }
+    let scale = r2.max(u2).max(q2).sqrt();
+    if scale > f64::EPSILON {
+        f2.sqrt() / scale
+    } else {
+        f2.sqrt()
+    }
 }
 
 /// Colour groups with at least this many contacts are solved in parallel.
@@ -545,6 +621,39 @@ mod tests {
             .unwrap();
         let report = pool.install(|| solve(&mut contacts, &inv, &mut dv, &settings(), 7));
         (contacts, report)
+    }
+
+    /// The natural map vanishes on the exact local solutions (open, stick, slide, cohesive
+    /// tension) and not on a wrong impulse (SPEC.md NS-9's block, μ = 0.3).
+    #[test]
+    fn natural_map_is_zero_exactly_on_local_solutions() {
+        use tribodem_contact_laws::LocalProblem;
+        let w: Delassus = [[3.0, 0.5], [0.5, 2.0]];
+        let d = 2.5;
+        for (u_loc, cohesion) in [
+            ([0.1, 0.2], 0.0),
+            ([0.05, -1.0], 0.0),
+            ([2.0, -1.0], 0.0),
+            ([-2.0, -1.0], 0.0),
+            ([0.0, 0.3], 0.2),
+            ([1.0, 0.3], 0.2),
+        ] {
+            let problem = LocalProblem {
+                friction: 0.3,
+                shift: [0.0, 0.0],
+                cohesion,
+            };
+            let (r, _) = solve_local(&w, u_loc, &problem);
+            let wr = mat_vec(&w, r);
+            let u = [u_loc[0] + wr[0], u_loc[1] + wr[1]];
+            let f = natural_map(r, u, &problem, d);
+            assert!(f[0].abs() < 1e-12 && f[1].abs() < 1e-12, "{u_loc:?}: {f:?}");
+            let wrong = [r[0] + 0.1, r[1] * 0.5 + 0.05];
+            let wr = mat_vec(&w, wrong);
+            let u = [u_loc[0] + wr[0], u_loc[1] + wr[1]];
+            let f = natural_map(wrong, u, &problem, d);
+            assert!(f[0].abs() + f[1].abs() > 1e-3, "{u_loc:?}: {f:?}");
+        }
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The systems of one Moreau–Jean step.
 
+use super::dump::{write_if_wanted, NscdDump};
 use super::nlgs::{self, Contact, Increments, Inverse, NlgsReport, NO_BODY};
 use super::{NscdConfig, NscdLawTable};
 use crate::explicit::systems::incoming_contact_force;
@@ -24,6 +25,8 @@ pub struct NscdWorkspace {
     contacts: Vec<Contact>,
     sources: Vec<Source>,
     increments: Increments,
+    /// M⁻¹ H (0, c): the velocities the cohesive apex shifts give, for the residual's scale.
+    apex: Increments,
     inverse_inertia: Vec<f64>,
     free_velocity: Vec<Vector>,
     /// Positions at the predicted configuration q_m (m).
@@ -45,6 +48,15 @@ pub struct NscdStats {
     pub sweeps: u64,
     /// Local solves over the run (contact-iterations).
     pub local_solves: u64,
+    /// The last step's natural-map residual ([`nlgs::natural_map_residual`]): the same
+    /// measure as Siconos' `fc2d_compute_error`, whatever solver found the impulses.
+    pub residual: f64,
+    /// The last step's net force on the free bodies, |Σ m (v⁺ − v)/h| (N): the inertial
+    /// force, which vanishes in a quasi-static balance.
+    pub net_force: f64,
+    /// The last step's contact force on the driven bodies, |Σ R| (N), the load that the net
+    /// force is to be compared with.
+    pub driven_force: f64,
 }
 
 /// Prescribed particles drift with their velocity (what the explicit first half does for
@@ -86,6 +98,7 @@ pub fn nscd_step(
     mut work: ResMut<NscdWorkspace>,
     mut stats: ResMut<NscdStats>,
     mut flags: ResMut<StepFlags>,
+    dump: Option<Res<NscdDump>>,
 ) {
     let (h, theta, g) = (integrator.dt, config.theta, integrator.gravity);
     let s = &mut *store;
@@ -132,14 +145,28 @@ pub fn nscd_step(
         }
     }
     let seed = config.seed ^ clock.step.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    if let Some(dump) = dump.as_deref() {
+        let step = clock.step + 1;
+        write_if_wanted(
+            dump,
+            step,
+            &w.contacts,
+            &inv,
+            &w.increments,
+            &config.nlgs,
+            seed,
+        );
+    }
     let report = nlgs::solve(&mut w.contacts, &inv, &mut w.increments, &config.nlgs, seed);
+    stats.residual = nlgs::natural_map_residual(&w.contacts, &w.increments, &mut w.apex, &inv);
     let energy = book_contacts(w, s, &mut pairs, &mut walls, h);
+    stats.driven_force = energy.driven_force.length();
     ledger.friction += energy.friction;
     ledger.damping += energy.normal;
     ledger.external_work += external + energy.driven;
     ledger.stored = 0.0;
     ledger.contacts = w.contacts.iter().filter(|c| c.r != [0.0, 0.0]).count() as u64;
-    update_motion(w, s, h, theta, &mut ledger, &mut flags, &health);
+    stats.net_force = update_motion(w, s, h, theta, &mut ledger, &mut flags, &health).length();
     stats.last = report;
     stats.contacts = w.contacts.len();
     stats.sweeps += report.iterations as u64;
@@ -303,6 +330,8 @@ struct ImpulseWork {
     friction: f64,
     normal: f64,
     driven: f64,
+    /// Mean contact force on the driven bodies (N).
+    driven_force: Vector,
 }
 
 /// Mean forces r/h into the force arrays (owner side, as the explicit solver), histories for
@@ -341,11 +370,12 @@ fn book_contacts(
         let point =
             |i: usize, arm| nlgs::local_velocity(s.velocity[i], s.angular_velocity[i], arm, t, n);
         let a = c.a as usize;
+        let force = c.global(c.r) / h;
         if !s.motion[a].is_free() {
             let u = point(a, c.arm_a);
             out.driven -= c.r[0] * u[0] + c.r[1] * u[1];
+            out.driven_force += force;
         }
-        let force = c.global(c.r) / h;
         let stuck = if c.status == LocalStatus::Stick && c.r[1] > 0.0 {
             1.0
         } else {
@@ -364,6 +394,7 @@ fn book_contacts(
                 if !s.motion[b].is_free() {
                     let u = point(b, c.arm_b);
                     out.driven += c.r[0] * u[0] + c.r[1] * u[1];
+                    out.driven_force -= force;
                 }
                 pairs.force[k] = force;
                 pairs.partner_torque[k] = cross(c.arm_b, -force);
@@ -382,8 +413,8 @@ fn book_contacts(
     out
 }
 
-/// v⁺ = v_free + Δv, q⁺ = q + h((1 − θ)v + θv⁺) for free particles; total forces (mean
-/// contact force + gravity + applied) for the recording; kinetic energy; NaN and escape flags.
+/// v⁺ = v_free + Δv, q⁺ = q + h((1 − θ)v + θv⁺) for free particles; kinetic energy; NaN
+/// and escape flags. Returns the net force on the free bodies, Σ m (v⁺ − v)/h (N).
 fn update_motion(
     w: &NscdWorkspace,
     s: &mut ParticleStore,
@@ -392,14 +423,16 @@ fn update_motion(
     ledger: &mut EnergyLedger,
     flags: &mut StepFlags,
     health: &HealthConfig,
-) {
+) -> Vector {
     let (mut kinetic, mut rotational) = (0.0, 0.0);
+    let mut momentum_change = Vector::ZERO;
     let mut out = StepFlags::default();
     let dv = &w.increments;
     for i in 0..s.len() {
         if s.motion[i].is_free() {
             let v_new = w.free_velocity[i] + dv.velocity[i];
             let omega_new = s.angular_velocity[i] + dv.angular[i];
+            momentum_change += (v_new - s.velocity[i]) * s.mass[i];
             s.position[i] += (s.velocity[i] * (1.0 - theta) + v_new * theta) * h;
             s.angle[i] += (s.angular_velocity[i] * (1.0 - theta) + omega_new * theta) * h;
             s.velocity[i] = v_new;
@@ -420,6 +453,7 @@ fn update_motion(
     ledger.kinetic = kinetic;
     ledger.rotational = rotational;
     *flags = out;
+    momentum_change / h
 }
 
 /// Total forces (mean contact force over the step + gravity + applied) and reactions on the
@@ -483,6 +517,9 @@ pub fn record_nscd(
             ("dv", r.dv),
             ("dvr", r.dvr),
             ("dvor", r.dvor),
+            ("residual", stats.residual),
+            ("net_force", stats.net_force),
+            ("driven_force", stats.driven_force),
         ],
     );
 }
