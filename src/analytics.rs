@@ -297,37 +297,39 @@ pub struct CohesionArgs {
     /// Attraction distance d_w (m).
     #[arg(long)]
     pub attraction_distance: f64,
-    /// Particle diameter d (m).
+    /// Particle diameter d (m) of the coating.
     #[arg(long)]
     pub diameter: f64,
-    /// Out-of-plane disc thickness t (m).
+    /// Radius R (m) of the bead (the AFM microbead) whose pull-off measures W.
     #[arg(long)]
-    pub thickness: f64,
+    pub bead_radius: f64,
 }
 
-/// Convert between the unilateral cohesive law (F_c, d_w) and a work of adhesion W, in the
-/// convention W = F_c d_w / (d t): the work to separate one contact spread over the area a
-/// particle occupies on the counter-face.
+/// Convert between the unilateral cohesive law (F_c, d_w) and a work of adhesion W by the
+/// Derjaguin approximation of the MoS2 study's Eq. 1: a bead of radius R pulled off a flat
+/// coating of discs of diameter d holds N_c = 2 √(2 (R + d/2) d_w) / d contacts, each pulling
+/// F_c, so F_ad = N_c F_c and W = F_ad / (2π R).
 pub fn cohesion(args: CohesionArgs) -> Result<ExitCode> {
     use tribodem_contact_laws::{cohesion_for_work_of_adhesion, cohesive_work_of_adhesion};
     for (name, v) in [
         ("--attraction-distance", args.attraction_distance),
         ("--diameter", args.diameter),
-        ("--thickness", args.thickness),
+        ("--bead-radius", args.bead_radius),
     ] {
         if !(v.is_finite() && v > 0.0) {
             anyhow::bail!("{name} = {v}: must be a positive length (m)");
         }
     }
-    let (dw, d, t) = (args.attraction_distance, args.diameter, args.thickness);
+    let (dw, d, r) = (args.attraction_distance, args.diameter, args.bead_radius);
+    let n = tribodem_contact_laws::contacts_within_attraction(r, d, dw);
     match (args.work_of_adhesion, args.force) {
         (Some(w), None) if w.is_finite() && w >= 0.0 => {
-            let f = cohesion_for_work_of_adhesion(w, dw, d, t);
-            crate::outln!("W = {w:.4e} J/m² → cohesion F_c = W d t / d_w = {f:.4e} N (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
+            let f = cohesion_for_work_of_adhesion(w, dw, d, r);
+            crate::outln!("W = {w:.4e} J/m² → cohesion F_c = 2π R W / N_c = {f:.4e} N (N_c = {n:.2} contacts within d_w = {dw:.3e} m of a bead of R = {r:.3e} m on discs of d = {d:.3e} m; pull-off F_ad = {:.4e} N)", n * f);
         }
         (None, Some(f)) if f.is_finite() && f >= 0.0 => {
-            let w = cohesive_work_of_adhesion(f, dw, d, t);
-            crate::outln!("cohesion F_c = {f:.4e} N → W = F_c d_w / (d t) = {w:.4e} J/m² (d_w = {dw:.3e} m, d = {d:.3e} m, t = {t:.3e} m)");
+            let w = cohesive_work_of_adhesion(f, dw, d, r);
+            crate::outln!("cohesion F_c = {f:.4e} N → W = N_c F_c / (2π R) = {w:.4e} J/m² (N_c = {n:.2} contacts within d_w = {dw:.3e} m of a bead of R = {r:.3e} m on discs of d = {d:.3e} m; pull-off F_ad = {:.4e} N)", n * f);
         }
         _ => anyhow::bail!("give one of --work-of-adhesion W (J/m², ≥ 0) or --force F_c (N, ≥ 0)"),
     }

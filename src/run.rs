@@ -549,7 +549,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             );
             if let Some(w) = b.work_of_adhesion {
                 eprintln!(
-                    "  the bead–coating cohesive law implies a work of adhesion W = F_c d_w / (d t) = {w:.4e} J/m²"
+                    "  the bead–coating cohesive law implies a work of adhesion W = N_c F_c / (2π R) = {w:.4e} J/m² (Derjaguin, the MoS2 study's Eq. 1)"
                 );
             }
         }

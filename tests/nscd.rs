@@ -434,3 +434,70 @@ fn a_step_problem_is_written_for_a_peer_solver_and_the_run_is_unchanged() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("not run by solver nscd"));
 }
+
+/// The work-of-adhesion relation (`cohesion_for_work_of_adhesion`, the Derjaguin
+/// approximation of the MoS2 study's Eq. 1) checked by simulation: a rigid bead of R = 5 µm
+/// pulled off a flat coating (one row of touching 10 nm discs held to the substrate by a
+/// stronger cohesion) with F_c chosen for W = 0.1 J/m²; the pull-off force read with Eq. 1,
+/// W = F_ad / (2π R), recovers the W put in within 10 % (the discrete contact count is 20
+/// against the continuum 20.01), and the run summary reports the same implied W.
+#[test]
+fn a_pull_off_on_a_flat_coating_recovers_the_work_of_adhesion_by_eq_1() {
+    let (w, r, d, dw) = (0.1, 5e-6, 10e-9, 1e-9);
+    let fc = tribodem_contact_laws::cohesion_for_work_of_adhesion(w, dw, d, r);
+    // the bead's lowest point on the disc tops (y = 10 nm), between two discs; it pulls off
+    // at 0.01 m/s, so that the first step's detection (θ h v = 0.005 nm above) keeps the
+    // discs at ±95 nm (gap 0.90 nm) within d_w and those at ±105 nm (1.10 nm) out of it
+    let text = format!(
+        r#"Scenario(
+    name: "flat-pull-off",
+    seed: 3,
+    solver: nscd(tolerance: 1e-6, check_every: 10, max_checks: 1000, order: random),
+    shape: disc(thickness: 10.0e-9),
+    time_step: 1.0e-9,
+    skin: 2.0e-9,
+    mass_scaling: 1.0e5,
+    materials: [
+        (name: "mos2", youngs_modulus: 100.0e9, poisson_ratio: 0.25, density: 5060.0),
+        (name: "steel", youngs_modulus: 200.0e9, poisson_ratio: 0.28, density: 7650.0),
+        (name: "substrate", youngs_modulus: 200.0e9, poisson_ratio: 0.28, density: 7650.0, rigid: true),
+    ],
+    laws: [
+        (pair: ("mos2", "mos2"), law: nscd(iqs_wet_ds_clb(
+            cohesion: 2.0e-6, attraction_distance: 1.0e-9, static_friction: 0.5, dynamic_friction: 0.5))),
+        (pair: ("mos2", "substrate"), law: nscd(iqs_wet_ds_clb(
+            cohesion: 2.0e-6, attraction_distance: 1.0e-9, static_friction: 0.5, dynamic_friction: 0.5))),
+        (pair: ("mos2", "steel"), law: nscd(iqs_wet_ds_clb(
+            cohesion: {fc:e}, attraction_distance: {dw:e}, static_friction: 0.2, dynamic_friction: 0.2))),
+        (pair: ("steel", "substrate"), law: nscd(iqs_clb(friction: 0.0))),
+        (pair: ("steel", "steel"), law: nscd(iqs_clb(friction: 0.0))),
+        (pair: ("substrate", "substrate"), law: nscd(iqs_clb(friction: 0.0))),
+    ],
+    particles: [
+        hexagonal_lattice(origin: (0.0, 0.0), columns: 40, rows: 1, spacing: 1.0e-8,
+                          radius: (5.0e-9, 5.0e-9), material: "mos2"),
+    ],
+    walls: [
+        (name: "substrate", shape: half_plane(point: (0.0, 0.0), normal: (0.0, 1.0)), material: "substrate"),
+    ],
+    bodies: [(name: "bead", position: (2.0e-7, {y:e}), radius: {r:e}, material: "steel")],
+    stages: [
+        (name: "hold", steps: 5),
+        (name: "pull-off", steps: 150, drives: [(target: "bead", drive: velocity(velocity: (0.0, 0.01)))]),
+    ],
+    recording: (state_interval: 10),
+    measurements: [indentation(body: "bead", coating: "mos2")],
+)"#,
+        y = 1.0e-8 + r,
+    );
+    let (v, _) = run_json("flat-pull-off", &text, "1");
+    assert_eq!(v["completed"], true, "{v}");
+    let pull_off = -v["adhesive_force"].as_f64().unwrap();
+    let recovered = pull_off / (2.0 * std::f64::consts::PI * r);
+    assert!(
+        (recovered / w - 1.0).abs() < 0.10,
+        "F_ad = {pull_off:e} N (F_c = {fc:e} N): W = {recovered} J/m², put in {w}"
+    );
+    let implied = v["work_of_adhesion"].as_f64().unwrap();
+    assert!((implied / w - 1.0).abs() < 1e-9, "{implied}");
+}

@@ -371,28 +371,45 @@ pub fn solve_local(w: &Delassus, u_loc: Local, problem: &LocalProblem) -> (Local
     ([r_bar[0], r_bar[1] - c], status)
 }
 
-/// Work of adhesion W (J/m²) that a unilateral cohesive law implies, in this convention: the
-/// work to separate one contact, F_c d_w (J), spread over the surface a particle of diameter
-/// d (m) and out-of-plane thickness t (m) occupies on a flat counter-face, d·t:
-/// W = F_c d_w / (d t).
+/// The number of surface discs within the attraction distance d_w (m) of a rigid bead of
+/// radius R (m) resting on a flat coating of touching discs of diameter d (m): a disc whose
+/// top lies at lateral distance x from the bead's lowest point is at the gap
+/// g ≈ x² / (2 (R + d/2)), so the discs with g ≤ d_w span 2 √(2 (R + d/2) d_w), one per d:
+/// N_c = 2 √(2 (R + d/2) d_w) / d (the continuum count; the discrete one differs by at most 1).
+pub fn contacts_within_attraction(
+    bead_radius: f64,
+    diameter: f64,
+    attraction_distance: f64,
+) -> f64 {
+    2.0 * (2.0 * (bead_radius + 0.5 * diameter) * attraction_distance).sqrt() / diameter
+}
+
+/// Work of adhesion W (J/m²) that a unilateral cohesive law (F_c (N), d_w (m)) between a
+/// bead of radius R (m) and a coating of discs of diameter d (m) implies, by the Derjaguin
+/// approximation the MoS2 study measures W with (its Eq. 1, W = F_ad / (2π R*), with R* = R
+/// on a flat sample): at pull-off every disc within d_w pulls F_c, F_ad = N_c F_c
+/// ([`contacts_within_attraction`]), so W = N_c F_c / (2π R). The 2D bead's pull-off is read
+/// as the sphere's.
 pub fn cohesive_work_of_adhesion(
     cohesion: f64,
     attraction_distance: f64,
     diameter: f64,
-    thickness: f64,
+    bead_radius: f64,
 ) -> f64 {
-    cohesion * attraction_distance / (diameter * thickness)
+    contacts_within_attraction(bead_radius, diameter, attraction_distance) * cohesion
+        / (2.0 * std::f64::consts::PI * bead_radius)
 }
 
-/// The cohesive force F_c (N) that gives the work of adhesion W (J/m²) with attraction distance
-/// d_w, in the convention of [`cohesive_work_of_adhesion`]: F_c = W d t / d_w.
+/// The cohesive force F_c (N) that gives the work of adhesion W (J/m²), the inverse of
+/// [`cohesive_work_of_adhesion`]: F_c = 2π R W / N_c.
 pub fn cohesion_for_work_of_adhesion(
     work_of_adhesion: f64,
     attraction_distance: f64,
     diameter: f64,
-    thickness: f64,
+    bead_radius: f64,
 ) -> f64 {
-    work_of_adhesion * diameter * thickness / attraction_distance
+    2.0 * std::f64::consts::PI * bead_radius * work_of_adhesion
+        / contacts_within_attraction(bead_radius, diameter, attraction_distance)
 }
 
 #[cfg(test)]
@@ -464,9 +481,16 @@ mod tests {
 
     #[test]
     fn work_of_adhesion_round_trip() {
-        let f = cohesion_for_work_of_adhesion(0.1, 1e-9, 10e-9, 10e-9);
-        assert!(close(f / 1e-9, 0.1 * 10e-9 * 10e-9 / 1e-9 / 1e-9));
-        assert!(close(cohesive_work_of_adhesion(f, 1e-9, 10e-9, 10e-9), 0.1));
+        // R = 5 µm, d = 10 nm, d_w = 1 nm: N_c = 2 √(2 · 5.005e-6 · 1e-9) / 1e-8 = 20.01
+        let n = contacts_within_attraction(5e-6, 10e-9, 1e-9);
+        assert!((n - 20.0100).abs() < 1e-4, "{n}");
+        let f = cohesion_for_work_of_adhesion(0.1, 1e-9, 10e-9, 5e-6);
+        // F_c = 2π · 5e-6 · 0.1 / 20.01 = 157.0 nN
+        assert!(
+            (f - 2.0 * std::f64::consts::PI * 5e-7 / n).abs() < 1e-18,
+            "{f:e}"
+        );
+        assert!(close(cohesive_work_of_adhesion(f, 1e-9, 10e-9, 5e-6), 0.1));
     }
 
     #[test]

@@ -31,8 +31,9 @@ pub use damping::{
     thornton_gamma,
 };
 pub use impulse::{
-    cohesion_for_work_of_adhesion, cohesive_work_of_adhesion, solve_local, solve_signorini_coulomb,
-    Delassus, ImpulseLaw, ImpulseLawError, Local, LocalProblem, LocalStatus,
+    cohesion_for_work_of_adhesion, cohesive_work_of_adhesion, contacts_within_attraction,
+    solve_local, solve_signorini_coulomb, Delassus, ImpulseLaw, ImpulseLawError, Local,
+    LocalProblem, LocalStatus,
 };
 pub use law::{
     build_law, ComposedLaw, ContactEnergy, ContactHistory, ContactLaw, ContactResponse,

@@ -520,12 +520,12 @@ fn nscd_law_table(
     Ok(out)
 }
 
-/// The work of adhesion (J/m²) the cohesive law between a bead and a coating implies, in
-/// the convention of `cohesive_work_of_adhesion` (mean coating diameter, disc thickness).
+/// The work of adhesion (J/m²) the cohesive law between a bead of radius R (m) and a coating
+/// implies by the Derjaguin approximation (`cohesive_work_of_adhesion`, mean coating diameter).
 fn implied_work_of_adhesion(
     laws: &NscdLawTable,
     seeds: &[Seed],
-    shape: ParticleShape,
+    bead_radius: f64,
     bead: u16,
     coating: u16,
 ) -> Option<f64> {
@@ -543,12 +543,11 @@ fn implied_work_of_adhesion(
         .map(|sd| 2.0 * sd.radius)
         .collect();
     let d = grains.iter().sum::<f64>() / grains.len().max(1) as f64;
-    let t = shape.thickness().unwrap_or(d);
     Some(tribodem_contact_laws::cohesive_work_of_adhesion(
         *cohesion,
         *attraction_distance,
         d,
-        t,
+        bead_radius,
     ))
 }
 
@@ -1259,14 +1258,10 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
                     material_index(table, coating, &format!("measurements[{k}].coating"), &ctx)?;
                 let reach = range + 1e-3 * mean_diameter;
                 let mut probe = IndentationProbe::new(body, coating, reach);
-                let bead = s
-                    .bodies
-                    .iter()
-                    .find(|b| &b.name == body)
-                    .map(|b| &b.material);
-                let bead = bead.and_then(|m| table.index_of(m));
+                let bead = s.bodies.iter().find(|b| &b.name == body);
                 probe.summary.work_of_adhesion = bead.and_then(|b| {
-                    implied_work_of_adhesion(nscd.as_ref()?, &seeds, shape, b, coating)
+                    let material = table.index_of(&b.material)?;
+                    implied_work_of_adhesion(nscd.as_ref()?, &seeds, b.radius, material, coating)
                 });
                 indentation = Some(probe);
                 continue;
