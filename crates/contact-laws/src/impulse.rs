@@ -479,6 +479,40 @@ mod tests {
         assert_eq!(p.cohesion, 0.0);
     }
 
+    /// One step of LMGC90's IQS_WET_DS_CLB by hand (`iqs_wet_ds_clb_prep`): within W_thk the
+    /// free velocity is shifted by covfree = −cohn W(:, n) H (plus max(0, g)/H in n) and the
+    /// reaction by corl = (0, −cohn H); the Signorini–Coulomb solve on the shifted problem,
+    /// plus corl, is the step's impulse. Our local solve gives the same impulse for any θ: the
+    /// cohesive impulse is F_c h, not weighted by θ, so LMGC90's `cohn` ports unchanged.
+    #[test]
+    fn the_cohesive_impulse_is_lmgc90s_for_any_theta() {
+        let (fc, h, mu) = (5.0, 1e-3, 0.3);
+        let law = ImpulseLaw::IqsWetDsClb {
+            cohesion: fc,
+            attraction_distance: 1e-4,
+            static_friction: mu,
+            dynamic_friction: mu,
+        };
+        let w: Delassus = [[3.0, 0.5], [0.5, 2.0]];
+        for u_free in [[0.004, 0.003], [0.05, 0.02], [-0.01, 0.001], [0.0, -0.02]] {
+            // LMGC90 by hand, in contact (g = 0)
+            let covfree = [-fc * w[0][1] * h, -fc * w[1][1] * h];
+            let shifted = [u_free[0] + covfree[0], u_free[1] + covfree[1]];
+            let (rbar, _) = solve_signorini_coulomb(&w, shifted, mu);
+            let lmgc90 = [rbar[0], rbar[1] - fc * h];
+            for theta in [0.5, 0.75, 1.0] {
+                let p = law.problem(0.0, [0.0, 0.0], h, theta, false).unwrap();
+                let (r, _) = solve_local(&w, u_free, &p);
+                for (a, b) in r.iter().zip(lmgc90) {
+                    assert!(
+                        (a - b).abs() < 1e-15,
+                        "{u_free:?} θ = {theta}: {r:?} vs {lmgc90:?}"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn work_of_adhesion_round_trip() {
         // R = 5 µm, d = 10 nm, d_w = 1 nm: N_c = 2 √(2 · 5.005e-6 · 1e-9) / 1e-8 = 20.01

@@ -54,8 +54,9 @@ pub struct NscdStats {
     /// The last step's net force on the free bodies, |Σ m (v⁺ − v)/h| (N): the inertial
     /// force, which vanishes in a quasi-static balance.
     pub net_force: f64,
-    /// The last step's contact force on the driven bodies, |Σ R| (N), the load that the net
-    /// force is to be compared with.
+    /// The last step's contact force on the prescribed (driven) bodies, |Σ R| (N): the load
+    /// (a bead), which fixed particles and walls support. net_force / driven_force is the share
+    /// of the load that goes into accelerating the free bodies instead of into the supports.
     pub driven_force: f64,
 }
 
@@ -330,7 +331,8 @@ struct ImpulseWork {
     friction: f64,
     normal: f64,
     driven: f64,
-    /// Mean contact force on the driven bodies (N).
+    /// Mean contact force on the prescribed (driven) bodies (N): the load; fixed particles
+    /// and walls are supports.
     driven_force: Vector,
 }
 
@@ -374,6 +376,8 @@ fn book_contacts(
         if !s.motion[a].is_free() {
             let u = point(a, c.arm_a);
             out.driven -= c.r[0] * u[0] + c.r[1] * u[1];
+        }
+        if s.motion[a] == Motion::Prescribed {
             out.driven_force += force;
         }
         let stuck = if c.status == LocalStatus::Stick && c.r[1] > 0.0 {
@@ -394,6 +398,8 @@ fn book_contacts(
                 if !s.motion[b].is_free() {
                     let u = point(b, c.arm_b);
                     out.driven += c.r[0] * u[0] + c.r[1] * u[1];
+                }
+                if s.motion[b] == Motion::Prescribed {
                     out.driven_force -= force;
                 }
                 pairs.force[k] = force;
