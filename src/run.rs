@@ -547,6 +547,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 "  indentation: max force {:.4e} N, adhesive force {:.4e} N, max displacement {:.4e} m, {} particles transferred to the bead",
                 b.max_force, b.adhesive_force, b.max_displacement, b.transferred_particles
             );
+            if let (Some(d90), Some(depth)) = (b.irreversible_depth_90, b.coating_depth) {
+                eprintln!(
+                    "  90 % of the coating's displacement since the first contact lies within {d90:.4e} m of its top ({:.0} % of its depth {depth:.4e} m)",
+                    100.0 * d90 / depth
+                );
+            }
             if let Some(w) = b.work_of_adhesion {
                 eprintln!(
                     "  the bead–coating cohesive law implies a work of adhesion W = N_c F_c / (2π R) = {w:.4e} J/m² (Derjaguin, the MoS2 study's Eq. 1)"

@@ -87,6 +87,15 @@ fn adhesive_force_grows_with_bead_cohesion_and_vanishes_without_it() {
         let (v, _) = run_json(&format!("adhesion-{c:e}"), &coating(c, NSCD), "1");
         assert_eq!(v["completed"], true, "{v}");
         assert!(v["max_force"].as_f64().unwrap() > 0.0, "{v}");
+        // the study's Fig. 9 measure: within the coating, which is about 100 nm deep
+        let (d90, depth) = (
+            v["irreversible_depth_90"].as_f64().unwrap(),
+            v["coating_depth"].as_f64().unwrap(),
+        );
+        assert!(
+            d90 > 0.0 && d90 <= depth && depth > 8e-8,
+            "{d90:e} of {depth:e}"
+        );
         v["adhesive_force"].as_f64().unwrap()
     };
     let (none, weak, strong) = (adhesive(0.0), adhesive(10e-9), adhesive(20e-9));

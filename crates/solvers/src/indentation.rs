@@ -8,7 +8,8 @@
 //! largest force, the adhesive force (the most negative F while the bead moves away from the
 //! coating), and the particles transferred to the bead: coating particles whose centre ends
 //! above the highest point of the initial coating and that hang on the bead through a chain
-//! of pairs closer than the attraction distance.
+//! of pairs closer than the attraction distance; and the depth that holds 90 % of the
+//! coating's irreversible displacement since the bead's first contact (the study's Fig. 9).
 
 use bevy_ecs::prelude::*;
 use serde::Serialize;
@@ -29,11 +30,21 @@ pub struct IndentationSummary {
     pub transferred_particles: usize,
     /// Their ids.
     pub transferred_ids: Vec<u32>,
-    /// Work of adhesion W (J/m²) that the bead–coating cohesive law implies,
-    /// W = F_c d_w / (d t) (d: mean coating particle diameter, t: disc thickness; see
+    /// Work of adhesion W (J/m²) that the bead–coating cohesive law implies by the
+    /// Derjaguin approximation, W = N_c F_c / (2π R) (see
     /// `tribodem_contact_laws::cohesive_work_of_adhesion`); absent without a cohesive law.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub work_of_adhesion: Option<f64>,
+    /// The MoS2 study's Fig. 9: the depth (m) below the coating's top at the bead's first
+    /// contact above which lies 90 % of the coating's displacement Σ|u| from then to the end
+    /// of the run (after unloading: the irreversible displacement); absent if the bead never
+    /// touched.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub irreversible_depth_90: Option<f64>,
+    /// The coating's depth at the bead's first contact, from its top to its lowest particle's
+    /// bottom (m), the scale of `irreversible_depth_90`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coating_depth: Option<f64>,
 }
 
 /// The probe's state.
@@ -49,6 +60,8 @@ pub struct IndentationProbe {
     start_y: Option<f64>,
     /// Highest point of the coating at the start (m).
     initial_top: Option<f64>,
+    /// Positions of every particle at the bead's first contact with the coating (m).
+    first_contact: Option<Vec<tribodem_geometry::Vector>>,
     /// Running summary.
     pub summary: IndentationSummary,
     /// (displacement (m), force (N)) at every step, for plots of several runs.
@@ -64,6 +77,7 @@ impl IndentationProbe {
             attraction_distance,
             start_y: None,
             initial_top: None,
+            first_contact: None,
             summary: IndentationSummary::default(),
             curve: Vec::new(),
         }
@@ -101,6 +115,9 @@ pub fn measure_indentation(
         s.adhesive_force = s.adhesive_force.min(force);
     }
     let (contacts_now, reduced_radius_sum) = touching(&store, &contacts, id.0 as usize);
+    if contacts_now > 0 && probe.first_contact.is_none() {
+        probe.first_contact = Some(store.position.clone());
+    }
     let topic = format!("/indentation/{}", probe.body);
     recorder.scalars(
         &topic,
@@ -122,6 +139,10 @@ pub fn measure_indentation(
         let ids = transferred(&store, &contacts, &probe, id.0 as usize);
         probe.summary.transferred_particles = ids.len();
         probe.summary.transferred_ids = ids;
+        if let Some((depth_90, depth)) = irreversible_depth(&store, &probe) {
+            probe.summary.irreversible_depth_90 = Some(depth_90);
+            probe.summary.coating_depth = Some(depth);
+        }
         let value = serde_json::to_value(&probe.summary).unwrap_or_default();
         recorder.json(
             &format!("{topic}/summary"),
@@ -130,6 +151,49 @@ pub fn measure_indentation(
             &value,
         );
     }
+}
+
+/// (depth holding 90 % of the displacement since the first contact, coating depth) (m), over
+/// the coating's particles; `None` before a first contact.
+fn irreversible_depth(store: &ParticleStore, probe: &IndentationProbe) -> Option<(f64, f64)> {
+    let start = probe.first_contact.as_ref()?;
+    let coating: Vec<usize> = (0..store.len().min(start.len()))
+        .filter(|&i| store.material[i] == probe.coating)
+        .collect();
+    let top = coating
+        .iter()
+        .map(|&i| start[i].y + store.radius[i])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let bottom = coating
+        .iter()
+        .map(|&i| start[i].y - store.radius[i])
+        .fold(f64::INFINITY, f64::min);
+    let depths: Vec<f64> = coating.iter().map(|&i| top - start[i].y).collect();
+    let moved: Vec<f64> = coating
+        .iter()
+        .map(|&i| (store.position[i] - start[i]).length())
+        .collect();
+    Some((depth_holding(0.9, &depths, &moved)?, top - bottom))
+}
+
+/// The smallest depth d such that the particles no deeper than d hold `share` of the total
+/// weight (their displacement): the weighted quantile of the depths. `None` when nothing
+/// moved.
+pub fn depth_holding(share: f64, depths: &[f64], weights: &[f64]) -> Option<f64> {
+    let total: f64 = weights.iter().sum();
+    if total.is_nan() || total <= 0.0 {
+        return None;
+    }
+    let mut order: Vec<usize> = (0..depths.len()).collect();
+    order.sort_by(|&a, &b| depths[a].total_cmp(&depths[b]));
+    let mut held = 0.0;
+    for k in order {
+        held += weights[k];
+        if held >= share * total {
+            return Some(depths[k]);
+        }
+    }
+    depths.iter().copied().reduce(f64::max)
 }
 
 /// The bead's touching contacts: their count and the sum of their reduced radii
@@ -179,4 +243,20 @@ fn transferred(
         })
         .map(|i| i as u32)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::depth_holding;
+
+    /// Three layers at depths 1, 2, 3 moving 8, 1, 1: 80 % lies in the top layer, 90 % within
+    /// the top two.
+    #[test]
+    fn the_depth_holding_a_share_is_the_weighted_quantile() {
+        let (d, w) = ([3.0, 1.0, 2.0], [1.0, 8.0, 1.0]);
+        assert_eq!(depth_holding(0.8, &d, &w), Some(1.0));
+        assert_eq!(depth_holding(0.9, &d, &w), Some(2.0));
+        assert_eq!(depth_holding(1.0, &d, &w), Some(3.0));
+        assert_eq!(depth_holding(0.9, &d, &[0.0; 3]), None);
+    }
 }
