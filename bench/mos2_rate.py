@@ -31,6 +31,7 @@ VARIANTS = {
     # the time step cut with the mass scaling, h ∝ √scaling
     "ms1e4-h": (0.025, 1e4, 1e-9 * math.sqrt(0.1), 300),
     "ms1e3-h": (0.025, 1e3, 1e-10, 300),
+    "ms1e2-h": (0.025, 1e2, 1e-9 * math.sqrt(1e-3), 300),
 }
 __doc__ += "".join(f"  {k}: {v}\n" for k, v in VARIANTS.items())
 
