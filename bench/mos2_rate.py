@@ -32,6 +32,8 @@ VARIANTS = {
     "ms1e4-h": (0.025, 1e4, 1e-9 * math.sqrt(0.1), 300),
     "ms1e3-h": (0.025, 1e3, 1e-10, 300),
     "ms1e2-h": (0.025, 1e2, 1e-9 * math.sqrt(1e-3), 300),
+    "ms1e1-h": (0.025, 1e1, 1e-11, 300),
+    "ms1e2-h-halved": (0.025, 1e2, 0.5e-9 * math.sqrt(1e-3), 300),
 }
 __doc__ += "".join(f"  {k}: {v}\n" for k, v in VARIANTS.items())
 
