@@ -322,14 +322,26 @@ pub fn cohesion(args: CohesionArgs) -> Result<ExitCode> {
     }
     let (dw, d, r) = (args.attraction_distance, args.diameter, args.bead_radius);
     let n = tribodem_contact_laws::contacts_within_attraction(r, d, dw);
+    let context = |f: f64| {
+        format!(
+            "N_c = {n:.2} contacts within d_w = {dw:.3e} m of a bead of R = {r:.3e} m on discs of d = {d:.3e} m; pull-off F_ad = {:.4e} N",
+            n * f
+        )
+    };
     match (args.work_of_adhesion, args.force) {
         (Some(w), None) if w.is_finite() && w >= 0.0 => {
             let f = cohesion_for_work_of_adhesion(w, dw, d, r);
-            crate::outln!("W = {w:.4e} J/m² → cohesion F_c = 2π R W / N_c = {f:.4e} N (N_c = {n:.2} contacts within d_w = {dw:.3e} m of a bead of R = {r:.3e} m on discs of d = {d:.3e} m; pull-off F_ad = {:.4e} N)", n * f);
+            crate::outln!(
+                "W = {w:.4e} J/m² → cohesion F_c = 2π R W / N_c = {f:.4e} N ({})",
+                context(f)
+            );
         }
         (None, Some(f)) if f.is_finite() && f >= 0.0 => {
             let w = cohesive_work_of_adhesion(f, dw, d, r);
-            crate::outln!("cohesion F_c = {f:.4e} N → W = N_c F_c / (2π R) = {w:.4e} J/m² (N_c = {n:.2} contacts within d_w = {dw:.3e} m of a bead of R = {r:.3e} m on discs of d = {d:.3e} m; pull-off F_ad = {:.4e} N)", n * f);
+            crate::outln!(
+                "cohesion F_c = {f:.4e} N → W = N_c F_c / (2π R) = {w:.4e} J/m² ({})",
+                context(f)
+            );
         }
         _ => anyhow::bail!("give one of --work-of-adhesion W (J/m², ≥ 0) or --force F_c (N, ≥ 0)"),
     }

@@ -99,6 +99,18 @@ pub fn with_law_changes(text: &str, source: &str, changes: &[String]) -> Result<
     ))
 }
 
+/// Refuse `--dump-nscd` for a scenario that NSCD does not run, or with a tolerance that is
+/// not a positive number, before the experiment is built.
+fn check_nscd_dump(scenario: &Scenario, source: &str, tolerances: &[f64]) -> Result<()> {
+    if !matches!(scenario.solver, tribodem_scenarios::SolverSpec::Nscd { .. }) {
+        anyhow::bail!("--dump-nscd: scenario {source} is not run by solver nscd");
+    }
+    if let Some(bad) = tolerances.iter().find(|t| !(t.is_finite() && **t > 0.0)) {
+        anyhow::bail!("--dump-tolerances {bad}: a tolerance must be a positive number");
+    }
+    Ok(())
+}
+
 /// The scenario text and where it came from.
 pub fn load_scenario(arg: Option<&str>) -> Result<(String, String)> {
     match arg {
@@ -343,7 +355,11 @@ pub fn prepare(
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let (text, source) = load_scenario(args.scenario.as_deref())?;
     let text = with_law_changes(&text, &source, &args.laws)?;
-    let name = tribodem_scenarios::parse(&text, &source)?.name;
+    let parsed = tribodem_scenarios::parse(&text, &source)?;
+    if args.dump_nscd.is_some() {
+        check_nscd_dump(&parsed, &source, &args.dump_tolerances)?;
+    }
+    let name = parsed.name;
     if args.no_record && args.out.is_some() {
         anyhow::bail!("--no-record and --out contradict each other: drop one of them");
     }
@@ -363,16 +379,6 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let sim = &mut experiment.simulation;
     let threads = sim.pool.current_num_threads();
     if let Some(dir) = &args.dump_nscd {
-        if !matches!(scenario.solver, tribodem_scenarios::SolverSpec::Nscd { .. }) {
-            anyhow::bail!("--dump-nscd: scenario {source} is not run by solver nscd");
-        }
-        if let Some(bad) = args
-            .dump_tolerances
-            .iter()
-            .find(|t| !(t.is_finite() && **t > 0.0))
-        {
-            anyhow::bail!("--dump-tolerances {bad}: a tolerance must be a positive number");
-        }
         sim.world.insert_resource(tribodem_solvers::nscd::NscdDump {
             steps: args.dump_nscd_steps.clone(),
             dir: dir.clone(),

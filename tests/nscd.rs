@@ -58,11 +58,21 @@ fn coating(bead_cohesion: f64, solver: &str) -> String {
 const NSCD: &str = "nscd(tolerance: 1e-3, check_every: 10, max_checks: 30, order: random)";
 
 fn run_json(name: &str, text: &str, threads: &str) -> (serde_json::Value, std::path::PathBuf) {
+    run_json_with(name, text, threads, &[])
+}
+
+/// `run_json` with more arguments for `tribodem run`.
+fn run_json_with(
+    name: &str,
+    text: &str,
+    threads: &str,
+    extra: &[&str],
+) -> (serde_json::Value, std::path::PathBuf) {
     let dir = scratch(name);
     let file = dir.join("s.ron");
     std::fs::write(&file, text).unwrap();
     let (out, json) = (dir.join("out.mcap"), dir.join("out.json"));
-    let o = tribodem(&[
+    let mut args = vec![
         "run",
         file.to_str().unwrap(),
         "--quiet",
@@ -72,7 +82,9 @@ fn run_json(name: &str, text: &str, threads: &str) -> (serde_json::Value, std::p
         out.to_str().unwrap(),
         "--json",
         json.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let o = tribodem(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
     (v, out)
@@ -333,34 +345,16 @@ fn nscd_replay_verifies_and_restarts_bit_for_bit() {
 /// the run unchanged; `/nscd` records the natural-map residual and the force balance.
 #[test]
 fn a_step_problem_is_written_for_a_peer_solver_and_the_run_is_unchanged() {
-    let dir = scratch("nscd-dump");
-    let file = dir.join("s.ron");
-    std::fs::write(&file, coating(10e-9, NSCD)).unwrap();
-    let run = |extra: &[&str], name: &str| {
-        let json = dir.join(format!("{name}.json"));
-        let out = dir.join(format!("{name}.mcap"));
-        let mut args = vec![
-            "run",
-            file.to_str().unwrap(),
-            "--quiet",
+    let text = coating(10e-9, NSCD);
+    let problems = scratch("nscd-dump-problems");
+    let (plain, plain_out) = run_json_with("nscd-dump-plain", &text, "0", &["--steps", "80"]);
+    let (dumped, _) = run_json_with(
+        "nscd-dump-dumped",
+        &text,
+        "0",
+        &[
             "--steps",
             "80",
-            "--out",
-            out.to_str().unwrap(),
-            "--json",
-            json.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        let o = tribodem(&args);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
-        (v, out)
-    };
-    let problems = dir.join("problems");
-    let (plain, plain_out) = run(&[], "plain");
-    let (dumped, _) = run(
-        &[
             "--dump-nscd-steps",
             "60",
             "--dump-nscd",
@@ -368,7 +362,6 @@ fn a_step_problem_is_written_for_a_peer_solver_and_the_run_is_unchanged() {
             "--dump-tolerances",
             "1e-2,1e-5",
         ],
-        "dumped",
     );
     assert_eq!(plain["max_force"], dumped["max_force"]);
     assert_eq!(plain["energy"], dumped["energy"]);
@@ -402,7 +395,7 @@ fn a_step_problem_is_written_for_a_peer_solver_and_the_run_is_unchanged() {
         6 + 3 * (contacts + 1) + blocks + 2 * (contacts + 1)
     );
     // /nscd carries the solver-independent residual and the force balance
-    let csv = dir.join("csv");
+    let csv = scratch("nscd-dump-csv");
     let o = tribodem(&[
         "replay",
         plain_out.to_str().unwrap(),

@@ -134,21 +134,12 @@ fn our_solutions(
 fn problem_text(step: u64, contacts: &[Contact], inv: &Inverse, solutions: &[Solution]) -> String {
     let blocks = delassus_blocks(contacts, inv);
     let apex = |k: usize| contacts[k].problem.cohesion;
-    // q = U_free + shift − Σ_β W_αβ (0, c_β), in (t, n)
-    let mut q: Vec<Local> = contacts
+    let mut apex_increments = Increments::default();
+    nlgs::apply_cohesive_apex(contacts, inv, &mut apex_increments);
+    let q: Vec<Local> = contacts
         .iter()
-        .map(|c| {
-            [
-                c.u_free[0] + c.problem.shift[0],
-                c.u_free[1] + c.problem.shift[1],
-            ]
-        })
+        .map(|c| nlgs::apex_free_velocity(c, &apex_increments))
         .collect();
-    for (&(alpha, beta), w) in &blocks {
-        let c = apex(beta as usize);
-        q[alpha as usize][0] -= w[0][1] * c;
-        q[alpha as usize][1] -= w[1][1] * c;
-    }
     let mut out = String::new();
     let nc = contacts.len();
     let _ = writeln!(out, "tribodem-fc2d 1");

@@ -269,11 +269,33 @@ pub fn natural_map(r: Local, u: Local, problem: &LocalProblem, d: f64) -> Local 
     [d * (rbar[0] - p[0]), d * (rbar[1] - p[1])]
 }
 
+/// Fill `apex` with M⁻¹ Σ H (0, c): the velocity changes of the bodies (of `inv`) that every
+/// contact's cohesive apex shift c gives.
+pub fn apply_cohesive_apex(contacts: &[Contact], inv: &Inverse, apex: &mut Increments) {
+    apex.reset(inv.mass.len());
+    for c in contacts {
+        if c.problem.cohesion != 0.0 {
+            apex.apply(c, [0.0, c.problem.cohesion], inv);
+        }
+    }
+}
+
+/// The free velocity of contact c's problem with the cohesive apex moved,
+/// q = U_free + shift − W (0, c) (m/s), from `apex` filled by [`apply_cohesive_apex`].
+pub fn apex_free_velocity(c: &Contact, apex: &Increments) -> Local {
+    let du = apex.local(c);
+    [
+        c.u_free[0] + c.problem.shift[0] - du[0],
+        c.u_free[1] + c.problem.shift[1] - du[1],
+    ]
+}
+
 /// The natural-map residual of a problem's impulses (see [`natural_map`]), relative as
 /// Siconos' `fc2d_compute_error` (4.4) makes it: sqrt(Σ |F_α|²) / max(|d R̄|, |U|, |q|), with
 /// d the mean diagonal of W, U the local velocities (with the laws' shifts) and q = U_free +
 /// shift − W (0, c) the free velocities of the problem with the cohesive apex moved. Zero for
-/// no contacts. `increments` holds M⁻¹ Σ H r of the impulses; `apex` is scratch.
+/// no contacts. `increments` holds M⁻¹ Σ H r of the impulses; `apex` is scratch
+/// ([`apply_cohesive_apex`]).
 pub fn natural_map_residual(
     contacts: &[Contact],
     increments: &Increments,
@@ -289,12 +311,7 @@ pub fn natural_map_residual(
         .map(|c| 0.5 * (c.w[0][0] + c.w[1][1]))
         .sum::<f64>()
         / n as f64;
-    apex.reset(increments.velocity.len());
-    for c in contacts {
-        if c.problem.cohesion != 0.0 {
-            apex.apply(c, [0.0, c.problem.cohesion], inv);
-        }
-    }
+    apply_cohesive_apex(contacts, inv, apex);
     let norm2 = |x: Local| x[0] * x[0] + x[1] * x[1];
     let (mut f2, mut r2, mut u2, mut q2) = (0.0, 0.0, 0.0, 0.0);
     for c in contacts {
@@ -303,11 +320,7 @@ pub fn natural_map_residual(
         f2 += norm2(natural_map(c.r, u, &c.problem, d));
         r2 += norm2([d * c.r[0], d * (c.r[1] + c.problem.cohesion)]);
         u2 += norm2(u);
-        let du = apex.local(c);
-        q2 += norm2([
-            c.u_free[0] + c.problem.shift[0] - du[0],
-            c.u_free[1] + c.problem.shift[1] - du[1],
-        ]);
+        q2 += norm2(apex_free_velocity(c, apex));
     }
     let scale = r2.max(u2).max(q2).sqrt();
     if scale > f64::EPSILON {
