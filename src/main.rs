@@ -40,8 +40,9 @@ enum Command {
     },
     /// Hertz contact analytics: contact size, pressures, stresses, indentation, cone crack.
     Hertz(analytics::HertzArgs),
-    /// Convert between a cohesive law (force F_c, attraction distance d_w) and a work of
-    /// adhesion W (J/m²), W = F_c d_w / (d t).
+    /// Convert between a cohesive law (force F_c, attraction distance d_w) and the work of
+    /// adhesion W (J/m²) a bead of radius R measures on it (MoS2 study Eq. 1, Derjaguin):
+    /// W = N_c F_c / (2π R), N_c = 2√(2(R + d/2) d_w)/d discs within d_w.
     Cohesion(analytics::CohesionArgs),
     /// Run the validation suite (SPEC.md cases) and print expected vs obtained.
     Validate(analytics::ValidateArgs),

@@ -176,6 +176,41 @@ fn nscd_is_bit_identical_on_one_and_two_threads() {
     assert_eq!(a["bodies"], b["bodies"]);
 }
 
+/// Anderson mixing of the sweeps (`acceleration: anderson(depth: 10)`) is as deterministic
+/// as plain NLGS, leaves fewer steps at the cap in fewer sweeps, and reaches the same
+/// adhesive force: the pull-off is set by the cohesion of the contacts that let go. The
+/// largest force is not compared: under a prescribed bead pressing into a hyperstatic
+/// network of rigid discs a self-stress along the chains from the bead to the fixed base
+/// changes no velocity, so the bead's reaction is not unique and each solver path picks
+/// its own (README, "How far these forces are physics").
+#[test]
+fn anderson_mixing_is_thread_independent_and_reaches_the_plain_nlgs_pull_off() {
+    let tight = "nscd(tolerance: 1e-5, check_every: 10, max_checks: 3000, order: random)";
+    let mixed = "nscd(tolerance: 1e-5, check_every: 10, max_checks: 3000, order: random, acceleration: anderson(depth: 10))";
+    let (a, _) = run_json("anderson-1", &coating(10e-9, mixed), "1");
+    let (b, _) = run_json("anderson-2", &coating(10e-9, mixed), "2");
+    assert_eq!(a["bodies"], b["bodies"]);
+    assert_eq!(a["max_force"], b["max_force"]);
+    let (p, _) = run_json("anderson-plain", &coating(10e-9, tight), "2");
+    let unconverged = |v: &serde_json::Value| v["nscd"]["unconverged_steps"].as_u64().unwrap();
+    let sweeps = |v: &serde_json::Value| v["nscd"]["sweeps"].as_u64().unwrap();
+    assert!(
+        unconverged(&a) <= unconverged(&p),
+        "{} {}",
+        a["nscd"],
+        p["nscd"]
+    );
+    assert!(2 * sweeps(&a) < sweeps(&p), "{} {}", a["nscd"], p["nscd"]);
+    let (x, y) = (
+        a["adhesive_force"].as_f64().unwrap(),
+        p["adhesive_force"].as_f64().unwrap(),
+    );
+    assert!(
+        (x - y).abs() <= 0.02 * y.abs(),
+        "pull-off: mixed {x}, plain {y}"
+    );
+}
+
 /// A law a solver cannot use is refused at load, naming the law and the solver.
 #[test]
 fn law_solver_mismatches_are_refused_with_both_names() {
@@ -218,6 +253,11 @@ fn bad_nscd_settings_are_refused_with_the_field() {
     for (from, to, field) in [
         (NSCD, "nscd(theta: 0.3)", "solver.theta"),
         (NSCD, "nscd(relaxation: 1.5)", "solver.relaxation"),
+        (
+            NSCD,
+            "nscd(acceleration: anderson(depth: 0))",
+            "solver.acceleration.depth",
+        ),
         (
             "cohesion: 50.0e-9",
             "cohesion: -50.0e-9",

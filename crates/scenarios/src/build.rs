@@ -561,6 +561,7 @@ fn nscd_config(s: &Scenario, ctx: &Ctx) -> Result<NscdConfig, ScenarioError> {
         check_every,
         max_checks,
         order,
+        acceleration,
         alert_distance,
     } = s.solver
     else {
@@ -588,6 +589,15 @@ fn nscd_config(s: &Scenario, ctx: &Ctx) -> Result<NscdConfig, ScenarioError> {
             "both `check_every` and `max_checks` must be at least 1",
         ));
     }
+    if let tribodem_solvers::nscd::Acceleration::Anderson { depth } = acceleration {
+        if !(1..=50).contains(&depth) {
+            return Err(ctx.invalid(
+                "solver.acceleration.depth",
+                depth,
+                "Anderson mixing keeps 1 to 50 sweeps",
+            ));
+        }
+    }
     let alert = alert_distance.unwrap_or(0.5 * s.skin);
     if !(alert.is_finite() && alert >= 0.0 && alert <= s.skin) {
         return Err(ctx.invalid(
@@ -608,6 +618,7 @@ fn nscd_config(s: &Scenario, ctx: &Ctx) -> Result<NscdConfig, ScenarioError> {
             check_every,
             max_checks,
             order,
+            acceleration,
         },
         alert_distance: alert,
         seed: s.seed,

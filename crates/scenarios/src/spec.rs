@@ -159,6 +159,9 @@ pub enum SolverSpec {
         /// Contact order in a sweep: `detection` or `random`.
         #[serde(default)]
         order: tribodem_solvers::nscd::ContactOrder,
+        /// Acceleration of the sweeps: `none` (LMGC90's NLGS) or `anderson(depth: N)`.
+        #[serde(default)]
+        acceleration: tribodem_solvers::nscd::Acceleration,
         /// Alert distance (m): pairs closer than this at the predicted configuration enter the
         /// contact problem (besides each law's attraction distance); default skin/2.
         #[serde(default)]

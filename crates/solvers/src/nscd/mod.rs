@@ -22,12 +22,13 @@
 //! external work. The budget therefore balances to round-off, and a NaN or an escape stops
 //! the run as in the explicit solver.
 
+pub mod anderson;
 pub mod dump;
 pub mod nlgs;
 mod step;
 
 pub use dump::NscdDump;
-pub use nlgs::{ContactOrder, ConvergenceNorm, NlgsReport, NlgsSettings};
+pub use nlgs::{Acceleration, ContactOrder, ConvergenceNorm, NlgsReport, NlgsSettings};
 pub use step::{
     advance_prescribed, nscd_reactions, nscd_step, record_nscd, NscdStats, NscdWorkspace,
 };

@@ -12,6 +12,7 @@
 //! from a greedy colouring of the (detection or seeded random) order, so the result is the
 //! same on any number of threads.
 
+use super::anderson::Anderson;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use tribodem_contact_laws::{solve_local, Delassus, Local, LocalProblem, LocalStatus};
@@ -141,6 +142,24 @@ pub struct NlgsSettings {
     pub max_checks: u32,
     /// Contact order.
     pub order: ContactOrder,
+    /// Acceleration of the sweeps.
+    pub acceleration: Acceleration,
+}
+
+/// Acceleration of the NLGS fixed point.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Acceleration {
+    /// Plain NLGS, as LMGC90.
+    #[default]
+    None,
+    /// Anderson mixing of the last `depth` sweeps ([`crate::nscd::anderson`]), safeguarded
+    /// by projection onto the laws' cones and restarts; the convergence check is LMGC90's,
+    /// on the last plain sweep.
+    Anderson {
+        /// Sweeps kept (1 … 50).
+        depth: u32,
+    },
 }
 
 /// What a solve reached.
@@ -477,10 +496,16 @@ pub fn solve(
     }
     let groups = colour_groups(contacts, &order, inv);
     let every = settings.check_every.max(1);
-    for _check in 0..settings.max_checks.max(1) {
+    let checks = settings.max_checks.max(1);
+    let mut mixer = Mixer::new(contacts, settings.acceleration);
+    for check in 0..checks {
         for k in 0..every {
             let checking = k + 1 == every;
+            let last = checking && check + 1 == checks;
             let mut sums = CheckSums::default();
+            if let Some(m) = mixer.as_mut() {
+                m.before(contacts);
+            }
             sweep(
                 contacts,
                 &groups,
@@ -497,9 +522,71 @@ pub fn solve(
                     return report;
                 }
             }
+            if let (Some(m), false) = (mixer.as_mut(), last) {
+                m.after(contacts, dv, inv);
+            }
         }
     }
     report
+}
+
+/// The Anderson state of one solve and its flat impulse arrays.
+struct Mixer {
+    anderson: Anderson,
+    x: Vec<f64>,
+    g: Vec<f64>,
+    weight: Vec<f64>,
+}
+
+impl Mixer {
+    fn new(contacts: &[Contact], acceleration: Acceleration) -> Option<Mixer> {
+        let Acceleration::Anderson { depth } = acceleration else {
+            return None;
+        };
+        let mut anderson = Anderson::default();
+        anderson.reset(depth as usize);
+        let weight = contacts
+            .iter()
+            .flat_map(|c| {
+                let d = 0.5 * (c.w[0][0] + c.w[1][1]);
+                [d, d]
+            })
+            .collect();
+        Some(Mixer {
+            anderson,
+            x: Vec::with_capacity(2 * contacts.len()),
+            g: Vec::with_capacity(2 * contacts.len()),
+            weight,
+        })
+    }
+
+    fn flatten(contacts: &[Contact], into: &mut Vec<f64>) {
+        into.clear();
+        into.extend(contacts.iter().flat_map(|c| c.r));
+    }
+
+    fn before(&mut self, contacts: &[Contact]) {
+        Self::flatten(contacts, &mut self.x);
+    }
+
+    /// Mix the sweep's result with the history and move the impulses (and Δv) there,
+    /// projected onto each law's admissible set.
+    fn after(&mut self, contacts: &mut [Contact], dv: &mut Increments, inv: &Inverse) {
+        Self::flatten(contacts, &mut self.g);
+        if !self.anderson.mix(&self.x, &mut self.g, &self.weight) {
+            return;
+        }
+        for (c, r) in contacts.iter_mut().zip(self.g.chunks_exact(2)) {
+            let coh = c.problem.cohesion;
+            let p = project_on_cone([r[0], r[1] + coh], c.problem.friction);
+            let r_new = [p[0], p[1] - coh];
+            let dr = [r_new[0] - c.r[0], r_new[1] - c.r[1]];
+            if dr != [0.0, 0.0] {
+                dv.apply(c, dr, inv);
+            }
+            c.r = r_new;
+        }
+    }
 }
 
 fn add_check(sums: &mut CheckSums, c: &Contact, r_old: Local, r_new: Local, dr: Local) {
@@ -617,6 +704,7 @@ mod tests {
             check_every: 1,
             max_checks: 10_000,
             order: ContactOrder::Random,
+            acceleration: Acceleration::None,
         }
     }
 
@@ -667,6 +755,83 @@ mod tests {
             let f = natural_map(wrong, u, &problem, d);
             assert!(f[0].abs() + f[1].abs() > 1e-3, "{u_loc:?}: {f:?}");
         }
+    }
+
+    /// A column of n unit discs (m = 1) on a wall, each falling at 1 m/s before the step: the
+    /// impulses that stop them are r_k = n − k (N·s) on the contact under disc k, and plain
+    /// Gauss–Seidel needs O(n²) sweeps to carry them down the column.
+    fn column(n: usize, acceleration: Acceleration) -> (Vec<Contact>, NlgsReport) {
+        let law = ImpulseLaw::RstClb {
+            normal_restitution: 0.0,
+            tangential_restitution: 0.0,
+            friction: 0.3,
+        };
+        let (inv_m, inv_i) = (vec![1.0; n], vec![2.0; n]);
+        let inv = Inverse {
+            mass: &inv_m,
+            inertia: &inv_i,
+        };
+        let normal = Vector::new(0.0, 1.0); // from the disc below to the disc above
+        let mut contacts: Vec<Contact> = (0..n)
+            .map(|k| {
+                let u = if k == 0 { [0.0, -1.0] } else { [0.0, 0.0] };
+                let mut c = Contact {
+                    a: k as u32,
+                    b: if k == 0 { NO_BODY } else { k as u32 - 1 },
+                    normal,
+                    arm_a: -normal,
+                    arm_b: normal,
+                    u_free: u,
+                    problem: law.problem(0.0, u, 1e-3, 0.5, false).unwrap(),
+                    ..Default::default()
+                };
+                assemble_delassus(&mut c, &inv);
+                c
+            })
+            .collect();
+        // every disc's own free velocity is −1 m/s: the relative ones are zero but the wall's
+        for c in contacts.iter_mut() {
+            if c.b == NO_BODY {
+                c.u_free = [0.0, -1.0];
+            }
+        }
+        let mut dv = Increments::default();
+        dv.reset(n);
+        let s = NlgsSettings {
+            tolerance: 1e-8,
+            acceleration,
+            ..settings()
+        };
+        let report = solve(&mut contacts, &inv, &mut dv, &s, 3);
+        (contacts, report)
+    }
+
+    /// Anderson mixing reaches the same impulses as plain NLGS, in fewer sweeps.
+    #[test]
+    fn anderson_mixing_converges_to_the_nlgs_solution_in_fewer_sweeps() {
+        let n = 30;
+        let (plain, p) = column(n, Acceleration::None);
+        let (mixed, m) = column(n, Acceleration::Anderson { depth: 10 });
+        assert!(p.converged && m.converged, "{p:?} {m:?}");
+        for (k, (a, b)) in plain.iter().zip(&mixed).enumerate() {
+            let exact = (n - k) as f64;
+            assert!(
+                (a.r[1] - exact).abs() < 1e-3 * exact,
+                "plain {k}: {:?}",
+                a.r
+            );
+            assert!(
+                (b.r[1] - exact).abs() < 1e-3 * exact,
+                "mixed {k}: {:?}",
+                b.r
+            );
+        }
+        assert!(
+            10 * m.iterations < p.iterations,
+            "Anderson {} sweeps, plain {}",
+            m.iterations,
+            p.iterations
+        );
     }
 
     #[test]
