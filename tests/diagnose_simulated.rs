@@ -208,3 +208,112 @@ fn a_law_change_is_embedded_so_the_recording_replays_bit_for_bit() {
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("bit-identical"), "{}", text(&o));
 }
+
+/// The force of a sphere on a flat by Hertz with DMT adhesion (Johnson 1985 eq. 4.22;
+/// Derjaguin et al. 1975): (4/3) E* √R δ^{3/2} − 2π R W in contact, 0 out of it (N).
+fn hertz_dmt(depth: f64, e_star: f64, radius: f64, work: f64) -> f64 {
+    if depth <= 0.0 {
+        return 0.0;
+    }
+    4.0 / 3.0 * e_star * radius.sqrt() * depth.powf(1.5)
+        - 2.0 * std::f64::consts::PI * radius * work
+}
+
+/// An analytic lab recording on the simulation's noise-free depth path (`path`, a
+/// `make-case` folder made with no noise) from the end of its hold at zero depth (the
+/// analytic baseline's protocol is a ramp in and out): Hertz–DMT force with W = 0.3 J/m²,
+/// AR(1) force noise of 1.5 µN, offset, drift and depth noise as `make-case` adds them.
+fn analytic_case(path: &Path, dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let csv = std::fs::read_to_string(path.join("recording.csv")).unwrap();
+    let case = std::fs::read_to_string(path.join("case.ron")).unwrap();
+    // WC on LZO, the scenario's materials (E*, Johnson eq. 4.3)
+    let e_star = 1.0 / ((1.0 - 0.3f64.powi(2)) / 5.5e11 + (1.0 - 0.28f64.powi(2)) / 1.75e11);
+    let contact = 12.0e-9; // m: where the simulated bead first touches the coating
+    let mut rng = tribodem_geometry::random::SplitMix64::new(11);
+    let mut gauss = move || {
+        // Box–Muller
+        let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let v = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        (-2.0 * (u + 1e-300).ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    };
+    let mut noise = 0.0;
+    let mut out = String::from("time_s,depth_m,force_N\n");
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (t, depth) = (v[0], v[1]);
+        if depth <= 0.0 && t < 2.0e-5 {
+            continue; // the hold
+        }
+        noise = 0.6 * noise + 0.8 * 1.5e-6 * gauss();
+        let f = hertz_dmt(depth - contact, e_star, 2.0e-4, 0.3) + noise + 2.0e-5 - 0.08 * t;
+        let d = depth + 5.0e-11 * gauss();
+        out.push_str(&format!("{t:.10e},{d:.10e},{f:.10e}\n"));
+    }
+    std::fs::write(dir.join("recording.csv"), out).unwrap();
+    std::fs::write(dir.join("case.ron"), case).unwrap();
+    dir.join("case.ron")
+}
+
+/// Model-form mismatch both ways (issue 28, item 6). A 2D DEM bead on bonded discs is not a
+/// Hertzian sphere: its recording against the analytic baseline, and an analytic (Hertz–DMT)
+/// recording against its simulation, must not name a mechanism read through the wrong
+/// contact geometry (against the simulation, W would come out ten times the 0.3 J/m² put
+/// in); the diagnosis refuses and says why. The analytic recording against the analytic
+/// baseline finds the adhesion within 25 %.
+#[test]
+fn a_model_form_mismatch_either_way_is_refused_with_the_reason() {
+    let dir = scratch("dem-model-form");
+    let (lab, base) = (dir.join("lab.mcap"), dir.join("base.mcap"));
+    run(&lab, &[]);
+    run(&base, &["WC,LZO,work_of_adhesion=0"]);
+    // DEM-made recording, analytic baseline
+    let dem = make_case(&lab, &dir.join("dem"), &["--seed", "5"]);
+    let o = tribodem(&["diagnose", dem.to_str().unwrap()]);
+    assert!(!o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("model-form mismatch"), "{}", text(&o));
+    // analytic recording on the simulation's own depth path
+    let path = make_case(
+        &base,
+        &dir.join("path"),
+        &[
+            "--force-noise",
+            "0",
+            "--depth-noise",
+            "0",
+            "--offset",
+            "0",
+            "--drift",
+            "0",
+        ],
+    );
+    let analytic = analytic_case(path.parent().unwrap(), &dir.join("analytic"));
+    let d = {
+        let json = dir.join("analytic.json");
+        let o = tribodem(&[
+            "diagnose",
+            analytic.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(json).unwrap()).unwrap()
+    };
+    assert!(
+        d["mechanisms"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!("adhesion")),
+        "{d:#}"
+    );
+    let w = d["parameters"]["work_of_adhesion"].as_f64().unwrap();
+    assert!((w - 0.3).abs() < 0.25 * 0.3, "analytic baseline: W = {w}");
+    // ... and against the simulation
+    let d = diagnose(&analytic, &base, &dir.join("against-simulation.json"));
+    assert_eq!(d["mechanisms"], serde_json::json!([]), "{d:#}");
+    let why = d["refused"].as_str().unwrap_or_default();
+    assert!(
+        why.contains("model-form mismatch") || why.contains("another form"),
+        "{d:#}"
+    );
+}

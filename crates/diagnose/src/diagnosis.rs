@@ -91,6 +91,10 @@ pub struct Diagnosis {
     /// shows; `friction_change`: initial minus steady friction), beside the mechanisms named;
     /// a mechanism whose limit is absent could not be detected at any strength.
     pub detection_limits: std::collections::BTreeMap<String, Readings>,
+    /// Indentation: the loading-branch shape of the recording against the final model's
+    /// ([`crate::form`]); a mismatch refuses the verdict.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_form: Option<crate::form::ModelForm>,
     /// The simulation run again with the fitted mechanism (`--simulation` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub resimulation: Option<Resimulation>,
@@ -482,7 +486,17 @@ fn diagnose_model(
             parameters: model.mechanism_readings(&fits[k].set, &fits[k]).0,
         })
         .collect();
-    let (refused, warnings) = doubts(baseline, final_fit, n_eff, n, tau);
+    let (mut refused, warnings) = doubts(baseline, final_fit, n_eff, n, tau);
+    let model_form = matches!(case.experiment, Experiment::Indentation { .. })
+        .then(|| loading_form(model, final_fit))
+        .flatten();
+    if let Some(form) = model_form.filter(|f| f.mismatch) {
+        let why = form.reason(model.baseline_name());
+        refused = Some(match refused {
+            Some(other) => format!("{why}; {other}"),
+            None => why,
+        });
+    }
     let mut verdict = verdict(&mechanisms, &parameters, baseline.rms(w), final_fit.rms(w));
     let missing = not_detected(model.library(), &final_fit.set, &detection_limits);
     if !missing.is_empty() {
@@ -519,6 +533,7 @@ fn diagnose_model(
         refused,
         warnings,
         detection_limits,
+        model_form,
         resimulation: None,
         curves: Curves {
             time: model.time().to_vec(),
@@ -552,12 +567,40 @@ fn parameters_at_bounds(baseline: &CandidateFit, fit: &CandidateFit) -> Vec<Stri
         .collect()
 }
 
+/// The model-form check of a fit ([`crate::form::contact_form`]).
+fn loading_form(model: &dyn ExperimentModel, fit: &CandidateFit) -> Option<crate::form::ModelForm> {
+    let residual: Vec<f64> = model
+        .observed()
+        .iter()
+        .zip(&fit.prediction)
+        .map(|(o, p)| o - p)
+        .collect();
+    let phases = model.phases(&fit.set, &fit.values);
+    crate::form::contact_form(
+        model.time(),
+        model.observed(),
+        &residual,
+        &phases,
+        model.weights(),
+    )
+}
+
+/// A residual correlation time (samples) beyond which the refusal names a model-form
+/// mismatch as the likelier cause: an instrument's noise decorrelates within a few samples
+/// at the sampling rates of the cases (τ ≤ 2.1 in the public ones).
+const STRUCTURED_RESIDUAL: f64 = 30.0;
+
 /// Too few effective samples to tell a mechanism from the noise, said as a sentence.
 fn few_effective_samples(n_eff: f64, n: f64, tau: f64) -> Option<String> {
     use crate::degenerate::MIN_EFFECTIVE_SAMPLES;
     (n_eff < MIN_EFFECTIVE_SAMPLES).then(|| {
         format!(
-            "only {n_eff:.0} effective samples ({n:.0} samples, noise correlated over {tau:.0}); at least {MIN_EFFECTIVE_SAMPLES} are needed to tell a mechanism from the noise"
+            "only {n_eff:.0} effective samples ({n:.0} samples, noise correlated over {tau:.0}); at least {MIN_EFFECTIVE_SAMPLES} are needed to tell a mechanism from the noise{}",
+            if tau > STRUCTURED_RESIDUAL {
+                " (a residual correlated over so many samples is more often a baseline of another form than the recording's, e.g. a simulation of a 2D line contact against a sphere's recording, than noise)"
+            } else {
+                ""
+            }
         )
     })
 }

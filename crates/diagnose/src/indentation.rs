@@ -217,6 +217,9 @@ impl ExperimentModel for IndentationModel {
     fn channel(&self) -> &'static str {
         "force_N"
     }
+    fn baseline_name(&self) -> &'static str {
+        "Hertz baseline"
+    }
     fn axis(&self) -> &'static str {
         "depth_m"
     }

@@ -17,6 +17,7 @@ pub mod case;
 pub mod degenerate;
 pub mod diagnosis;
 pub mod fit;
+pub mod form;
 pub mod indentation;
 pub mod limits;
 pub mod locate;

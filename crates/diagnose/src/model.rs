@@ -86,6 +86,10 @@ pub trait ExperimentModel: Sync {
     fn axis_values(&self) -> &[f64] {
         &self.data().axis
     }
+    /// What the baseline is, in a sentence's words ("Hertz baseline", "simulation").
+    fn baseline_name(&self) -> &'static str {
+        "baseline"
+    }
     /// Sample times (s).
     fn time(&self) -> &[f64] {
         &self.data().time

@@ -380,6 +380,9 @@ impl SimulatedIndentationModel {
 }
 
 impl ExperimentModel for SimulatedIndentationModel {
+    fn baseline_name(&self) -> &'static str {
+        "simulation"
+    }
     fn channel(&self) -> &'static str {
         "force_N"
     }
