@@ -259,6 +259,16 @@ fn bad_nscd_settings_are_refused_with_the_field() {
             "solver.acceleration.depth",
         ),
         (
+            "drive: velocity(velocity: (0.0, -0.1))",
+            "drive: spring(stiffness: -300.0, velocity: (0.0, -0.1))",
+            "drive.stiffness",
+        ),
+        (
+            "drive: velocity(velocity: (0.0, -0.1))",
+            "drive: spring(stiffness: 300.0, damping: -1.0, velocity: (0.0, -0.1))",
+            "drive.damping",
+        ),
+        (
             "cohesion: 50.0e-9",
             "cohesion: -50.0e-9",
             "laws[0].law.cohesion",
@@ -375,6 +385,106 @@ fn nscd_replay_verifies_and_restarts_bit_for_bit() {
     let (a, b) = (frames_by_step(&rec), frames_by_step(&out));
     let common: Vec<u64> = b.keys().filter(|k| a.contains_key(k)).copied().collect();
     assert!(common.len() >= 4 && common[0] == 200, "{common:?}");
+    for step in common {
+        assert!(a[&step] == b[&step], "frames differ at step {step}");
+    }
+}
+
+/// The small coating with the bead held by a spring (`drive: spring(...)`, 300 N/m, a
+/// dashpot of 1e-6 N·s/m, the probe's effective mass set by a density of 10 kg/m³) whose
+/// anchor moves 30 nm down, then up.
+fn spring_coating() -> String {
+    let solver = "nscd(tolerance: 1e-4, check_every: 10, max_checks: 300, order: random)";
+    let text = coating(10e-9, solver)
+        .replace(
+            "(name: \"steel\", youngs_modulus: 200.0e9, poisson_ratio: 0.28, density: 7650.0)",
+            "(name: \"steel\", youngs_modulus: 200.0e9, poisson_ratio: 0.28, density: 10.0)",
+        )
+        .replace(
+            "(name: \"indent\", steps: 100, drives: [(target: \"bead\", drive: velocity(velocity: (0.0, -0.1)))])",
+            "(name: \"indent\", steps: 300, drives: [(target: \"bead\", drive: spring(stiffness: 300.0, damping: 1.0e-6, velocity: (0.0, -0.1)))])",
+        )
+        .replace(
+            "(name: \"retract\", steps: 300, drives: [(target: \"bead\", drive: velocity(velocity: (0.0, 0.1)))])",
+            "(name: \"retract\", steps: 600, drives: [(target: \"bead\", drive: spring(stiffness: 300.0, damping: 1.0e-6, velocity: (0.0, 0.1)))])",
+        );
+    assert_eq!(text.matches("spring(").count(), 2, "{text}");
+    text.replace(
+        "recording: (state_interval: 50)",
+        "recording: (state_interval: 50, restart_interval: Some(200))",
+    )
+}
+
+/// A spring-held bead (an AFM cantilever's base moving at 0.1 m/s): the reaction of the
+/// coating on the bead is the drive's force k (y − y_a) + c (v − v_a) up to the bead's
+/// inertia while the coating holds it, the bead follows the anchor before contact, and the run replays and
+/// restarts bit for bit (the anchor is a function of the step and the stage plan).
+#[test]
+fn a_spring_held_bead_measures_the_spring_force_and_restarts_bit_for_bit() {
+    let (v, rec) = run_json("spring-bead", &spring_coating(), "2");
+    assert_eq!(v["completed"], true, "{v}");
+    let dir = rec.parent().unwrap().join("csv");
+    let o = tribodem(&[
+        "replay",
+        rec.to_str().unwrap(),
+        "--csv",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let read = |name: &str| -> Vec<std::collections::HashMap<String, f64>> {
+        let csv = std::fs::read_to_string(dir.join(name)).unwrap();
+        let mut lines = csv.lines();
+        let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        lines
+            .map(|l| {
+                head.iter()
+                    .cloned()
+                    .zip(l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)))
+                    .collect()
+            })
+            .collect()
+    };
+    let (probe, body) = (read("indentation_bead.csv"), read("bodies_bead.csv"));
+    let (k, c, dt, y0) = (300.0, 1.0e-6, 1.0e-9, body[0]["y"]);
+    // the anchor: held for the 30 settling steps, 300 steps down, then up (m)
+    let anchor = |step: f64| {
+        y0 - 0.1 * dt * (step - 30.0).clamp(0.0, 300.0) + 0.1 * dt * (step - 330.0).max(0.0)
+    };
+    let mut compared = 0;
+    for (k_row, p) in probe.iter().enumerate().skip(1) {
+        let (b, before) = (&body[k_row], &body[k_row - 1]);
+        let step = (p["time"] / dt).round();
+        if p["contacts"] == 0.0 && step > 30.0 && step < 100.0 {
+            // free flight behind the anchor: the dashpot's lag c v / k is 0.3 nm
+            assert!((b["y"] - anchor(step)).abs() < 1.0e-9, "step {step}: {b:?}");
+        }
+        // the drive's force over this step, from the state at its start
+        let drive = k * (before["y"] - anchor(step - 1.0)) + c * (before["vy"] + 0.1);
+        if (190.0..=260.0).contains(&step) {
+            assert!(
+                (p["force"] - drive).abs() <= 0.05 * drive.abs(),
+                "step {step}: reaction {} against the drive's {drive}",
+                p["force"]
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 50, "{compared} steps compared");
+    let o = tribodem(&["replay", rec.to_str().unwrap(), "--verify"]);
+    assert!(text(&o).contains("bit-identical"), "{}", text(&o));
+    let out = rec.with_file_name("from-400.mcap");
+    let o = tribodem(&[
+        "replay",
+        rec.to_str().unwrap(),
+        "--from",
+        "400",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (a, b) = (frames_by_step(&rec), frames_by_step(&out));
+    let common: Vec<u64> = b.keys().filter(|k| a.contains_key(k)).copied().collect();
+    assert!(common.len() >= 4 && common[0] == 400, "{common:?}");
     for step in common {
         assert!(a[&step] == b[&step], "frames differ at step {step}");
     }

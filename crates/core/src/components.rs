@@ -104,6 +104,23 @@ pub enum Drive {
         /// Applied force (N).
         force: Vector,
     },
+    /// Free body held by a linear spring and dashpot to an anchor that moves at `velocity`
+    /// (an AFM cantilever's base, an indenter's frame): applied force
+    /// F = k (x_a − x) − c (v − v_a). The anchor starts at the body's position in the
+    /// scenario (the spring relaxed there) and moves only while a `spring` drive is on, so
+    /// stages add up (see [`SpringAnchor`]); the body's own mass and rotation stay free. The
+    /// reaction of the contacts is then fixed by the body's momentum balance, where a
+    /// prescribed body pressing into a hyperstatic network of rigid particles has no unique
+    /// one.
+    Spring {
+        /// Spring stiffness k (N/m).
+        stiffness: f64,
+        /// Dashpot c (N·s/m) on the velocity relative to the anchor.
+        #[serde(default)]
+        damping: f64,
+        /// Anchor velocity v_a (m/s).
+        velocity: Vector,
+    },
     /// Servo to a target reaction force along `direction` (PFC servo): the velocity along
     /// `direction` is gain × (F_target(t) − F_measured), limited to `max_speed`, with
     /// F_target ramped linearly from 0 over `ramp_time`.
@@ -180,8 +197,22 @@ impl Drive {
 impl Drive {
     /// Whether the drive prescribes the motion (infinite mass in contacts).
     pub fn is_kinematic(&self) -> bool {
-        !matches!(self, Drive::Free | Drive::Force { .. })
+        !matches!(
+            self,
+            Drive::Free | Drive::Force { .. } | Drive::Spring { .. }
+        )
     }
+}
+
+/// Where a rigid body's spring anchor starts: the body's position and drive at step 0 (the
+/// stage plan gives the rest, so the anchor at any step is a function of the step alone and
+/// a restart finds it again bit for bit).
+#[derive(Component, Clone, Debug, PartialEq)]
+pub struct SpringAnchor {
+    /// Position at step 0 (m).
+    pub position: Vector,
+    /// Drive at step 0.
+    pub drive: Drive,
 }
 
 /// When the current drive started (s), for ramps and paths.

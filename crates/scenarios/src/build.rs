@@ -886,6 +886,10 @@ fn spawn_particles(
                 position: sd.position,
                 ..Default::default()
             },
+            SpringAnchor {
+                position: sd.position,
+                drive: spec.drive.clone(),
+            },
             Reaction::default(),
         ));
     }

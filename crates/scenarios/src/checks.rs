@@ -94,6 +94,26 @@ pub(crate) fn drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), Scenario
             )?;
             finite_positive(ctx, &format!("{path}.stroke"), stroke, "the stroke")
         }
+        Drive::Spring {
+            stiffness,
+            damping,
+            velocity,
+        } => {
+            finite_positive(
+                ctx,
+                &format!("{path}.stiffness"),
+                stiffness,
+                "the spring stiffness",
+            )?;
+            if !(damping.is_finite() && damping >= 0.0) {
+                return Err(ctx.invalid(
+                    format!("{path}.damping"),
+                    damping,
+                    "must be finite and ≥ 0 (N·s/m)",
+                ));
+            }
+            finite(velocity, "velocity")
+        }
         Drive::Velocity {
             velocity,
             angular_velocity,

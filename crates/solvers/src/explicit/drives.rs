@@ -1,7 +1,7 @@
 //! Drives of rigid bodies and walls, and the stage plan that changes them.
 
 use bevy_ecs::prelude::*;
-use tribodem_core::{Drive, DriveStart, Position, RigidBody, SimulationClock, Wall};
+use tribodem_core::{Drive, DriveStart, Position, RigidBody, SimulationClock, SpringAnchor, Wall};
 use tribodem_geometry::Vector;
 
 /// A drive change at a stage boundary.
@@ -67,6 +67,38 @@ pub fn apply_stage_changes(
     }
 }
 
+/// The spring anchor of body `target` at the start of `step` and its velocity then (m,
+/// m/s): from its start, each stage with a `spring` drive moves it at that drive's velocity
+/// for the stage's steps (integer steps × dt, so the sum is the same whichever step it is
+/// computed from).
+pub fn spring_anchor(
+    plan: &StagePlan,
+    target: &str,
+    start: &SpringAnchor,
+    step: u64,
+    dt: f64,
+) -> (Vector, Vector) {
+    let mut segments: Vec<(u64, &Drive)> = vec![(0, &start.drive)];
+    segments.extend(
+        plan.changes
+            .iter()
+            .filter(|c| c.target == target && c.at_step <= step)
+            .map(|c| (c.at_step, &c.drive)),
+    );
+    let mut anchor = start.position;
+    let mut velocity = Vector::ZERO;
+    for (k, (at, drive)) in segments.iter().enumerate() {
+        let end = segments.get(k + 1).map_or(step, |next| next.0);
+        if let Drive::Spring { velocity: v, .. } = drive {
+            anchor += *v * (end.saturating_sub(*at) as f64 * dt);
+            if k + 1 == segments.len() {
+                velocity = *v;
+            }
+        }
+    }
+    (anchor, velocity)
+}
+
 /// Velocity (m/s) that a kinematic drive imposes over the step from `time` to `time + dt`,
 /// given the current position (m) and the measured reaction (N). `None` for dynamic drives.
 pub fn drive_velocity(
@@ -78,7 +110,7 @@ pub fn drive_velocity(
     dt: f64,
 ) -> Option<Vector> {
     match drive {
-        Drive::Free | Drive::Force { .. } => None,
+        Drive::Free | Drive::Force { .. } | Drive::Spring { .. } => None,
         Drive::Fixed => Some(Vector::ZERO),
         Drive::Velocity { velocity, .. } => Some(*velocity),
         Drive::Path { points } => {
@@ -321,5 +353,41 @@ mod tests {
         let start = DriveStart::default();
         let v = drive_velocity(&drive, &start, Vector::ZERO, Vector::ZERO, 0.0, 0.5).unwrap();
         assert_eq!(v, Vector::new(0.0, -1.0));
+    }
+
+    /// The anchor moves only while a spring drive is on, and the stages add up.
+    #[test]
+    fn the_spring_anchor_adds_up_the_spring_stages() {
+        let spring = |vy: f64| Drive::Spring {
+            stiffness: 1.0,
+            damping: 0.0,
+            velocity: Vector::new(0.0, vy),
+        };
+        let change = |at_step: u64, drive: Drive| StageChange {
+            at_step,
+            target: "bead".into(),
+            drive,
+        };
+        let plan = StagePlan {
+            stages: Vec::new(),
+            changes: vec![
+                change(10, spring(-1.0)),
+                change(30, Drive::Fixed),
+                change(40, spring(2.0)),
+            ],
+        };
+        let start = SpringAnchor {
+            position: Vector::new(0.0, 5.0),
+            drive: Drive::Fixed,
+        };
+        let at = |step| spring_anchor(&plan, "bead", &start, step, 0.5);
+        assert_eq!(at(10), (Vector::new(0.0, 5.0), Vector::new(0.0, -1.0)));
+        assert_eq!(at(20), (Vector::new(0.0, 0.0), Vector::new(0.0, -1.0)));
+        assert_eq!(at(35), (Vector::new(0.0, -5.0), Vector::ZERO));
+        assert_eq!(at(44), (Vector::new(0.0, -1.0), Vector::new(0.0, 2.0)));
+        assert_eq!(
+            spring_anchor(&plan, "other", &start, 44, 0.5).0,
+            start.position
+        );
     }
 }

@@ -117,6 +117,9 @@ pub fn sync_into_store(
         s.set_motion(i, *motion);
         let applied = match drive {
             Some(Drive::Force { force }) => *force,
+            // the spring's force is a function of the state, set with the drift
+            // (`move_kinematic_bodies`); an edit or a stage change keeps it
+            Some(Drive::Spring { .. }) => s.applied(i),
             _ => Vector::ZERO,
         };
         s.set_applied(i, applied);
@@ -273,15 +276,27 @@ struct DriftResult {
 
 /// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
 /// the particles is booked in `measure_reactions`, once the new reaction is known).
+#[allow(clippy::type_complexity)]
 pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
+    plan: Option<Res<super::drives::StagePlan>>,
     mut store: ResMut<ParticleStore>,
     mut contacts: ResMut<ContactStore>,
-    mut bodies: Query<(&ParticleId, &Drive, &mut DriveStart, &Reaction), With<RigidBody>>,
+    mut bodies: Query<
+        (
+            &ParticleId,
+            &RigidBody,
+            &Drive,
+            &mut DriveStart,
+            &Reaction,
+            Option<&SpringAnchor>,
+        ),
+        With<RigidBody>,
+    >,
 ) {
     let h = config.dt;
-    for (id, drive, mut start, reaction) in &mut bodies {
+    for (id, body, drive, mut start, reaction, anchor) in &mut bodies {
         let i = id.0 as usize;
         // the position before this step's drift (the first half already moved prescribed bodies)
         let before = match store.motion[i] {
@@ -310,8 +325,19 @@ pub fn move_kinematic_bodies(
                     // switched from kinematic to free: integrated from the next step on
                     store.set_motion(i, Motion::Free);
                 }
-                let applied = match drive {
-                    Drive::Force { force } => *force,
+                let applied = match (drive, anchor, plan.as_deref()) {
+                    (Drive::Force { force }, ..) => *force,
+                    (
+                        Drive::Spring {
+                            stiffness, damping, ..
+                        },
+                        Some(anchor),
+                        Some(plan),
+                    ) => {
+                        let (xa, va) =
+                            super::drives::spring_anchor(plan, &body.name, anchor, clock.step, h);
+                        (xa - store.position[i]) * *stiffness - (store.velocity[i] - va) * *damping
+                    }
                     _ => Vector::ZERO,
                 };
                 store.set_applied(i, applied);
