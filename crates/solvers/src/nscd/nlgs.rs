@@ -8,7 +8,10 @@
 //!
 //! A sweep visits the contacts by colour groups (multi-colour Gauss–Seidel): within a group
 //! no two contacts share a moving body, so the group's local solves read nothing another
-//! one writes and run in parallel; the impulses are then applied in order. The groups come
+//! one writes. Between checks each contact of a large group solves and applies its impulse
+//! in parallel (`parallel_group`, the one `unsafe` of the solver: disjoint writes that the
+//! colouring guarantees); on a checking sweep the solves run in parallel and the impulses
+//! are applied in order, so that the check sums add up in a fixed order. The groups come
 //! from a greedy colouring of the (detection or seeded random) order, so the result is the
 //! same on any number of threads.
 
@@ -229,16 +232,22 @@ impl Increments {
     /// Local velocity change at contact c.
     #[inline]
     pub fn local(&self, c: &Contact) -> Local {
-        let (t, n) = (c.tangent(), c.normal);
-        let a = c.a as usize;
-        let ua = local_velocity(self.velocity[a], self.angular[a], c.arm_a, t, n);
-        if c.b == NO_BODY {
-            return ua;
-        }
-        let b = c.b as usize;
-        let ub = local_velocity(self.velocity[b], self.angular[b], c.arm_b, t, n);
-        [ua[0] - ub[0], ua[1] - ub[1]]
+        local_change(c, |i| (self.velocity[i], self.angular[i]))
     }
+}
+
+/// Local velocity change at contact c from the bodies' (Δv, Δω), read by `body`.
+#[inline]
+fn local_change(c: &Contact, body: impl Fn(usize) -> (Vector, f64)) -> Local {
+    let (t, n) = (c.tangent(), c.normal);
+    let (va, wa) = body(c.a as usize);
+    let ua = local_velocity(va, wa, c.arm_a, t, n);
+    if c.b == NO_BODY {
+        return ua;
+    }
+    let (vb, wb) = body(c.b as usize);
+    let ub = local_velocity(vb, wb, c.arm_b, t, n);
+    [ua[0] - ub[0], ua[1] - ub[1]]
 }
 
 #[inline]
@@ -350,7 +359,7 @@ pub fn natural_map_residual(
 }
 
 /// Colour groups with at least this many contacts are solved in parallel.
-const PARALLEL_GROUP: usize = 4096;
+const PARALLEL_GROUP: usize = 512;
 
 /// Colours of the greedy colouring; contacts that need more go to a last group solved one
 /// after another.
@@ -394,7 +403,12 @@ fn colour_groups(contacts: &[Contact], order: &[u32], inv: &Inverse) -> Vec<Vec<
 /// The relaxed local solution of contact c given the others' impulses (in `dv`).
 #[inline]
 fn relaxed_solve(c: &Contact, dv: &Increments, omega: f64) -> (Local, LocalStatus) {
-    let u_now = local_velocity_now(c, dv);
+    relaxed_solve_at(c, local_velocity_now(c, dv), omega)
+}
+
+/// [`relaxed_solve`] given the contact's local velocity with every reaction in place.
+#[inline]
+fn relaxed_solve_at(c: &Contact, u_now: Local, omega: f64) -> (Local, LocalStatus) {
     let wr = mat_vec(&c.w, c.r);
     let u_loc = [u_now[0] - wr[0], u_now[1] - wr[1]];
     let (solved, status) = solve_local(&c.w, u_loc, &c.problem);
@@ -427,6 +441,106 @@ fn update(
     c.status = status;
 }
 
+/// Raw views of the contacts and the velocity increments for [`parallel_group`].
+struct Shared {
+    contacts: *mut Contact,
+    count: usize,
+    velocity: *mut Vector,
+    angular: *mut f64,
+    bodies: usize,
+}
+
+// SAFETY: shared only by `parallel_group`, whose callers touch disjoint contacts and write
+// disjoint bodies (see there).
+unsafe impl Sync for Shared {}
+
+impl Shared {
+    /// Contact k, for its one caller.
+    ///
+    /// # Safety
+    /// No other thread uses contact k during the borrow.
+    #[inline]
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn contact(&self, k: usize) -> &mut Contact {
+        assert!(k < self.count);
+        // SAFETY: in bounds (checked), exclusive to this caller (the contract)
+        unsafe { &mut *self.contacts.add(k) }
+    }
+
+    /// Body i's (Δv, Δω).
+    ///
+    /// # Safety
+    /// No other thread writes body i during the call.
+    #[inline]
+    unsafe fn body(&self, i: usize) -> (Vector, f64) {
+        assert!(i < self.bodies);
+        // SAFETY: in bounds (checked), not written concurrently (the contract)
+        unsafe { (*self.velocity.add(i), *self.angular.add(i)) }
+    }
+
+    /// Add (Δv, Δω) to body i.
+    ///
+    /// # Safety
+    /// No other thread reads or writes body i during the call.
+    #[inline]
+    unsafe fn add(&self, i: usize, dv: Vector, dw: f64) {
+        assert!(i < self.bodies);
+        // SAFETY: in bounds (checked), exclusive to this caller (the contract)
+        unsafe {
+            *self.velocity.add(i) += dv;
+            *self.angular.add(i) += dw;
+        }
+    }
+}
+
+/// Solve and apply one colour group in parallel, without check sums (the sweeps between
+/// checks). Within a colour group no two contacts share a body that impulses move
+/// (`colour_groups`): each contact reads and writes only its own moving bodies, and reads
+/// the others (fixed, prescribed, walls), which nobody writes. Every body therefore
+/// receives the same single sum, computed by the same arithmetic, as in the serial order,
+/// and the result does not depend on the thread count.
+fn parallel_group(
+    contacts: &mut [Contact],
+    group: &[u32],
+    inv: &Inverse,
+    dv: &mut Increments,
+    omega: f64,
+) {
+    let moves =
+        |b: u32| b != NO_BODY && (inv.mass[b as usize] > 0.0 || inv.inertia[b as usize] > 0.0);
+    let shared = Shared {
+        contacts: contacts.as_mut_ptr(),
+        count: contacts.len(),
+        velocity: dv.velocity.as_mut_ptr(),
+        angular: dv.angular.as_mut_ptr(),
+        bodies: dv.velocity.len().min(dv.angular.len()),
+    };
+    group.par_iter().for_each(|&k| {
+        // SAFETY: a group lists each contact once, and its moving bodies are its own (above)
+        let c = unsafe { shared.contact(k as usize) };
+        let du = local_change(c, |i| unsafe { shared.body(i) });
+        let u_now = [c.u_free[0] + du[0], c.u_free[1] + du[1]];
+        let (r_new, status) = relaxed_solve_at(c, u_now, omega);
+        let dr = [r_new[0] - c.r[0], r_new[1] - c.r[1]];
+        c.r = r_new;
+        c.status = status;
+        if dr == [0.0, 0.0] {
+            return;
+        }
+        let p = c.global(dr);
+        if moves(c.a) {
+            let a = c.a as usize;
+            // SAFETY: body a is this contact's alone within the group
+            unsafe { shared.add(a, p * inv.mass[a], cross(c.arm_a, p) * inv.inertia[a]) };
+        }
+        if moves(c.b) {
+            let b = c.b as usize;
+            // SAFETY: as above
+            unsafe { shared.add(b, -p * inv.mass[b], -cross(c.arm_b, p) * inv.inertia[b]) };
+        }
+    });
+}
+
 /// One sweep over the colour groups; check sums when `sums` is given.
 fn sweep(
     contacts: &mut [Contact],
@@ -438,7 +552,12 @@ fn sweep(
 ) {
     for (colour, group) in groups.iter().enumerate() {
         let independent = colour < COLOURS as usize;
-        if independent && group.len() >= PARALLEL_GROUP {
+        let parallel = independent && group.len() >= PARALLEL_GROUP;
+        if parallel && sums.is_none() {
+            parallel_group(contacts, group, inv, dv, omega);
+        } else if parallel {
+            // a checking sweep: solved in parallel, stored and applied in order so that
+            // the check sums add up in a fixed order
             let solved: Vec<(Local, LocalStatus)> = {
                 let (cs, d) = (&*contacts, &*dv);
                 group
