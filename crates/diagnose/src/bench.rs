@@ -49,29 +49,20 @@ pub struct Score {
 
 /// The strength of mechanism `name` in a truth's parameters (see [`crate::limits::strength`]).
 fn true_strength(name: &str, p: &BTreeMap<String, f64>) -> Option<f64> {
-    match name {
-        "adhesion" => p.get("work_of_adhesion").copied(),
-        "plasticity" => p.get("residual_depth").copied(),
-        "machine_compliance" => p.get("tangential_stiffness").map(|k| 1.0 / k),
-        "viscous_friction" => p.get("viscous_coefficient").copied(),
-        "third_body" => Some((p.get("initial_friction")? - p.get("steady_friction")?).abs()),
-        _ => None,
+    let m = Mechanism::from_name(name)?;
+    if m == Mechanism::ThirdBody {
+        // the generator states the two frictions, the strength is their difference
+        return Some((p.get("initial_friction")? - p.get("steady_friction")?).abs());
     }
+    let strength = crate::limits::strength(m);
+    let value = *p.get(strength.name)?;
+    Some(if strength.inverse { 1.0 / value } else { value })
 }
 
 /// The limit stated for mechanism `name`, in strength units.
 fn stated_limit(name: &str, d: &Diagnosis) -> Option<f64> {
     let readings = d.detection_limits.get(name)?;
-    let m = [
-        Mechanism::Adhesion,
-        Mechanism::Plasticity,
-        Mechanism::MachineCompliance,
-        Mechanism::ViscousFriction,
-        Mechanism::ThirdBody,
-    ]
-    .into_iter()
-    .find(|m| m.name() == name)?;
-    let strength = crate::limits::strength(m);
+    let strength = crate::limits::strength(Mechanism::from_name(name)?);
     // an absent value: undetectable at any strength
     let value = readings
         .get(strength.name)

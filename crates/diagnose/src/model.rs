@@ -23,6 +23,20 @@ pub enum Mechanism {
 }
 
 impl Mechanism {
+    /// Every mechanism of the vocabulary.
+    pub const ALL: [Mechanism; 5] = [
+        Mechanism::Adhesion,
+        Mechanism::Plasticity,
+        Mechanism::MachineCompliance,
+        Mechanism::ViscousFriction,
+        Mechanism::ThirdBody,
+    ];
+
+    /// The mechanism of a vocabulary name.
+    pub fn from_name(name: &str) -> Option<Mechanism> {
+        Mechanism::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// Vocabulary name.
     pub fn name(self) -> &'static str {
         match self {
