@@ -81,3 +81,46 @@ fn segment_wall_bounces_a_disc() {
     assert!((va.y - 0.1).abs() < 1e-3, "rebound {va:?}");
     assert_eq!(va, vb, "segment and half-plane give the same bounce");
 }
+
+/// A body on a `spring` drive, alone (its particle far from the one disc): it starts at rest
+/// at the anchor, which moves at v, so u = x − x_a obeys ü = −ω² u, u(0) = 0, u̇(0) = −v:
+/// u(t) = −(v/ω) sin ωt, ω = √(k/m). Checked after 3/4 of a period (u = +v/ω) for the
+/// explicit solver (velocity Verlet) and for NSCD (Moreau–Jean, θ = ½), each within 1 % of
+/// the amplitude at 200 steps per period.
+#[test]
+fn a_spring_driven_body_oscillates_about_its_moving_anchor() {
+    let (k, density, r, t) = (50.0, 1000.0, 0.01, 0.01);
+    let m = density * std::f64::consts::PI * r * r * t;
+    let omega = (k / m).sqrt();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let h = period / 200.0;
+    let v = 0.1;
+    for (solver, law) in [
+        (
+            "explicit",
+            "composed(normal: hooke(stiffness: 1e5), damping: none, tangential: none, rolling: none)",
+        ),
+        ("nscd(theta: 0.5)", "nscd(iqs_clb(friction: 0.0))"),
+    ] {
+        let sim = &mut run(&format!(
+            r#"Scenario(
+    name: "spring-body", solver: {solver}, shape: disc(thickness: {t}), time_step: {h:e}, skin: 1e-3,
+    materials: [(name: "a", youngs_modulus: 1e9, poisson_ratio: 0.3, density: {density})],
+    laws: [(pair: ("a", "a"), law: {law})],
+    particles: [single(position: (1.0, 0.0), radius: 0.01, material: "a")],
+    bodies: [(name: "probe", position: (0.0, 0.0), radius: {r}, material: "a")],
+    stages: [(name: "pull", steps: 150, drives: [
+        (target: "probe", drive: spring(stiffness: {k:e}, velocity: ({v}, 0.0)))])],
+)"#
+        ));
+        let mut q = sim.world.query::<(&RigidBody, &Position)>();
+        let x = q.iter(&sim.world).next().unwrap().1 .0.x;
+        let anchor = v * 150.0 * h;
+        let u = x - anchor;
+        let expected = v / omega; // sin(3π/2) = −1 in u = −(v/ω) sin ωt
+        assert!(
+            (u - expected).abs() < 0.01 * expected,
+            "{solver}: u = {u}, expected {expected}"
+        );
+    }
+}

@@ -281,6 +281,7 @@ pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
     plan: Option<Res<super::drives::StagePlan>>,
+    nscd: Option<Res<crate::nscd::NscdConfig>>,
     mut store: ResMut<ParticleStore>,
     mut contacts: ResMut<ContactStore>,
     mut bodies: Query<
@@ -334,9 +335,17 @@ pub fn move_kinematic_bodies(
                         Some(anchor),
                         Some(plan),
                     ) => {
+                        // the explicit solver has drifted to the end of the step: the force
+                        // there; NSCD has not started it: the force at t + (1 − θ) h, at the
+                        // configuration it detects contacts in, q + (1 − θ) h v
+                        let (x, v) = (store.position[i], store.velocity[i]);
+                        let (at, lead) = match nscd.as_deref() {
+                            Some(c) => (clock.step, (1.0 - c.theta) * h),
+                            None => (clock.step + 1, 0.0),
+                        };
                         let (xa, va) =
-                            super::drives::spring_anchor(plan, &body.name, anchor, clock.step, h);
-                        (xa - store.position[i]) * *stiffness - (store.velocity[i] - va) * *damping
+                            super::drives::spring_anchor(plan, &body.name, anchor, at, h);
+                        (xa + va * lead - x - v * lead) * *stiffness - (v - va) * *damping
                     }
                     _ => Vector::ZERO,
                 };
