@@ -587,7 +587,7 @@ fn loading_form(model: &dyn ExperimentModel, fit: &CandidateFit) -> Option<crate
 
 /// A residual correlation time (samples) beyond which the refusal names a model-form
 /// mismatch as the likelier cause: an instrument's noise decorrelates within a few samples
-/// at the sampling rates of the cases (τ ≤ 2.1 in the public ones).
+/// at the sampling rates of lab recordings.
 const STRUCTURED_RESIDUAL: f64 = 30.0;
 
 /// Too few effective samples to tell a mechanism from the noise, said as a sentence.
