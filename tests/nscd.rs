@@ -370,21 +370,28 @@ fn nscd_replay_verifies_and_restarts_bit_for_bit() {
         "recording: (state_interval: 50, restart_interval: Some(100))",
     );
     let (_, rec) = run_json("replay", &scenario, "2");
+    assert_replays_and_restarts(&rec, 200);
+}
+
+/// `replay --verify` finds the recording bit-identical, and `replay --from STEP` continues
+/// it with the same frames from STEP on.
+fn assert_replays_and_restarts(rec: &std::path::Path, from: u64) {
     let o = tribodem(&["replay", rec.to_str().unwrap(), "--verify"]);
     assert!(text(&o).contains("bit-identical"), "{}", text(&o));
-    let out = rec.with_file_name("from-200.mcap");
+    let out = rec.with_file_name(format!("from-{from}.mcap"));
+    let from_arg = from.to_string();
     let o = tribodem(&[
         "replay",
         rec.to_str().unwrap(),
         "--from",
-        "200",
+        &from_arg,
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o));
-    let (a, b) = (frames_by_step(&rec), frames_by_step(&out));
+    let (a, b) = (frames_by_step(rec), frames_by_step(&out));
     let common: Vec<u64> = b.keys().filter(|k| a.contains_key(k)).copied().collect();
-    assert!(common.len() >= 4 && common[0] == 200, "{common:?}");
+    assert!(common.len() >= 4 && common[0] == from, "{common:?}");
     for step in common {
         assert!(a[&step] == b[&step], "frames differ at step {step}");
     }
@@ -470,24 +477,7 @@ fn a_spring_held_bead_measures_the_spring_force_and_restarts_bit_for_bit() {
         }
     }
     assert!(compared > 50, "{compared} steps compared");
-    let o = tribodem(&["replay", rec.to_str().unwrap(), "--verify"]);
-    assert!(text(&o).contains("bit-identical"), "{}", text(&o));
-    let out = rec.with_file_name("from-400.mcap");
-    let o = tribodem(&[
-        "replay",
-        rec.to_str().unwrap(),
-        "--from",
-        "400",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let (a, b) = (frames_by_step(&rec), frames_by_step(&out));
-    let common: Vec<u64> = b.keys().filter(|k| a.contains_key(k)).copied().collect();
-    assert!(common.len() >= 4 && common[0] == 400, "{common:?}");
-    for step in common {
-        assert!(a[&step] == b[&step], "frames differ at step {step}");
-    }
+    assert_replays_and_restarts(&rec, 400);
 }
 
 /// `run --dump-nscd-steps` writes a step's contact problem in Siconos' fc2d form with our
