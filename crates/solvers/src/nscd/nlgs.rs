@@ -358,6 +358,12 @@ pub fn natural_map_residual(
     }
 }
 
+/// Whether impulses move body b (1/m or 1/I non-zero; not a wall).
+#[inline]
+fn moves(inv: &Inverse, b: u32) -> bool {
+    b != NO_BODY && (inv.mass[b as usize] > 0.0 || inv.inertia[b as usize] > 0.0)
+}
+
 /// Colour groups with at least this many contacts are solved in parallel.
 const PARALLEL_GROUP: usize = 512;
 
@@ -369,8 +375,7 @@ const COLOURS: u32 = 63;
 /// impulses move, so a group's local solves are independent (multi-colour Gauss–Seidel).
 /// Greedy in `order`, so the groups, and the results, do not depend on the thread count.
 fn colour_groups(contacts: &[Contact], order: &[u32], inv: &Inverse) -> Vec<Vec<u32>> {
-    let moves =
-        |b: u32| b != NO_BODY && (inv.mass[b as usize] > 0.0 || inv.inertia[b as usize] > 0.0);
+    let moves = |b: u32| moves(inv, b);
     let mut used = vec![0u64; inv.mass.len()];
     let mut groups: Vec<Vec<u32>> = Vec::new();
     for &k in order {
@@ -506,8 +511,7 @@ fn parallel_group(
     dv: &mut Increments,
     omega: f64,
 ) {
-    let moves =
-        |b: u32| b != NO_BODY && (inv.mass[b as usize] > 0.0 || inv.inertia[b as usize] > 0.0);
+    let moves = |b: u32| moves(inv, b);
     let shared = Shared {
         contacts: contacts.as_mut_ptr(),
         count: contacts.len(),
