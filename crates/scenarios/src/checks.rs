@@ -5,9 +5,10 @@
 
 use crate::build::{finite_positive, Ctx};
 use crate::error::ScenarioError;
+use crate::spec::ShapeSpec;
 use crate::spec::{DomainSpec, PairGroups, ParticleSpec, Scenario};
-use tribodem_core::{Drive, WallShape};
-use tribodem_geometry::Vector;
+use tribodem_core::{Drive, ParticleShape, WallShape};
+use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
 
 /// Every number a drive takes, checked: unit directions, finite non-negative gains, times
 /// and forces, positive speeds and strokes, finite velocities and forces, path points in
@@ -285,6 +286,156 @@ pub(crate) fn wall_overlaps(
                     x.x, x.y, w.name
                 )));
             }
+        }
+    }
+    Ok(())
+}
+
+/// The scalar settings: time step, skin, mass scaling, damping and gravity in range, a disc
+/// thickness > 0, at least one stage; the particle shape they give.
+pub(crate) fn settings(s: &Scenario, ctx: &Ctx) -> Result<ParticleShape, ScenarioError> {
+    finite_positive(ctx, "time_step", s.time_step, "the time step")?;
+    finite_positive(ctx, "skin", s.skin, "the neighbour skin")?;
+    finite_positive(
+        ctx,
+        "mass_scaling",
+        s.mass_scaling,
+        "the mass-scaling factor",
+    )?;
+    if !(0.0..1.0).contains(&s.damping.local) {
+        return Err(ctx.invalid(
+            "damping.local",
+            s.damping.local,
+            "Cundall local damping needs 0 ≤ α < 1",
+        ));
+    }
+    if !(s.damping.viscous >= 0.0 && s.damping.viscous.is_finite()) {
+        return Err(ctx.invalid(
+            "damping.viscous",
+            s.damping.viscous,
+            "must be finite and ≥ 0 (1/s)",
+        ));
+    }
+    if !s.gravity.is_finite() {
+        return Err(ctx.invalid("gravity", format!("{:?}", s.gravity), "must be finite"));
+    }
+    let shape = match s.shape {
+        ShapeSpec::Disc { thickness } => {
+            finite_positive(ctx, "shape.thickness", thickness, "the disc thickness")?;
+            ParticleShape::Disc { thickness }
+        }
+        ShapeSpec::Sphere => ParticleShape::Sphere,
+    };
+    if s.stages.is_empty() {
+        return Err(ctx.inconsistent("`stages` is empty: give at least one stage, e.g. `stages: [(name: \"run\", steps: 1000)]`"));
+    }
+    Ok(shape)
+}
+
+/// Every drive of the scenario (bodies', walls', stage changes'), checked by [`drive`].
+pub(crate) fn drives(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    let drives = s
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(k, b)| (&b.drive, format!("bodies[{k}].drive")))
+        .chain(
+            s.walls
+                .iter()
+                .enumerate()
+                .map(|(k, w)| (&w.drive, format!("walls[{k}].drive"))),
+        )
+        .chain(s.stages.iter().enumerate().flat_map(|(k, st)| {
+            st.drives
+                .iter()
+                .enumerate()
+                .map(move |(c, d)| (&d.drive, format!("stages[{k}].drives[{c}].drive")))
+        }));
+    for (drive, path) in drives {
+        self::drive(drive, &path, ctx)?;
+    }
+    Ok(())
+}
+
+/// Every wall well formed (a unit normal, two distinct segment ends), names unique, no two
+/// half-planes that coincide or face each other with no space between them.
+pub(crate) fn walls(s: &Scenario, ctx: &Ctx) -> Result<(), ScenarioError> {
+    for (k, w) in s.walls.iter().enumerate() {
+        match w.shape {
+            WallShape::HalfPlane { point, normal } => {
+                if !(point.is_finite()
+                    && normal.is_finite()
+                    && (normal.length() - 1.0).abs() < 1e-9)
+                {
+                    return Err(ctx.invalid(
+                        format!("walls[{k}].shape.normal"),
+                        format!("{normal:?}"),
+                        "a half-plane needs a finite point and a unit normal",
+                    ));
+                }
+            }
+            WallShape::Segment { start, end } => {
+                if !(start.is_finite() && end.is_finite()) || start == end {
+                    return Err(ctx.invalid(
+                        format!("walls[{k}].shape"),
+                        format!("{start:?}–{end:?}"),
+                        "a segment needs two distinct finite ends",
+                    ));
+                }
+            }
+        }
+        for (k2, w2) in s.walls.iter().enumerate().skip(k + 1) {
+            if w.name == w2.name {
+                return Err(ctx.inconsistent(format!(
+                    "walls[{k}] and walls[{k2}] share the name `{}`",
+                    w.name
+                )));
+            }
+            if let (
+                WallShape::HalfPlane {
+                    point: p1,
+                    normal: n1,
+                },
+                WallShape::HalfPlane {
+                    point: p2,
+                    normal: n2,
+                },
+            ) = (w.shape, w2.shape)
+            {
+                let opposite = n1.dot(n2) < -1.0 + 1e-9;
+                if opposite && (p2 - p1).dot(n1) <= 0.0 {
+                    return Err(ctx.inconsistent(format!(
+                        "walls `{}` and `{}` overlap: they face each other with no space between them (their material sides do not intersect)",
+                        w.name, w2.name
+                    )));
+                }
+                if n1.dot(n2) > 1.0 - 1e-12 && ((p2 - p1).dot(n1)).abs() < 1e-15 {
+                    return Err(
+                        ctx.inconsistent(format!("walls `{}` and `{}` coincide", w.name, w2.name))
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// No two particles start overlapping by more than half the smaller radius.
+pub(crate) fn initial_overlaps(
+    positions: &[Vector],
+    radii: &[f64],
+    ctx: &Ctx,
+) -> Result<(), ScenarioError> {
+    let mut list = NeighbourList::new(NeighbourSettings::default());
+    list.build(positions, radii);
+    for (&i, &j) in list.owners.iter().zip(&list.partners) {
+        let (i, j) = (i as usize, j as usize);
+        let overlap = radii[i] + radii[j] - (positions[i] - positions[j]).length();
+        if overlap > 0.5 * radii[i].min(radii[j]) {
+            return Err(ctx.inconsistent(format!(
+                "particles {i} and {j} start overlapping by {overlap:.3e} m, more than half the smaller radius; \
+                 the run would explode. Space the particles further apart"
+            )));
         }
     }
     Ok(())
