@@ -14,35 +14,7 @@ use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
 /// and forces, positive speeds and strokes, finite velocities and forces, path points in
 /// increasing time.
 pub(crate) fn drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), ScenarioError> {
-    let unit = |v: Vector, field: &str| {
-        if v.is_finite() && (v.length() - 1.0).abs() < 1e-6 {
-            Ok(())
-        } else {
-            Err(ctx.invalid(
-                format!("{path}.{field}"),
-                format!("{v:?}"),
-                "must be a unit vector, e.g. (0.0, -1.0)",
-            ))
-        }
-    };
-    let non_negative = |v: f64, field: &str| {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(ctx.invalid(format!("{path}.{field}"), v, "must be finite and ≥ 0"))
-        }
-    };
-    let finite = |v: Vector, field: &str| {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            Err(ctx.invalid(
-                format!("{path}.{field}"),
-                format!("{v:?}"),
-                "must be finite",
-            ))
-        }
-    };
+    let f = DriveFields { path, ctx };
     match *drive {
         Drive::Servo {
             direction,
@@ -51,16 +23,11 @@ pub(crate) fn drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), Scenario
             gain,
             max_speed,
         } => {
-            unit(direction, "direction")?;
-            non_negative(target_force, "target_force")?;
-            non_negative(ramp_time, "ramp_time")?;
-            non_negative(gain, "gain")?;
-            finite_positive(
-                ctx,
-                &format!("{path}.max_speed"),
-                max_speed,
-                "the speed limit",
-            )
+            f.unit(direction, "direction")?;
+            f.non_negative(target_force, "target_force")?;
+            f.non_negative(ramp_time, "ramp_time")?;
+            f.non_negative(gain, "gain")?;
+            f.positive(max_speed, "max_speed", "the speed limit")
         }
         Drive::Reciprocating {
             direction,
@@ -74,93 +41,109 @@ pub(crate) fn drive(drive: &Drive, path: &str, ctx: &Ctx) -> Result<(), Scenario
             dwell,
             integral_time,
         } => {
-            unit(direction, "direction")?;
-            unit(slide, "slide")?;
-            non_negative(integral_time, "integral_time")?;
-            non_negative(target_force, "target_force")?;
-            non_negative(ramp_time, "ramp_time")?;
-            non_negative(gain, "gain")?;
-            non_negative(dwell, "dwell")?;
-            finite_positive(
-                ctx,
-                &format!("{path}.max_speed"),
-                max_speed,
-                "the speed limit",
-            )?;
-            finite_positive(
-                ctx,
-                &format!("{path}.sliding_speed"),
-                sliding_speed,
-                "the sliding speed",
-            )?;
-            finite_positive(ctx, &format!("{path}.stroke"), stroke, "the stroke")
+            f.unit(direction, "direction")?;
+            f.unit(slide, "slide")?;
+            f.non_negative(integral_time, "integral_time")?;
+            f.non_negative(target_force, "target_force")?;
+            f.non_negative(ramp_time, "ramp_time")?;
+            f.non_negative(gain, "gain")?;
+            f.non_negative(dwell, "dwell")?;
+            f.positive(max_speed, "max_speed", "the speed limit")?;
+            f.positive(sliding_speed, "sliding_speed", "the sliding speed")?;
+            f.positive(stroke, "stroke", "the stroke")
         }
         Drive::Spring {
             stiffness,
             damping,
             velocity,
         } => {
-            finite_positive(
-                ctx,
-                &format!("{path}.stiffness"),
-                stiffness,
-                "the spring stiffness",
-            )?;
+            f.positive(stiffness, "stiffness", "the spring stiffness")?;
             if !(damping.is_finite() && damping >= 0.0) {
-                return Err(ctx.invalid(
-                    format!("{path}.damping"),
-                    damping,
-                    "must be finite and ≥ 0 (N·s/m)",
-                ));
+                return Err(f.invalid("damping", damping, "must be finite and ≥ 0 (N·s/m)"));
             }
-            finite(velocity, "velocity")
+            f.finite(velocity, "velocity")
         }
         Drive::Velocity {
             velocity,
             angular_velocity,
         } => {
-            finite(velocity, "velocity")?;
+            f.finite(velocity, "velocity")?;
             if !angular_velocity.is_finite() {
-                return Err(ctx.invalid(
-                    format!("{path}.angular_velocity"),
-                    angular_velocity,
-                    "must be finite (rad/s)",
-                ));
+                let reason = "must be finite (rad/s)";
+                return Err(f.invalid("angular_velocity", angular_velocity, reason));
             }
             Ok(())
         }
-        Drive::Force { force } => finite(force, "force"),
-        Drive::Path { ref points } => {
-            if points.is_empty() {
-                return Err(ctx.invalid(
-                    format!("{path}.points"),
-                    "[]",
-                    "a path needs at least one (time, (x, y)) point",
-                ));
-            }
-            for (k, (t, x)) in points.iter().enumerate() {
-                if !t.is_finite() || *t < 0.0 {
-                    return Err(ctx.invalid(
-                        format!("{path}.points[{k}].0"),
-                        t,
-                        "a path time is finite and ≥ 0 (s from the stage's start)",
-                    ));
-                }
-                finite(*x, &format!("points[{k}].1"))?;
-                if k > 0 && *t <= points[k - 1].0 {
-                    return Err(ctx.invalid(
-                        format!("{path}.points[{k}].0"),
-                        t,
-                        format!(
-                            "path times must increase: {t} s follows {} s (the body would jump)",
-                            points[k - 1].0
-                        ),
-                    ));
-                }
-            }
-            Ok(())
-        }
+        Drive::Force { force } => f.finite(force, "force"),
+        Drive::Path { ref points } => path_points(points, &f),
         Drive::Free | Drive::Fixed => Ok(()),
+    }
+}
+
+/// The points of a path drive: at least one, times finite, ≥ 0 and increasing, positions
+/// finite.
+fn path_points(points: &[(f64, Vector)], f: &DriveFields) -> Result<(), ScenarioError> {
+    if points.is_empty() {
+        let reason = "a path needs at least one (time, (x, y)) point";
+        return Err(f.invalid("points", "[]", reason));
+    }
+    for (k, (t, x)) in points.iter().enumerate() {
+        if !t.is_finite() || *t < 0.0 {
+            let reason = "a path time is finite and ≥ 0 (s from the stage's start)";
+            return Err(f.invalid(&format!("points[{k}].0"), t, reason));
+        }
+        f.finite(*x, &format!("points[{k}].1"))?;
+        if k > 0 && *t <= points[k - 1].0 {
+            return Err(f.invalid(
+                &format!("points[{k}].0"),
+                t,
+                format!(
+                    "path times must increase: {t} s follows {} s (the body would jump)",
+                    points[k - 1].0
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The fields of one drive at `path`, for the refusals that name them.
+struct DriveFields<'a> {
+    path: &'a str,
+    ctx: &'a Ctx<'a>,
+}
+
+impl DriveFields<'_> {
+    fn invalid(
+        &self,
+        field: &str,
+        value: impl ToString,
+        reason: impl Into<String>,
+    ) -> ScenarioError {
+        self.ctx
+            .invalid(format!("{}.{field}", self.path), value, reason)
+    }
+    fn unit(&self, v: Vector, field: &str) -> Result<(), ScenarioError> {
+        if v.is_finite() && (v.length() - 1.0).abs() < 1e-6 {
+            return Ok(());
+        }
+        let reason = "must be a unit vector, e.g. (0.0, -1.0)";
+        Err(self.invalid(field, format!("{v:?}"), reason))
+    }
+    fn non_negative(&self, v: f64, field: &str) -> Result<(), ScenarioError> {
+        if v.is_finite() && v >= 0.0 {
+            return Ok(());
+        }
+        Err(self.invalid(field, v, "must be finite and ≥ 0"))
+    }
+    fn finite(&self, v: Vector, field: &str) -> Result<(), ScenarioError> {
+        if v.is_finite() {
+            return Ok(());
+        }
+        Err(self.invalid(field, format!("{v:?}"), "must be finite"))
+    }
+    fn positive(&self, v: f64, field: &str, what: &str) -> Result<(), ScenarioError> {
+        finite_positive(self.ctx, &format!("{}.{field}", self.path), v, what)
     }
 }
 

@@ -119,6 +119,43 @@ pub(crate) fn all_seeds(
     Ok((seeds, first_body))
 }
 
+/// The seed of a `single` entry, checked.
+fn single_seed(
+    p: &ParticleSpec,
+    path: &str,
+    table: &MaterialTable,
+    ctx: &Ctx,
+) -> Result<Seed, ScenarioError> {
+    let ParticleSpec::Single {
+        position,
+        radius,
+        material,
+        velocity,
+        angular_velocity,
+        fixed,
+    } = p
+    else {
+        return Err(ctx.inconsistent("internal: single_seed called for another entry"));
+    };
+    finite_positive(ctx, &format!("{path}.radius"), *radius, "a radius")?;
+    if !(position.is_finite() && velocity.is_finite() && angular_velocity.is_finite()) {
+        return Err(ctx.invalid(
+            path,
+            format!("{position:?}"),
+            "position and velocity must be finite",
+        ));
+    }
+    Ok(Seed {
+        position: *position,
+        radius: *radius,
+        material: material_index(table, material, path, ctx)?,
+        velocity: *velocity,
+        angular_velocity: *angular_velocity,
+        fixed: *fixed,
+        group: 0,
+    })
+}
+
 /// The seeds of one `particles` entry (at `path`), appended to `seeds`.
 fn particle_seeds(
     s: &Scenario,
@@ -135,31 +172,8 @@ fn particle_seeds(
         Ok(())
     };
     match p {
-        ParticleSpec::Single {
-            position,
-            radius,
-            material,
-            velocity,
-            angular_velocity,
-            fixed,
-        } => {
-            finite_positive(ctx, &format!("{path}.radius"), *radius, "a radius")?;
-            if !(position.is_finite() && velocity.is_finite() && angular_velocity.is_finite()) {
-                return Err(ctx.invalid(
-                    path,
-                    format!("{position:?}"),
-                    "position and velocity must be finite",
-                ));
-            }
-            seeds.push(Seed {
-                position: *position,
-                radius: *radius,
-                material: material_index(table, material, path, ctx)?,
-                velocity: *velocity,
-                angular_velocity: *angular_velocity,
-                fixed: *fixed,
-                group: 0,
-            });
+        ParticleSpec::Single { .. } => {
+            seeds.push(single_seed(p, path, table, ctx)?);
             Ok(())
         }
         ParticleSpec::JitteredLattice {
