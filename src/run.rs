@@ -346,6 +346,7 @@ pub fn prepare(
             threads,
             recorder,
             steps,
+            ..Default::default()
         },
     )?;
     tribodem_core::placement::release_free_memory();

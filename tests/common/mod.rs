@@ -1,5 +1,5 @@
 //! Helpers for the workspace tests: run the `tribodem` binary, make scratch files.
-#![allow(dead_code)]
+#![allow(dead_code, reason = "each test binary uses a part of the helpers")]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};

@@ -36,7 +36,7 @@ pub struct ParallelBond {
 impl ParallelBond {
     /// A 2D parallel bond of radius `radius` (m) across a disc thickness `thickness` (m), with
     /// friction angle `friction_angle` (rad).
-    #[allow(clippy::too_many_arguments, reason = "the eleven PFC bond properties")]
+    #[expect(clippy::too_many_arguments, reason = "the eleven PFC bond properties")]
     pub fn disc(
         normal_stiffness: f64,
         shear_stiffness: f64,

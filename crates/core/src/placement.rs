@@ -33,6 +33,10 @@ pub fn in_heap<R>(allocate: impl FnOnce() -> R) -> R {
 /// Return to the system the free pages that the set-up left in the heap (its parsing and
 /// generation temporaries: 1.5 MB for the 20,000-disc benchmark), which the run would
 /// otherwise hold to its end.
+#[cfg_attr(
+    all(target_os = "linux", target_env = "gnu"),
+    expect(unsafe_code, reason = "malloc_trim is a C call")
+)]
 pub fn release_free_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: malloc_trim only hands free pages back (under the allocator's own lock).
@@ -42,6 +46,7 @@ pub fn release_free_memory() {
 }
 
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[expect(unsafe_code, reason = "mallopt is a C call")]
 fn set_mmap_threshold(bytes: usize) {
     // SAFETY: mallopt only sets an allocator parameter (under the allocator's own lock).
     unsafe {

@@ -37,7 +37,10 @@ pub const BOUNDARY_SAMPLES: usize = 8;
 
 /// Windows along the sample order: within each run of one phase, a running mean over L
 /// samples whose z-score exceeds `Z_LOCATE`; consecutive marked samples form a window.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the channel, its samples, the residuals and the window settings"
+)]
 pub fn windows_in_order(
     channel: &str,
     axis_name: &str,
@@ -138,7 +141,10 @@ fn running_z(r: &[f64], w: &[f64], len: usize, sigma: f64, tau: f64) -> Vec<f64>
 /// standard error. `input_variance` is the prediction's variance per sample from the
 /// smoothed input (the load read at each position), the same in every cycle, so it adds to
 /// a bin mean's variance undiminished by the cycles.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the channel, its samples, the residuals and the window settings"
+)]
 pub fn windows_folded(
     channel: &str,
     position: &[f64],

@@ -150,7 +150,7 @@ mod tests {
     /// A = 1.25, d ∈ [0.8, 1.2]; columns id, type, diameter, density, x, y, z): particle 1
     /// has d = 0.95707098266240931 at (0.48898074537036956, 0.769396454813432).
     #[test]
-    #[allow(
+    #[expect(
         clippy::excessive_precision,
         reason = "digits as printed in the data file"
     )]

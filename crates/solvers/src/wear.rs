@@ -398,7 +398,10 @@ fn line_hertz(
 }
 
 /// The Hertz check under the loaded ball at normal force `normal` (N), before sliding.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the probe, the ball and the contact sums of one step"
+)]
 fn loaded_check(
     probe: &WearProbe,
     store: &ParticleStore,
@@ -428,7 +431,10 @@ fn loaded_check(
 }
 
 /// The wear measurements of this step (see the module docs).
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a system: its parameters are the resources it reads and writes"
+)]
 pub fn measure_wear(
     mut probe: ResMut<WearProbe>,
     clock: Res<SimulationClock>,

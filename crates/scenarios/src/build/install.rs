@@ -23,9 +23,10 @@ pub(crate) fn install(
     solver: Solver,
     measurements: Measurements,
     recorder: Option<Recorder>,
+    ambiguity: LogLevel,
 ) -> (World, Schedule) {
     let mut world = World::new();
-    let mut schedule = new_step_schedule(LogLevel::Ignore);
+    let mut schedule = new_step_schedule(ambiguity);
     spawn_walls(&mut world, s, &plan.wall_materials);
     let health = health_config(s, &plan);
     let inertial = inertial_number_inputs(s, &plan);

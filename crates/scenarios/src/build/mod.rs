@@ -22,6 +22,7 @@ pub(crate) use context::{finite_positive, Ctx};
 
 use crate::error::ScenarioError;
 use crate::spec::Scenario;
+use bevy_ecs::schedule::LogLevel;
 use tribodem_contact_laws::LawRegistry;
 use tribodem_core::{ComponentSync, Recorder, Simulation};
 
@@ -38,6 +39,10 @@ pub struct BuildOptions<'a> {
     pub recorder: Option<Recorder>,
     /// Override the total number of steps.
     pub steps: Option<u64>,
+    /// Refuse a schedule with systems whose order is ambiguous (two systems of one set
+    /// that touch the same data, one of them writing); for tests, as the schedule's order is
+    /// fixed by bevy's executor whatever this says.
+    pub refuse_ambiguities: bool,
 }
 
 /// Numbers found while building, for the run summary.
@@ -86,8 +91,13 @@ pub fn build(s: &Scenario, options: BuildOptions) -> Result<Experiment, Scenario
         time_step_ratio: s.time_step / plan.critical.time_step,
         total_steps: plan.total_steps,
     };
+    let ambiguity = if options.refuse_ambiguities {
+        LogLevel::Error
+    } else {
+        LogLevel::Ignore
+    };
     let (mut world, mut schedule) =
-        install::install(s, plan, solver, measurements, options.recorder);
+        install::install(s, plan, solver, measurements, options.recorder, ambiguity);
     schedule
         .initialize(&mut world)
         .map_err(|e| ctx.inconsistent(format!("the step schedule: {e}")))?;
@@ -140,6 +150,22 @@ mod tests {
             }
         }
         far
+    }
+
+    #[test]
+    fn no_bundled_scenario_has_systems_of_ambiguous_order() {
+        for (name, text) in crate::BUNDLED {
+            let s = crate::parse(text, name).unwrap();
+            let options = BuildOptions {
+                file: name.to_string(),
+                steps: Some(1),
+                refuse_ambiguities: true,
+                ..Default::default()
+            };
+            if let Err(e) = build(&s, options) {
+                panic!("{name}: {e}");
+            }
+        }
     }
 
     #[test]

@@ -100,7 +100,7 @@ fn crack_angle(n: Vector) -> f64 {
 }
 
 /// Bond forces and breakage for this step.
-#[allow(
+#[expect(
     clippy::too_many_arguments,
     reason = "a system's resources, one parameter each"
 )]

@@ -163,7 +163,7 @@ impl Sums {
 /// on the item's threads, not in a serial pass of their own (about 460 wall candidates per
 /// step in the 20,000-disc bench took 19 µs a step on one thread). The walls' reactions are
 /// summed in candidate order.
-#[allow(
+#[expect(
     clippy::too_many_arguments,
     reason = "a system: one parameter per resource it reads or writes"
 )]
@@ -381,10 +381,6 @@ struct KernelOutputs<'a> {
 
 /// The contact kernel over one work item's owners. `law_of(i, j)` gives the pair's law index
 /// and range (m), `respond(law, state, history)` its response.
-#[allow(
-    clippy::needless_range_loop,
-    reason = "local_i indexes the item's accumulators and, offset by its start, the particle arrays"
-)]
 #[inline(always)]
 fn contact_kernel(
     input: &KernelInputs,

@@ -204,7 +204,10 @@ struct DriftInputs<'a> {
 /// Each particle's state is read into locals and stored once at the end: updated in place,
 /// each stored value was loaded again (the velocity for the drift, the position for the skin
 /// test), and the pass ran 6–10 % slower (alternate steps of one bench run, 1 and 2 threads).
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a pure kernel over the plain arrays of one half-kick"
+)]
 fn first_half_kick(
     h: f64,
     g: Vector,
@@ -276,7 +279,10 @@ struct DriftResult {
 
 /// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
 /// the particles is booked in `measure_reactions`, once the new reaction is known).
-#[allow(clippy::type_complexity)]
+#[expect(
+    clippy::type_complexity,
+    reason = "a system's queries over bodies and walls"
+)]
 pub fn move_kinematic_bodies(
     config: Res<IntegratorConfig>,
     clock: Res<SimulationClock>,
@@ -519,7 +525,7 @@ fn second_half_kick(
 
 /// a − a: zero where a is finite, NaN where it is infinite or NaN.
 #[inline]
-#[allow(
+#[expect(
     clippy::eq_op,
     reason = "the difference is the point: it is NaN for an infinite a"
 )]
@@ -530,7 +536,6 @@ fn zero_if_finite(a: Vector) -> Vector {
 /// Second half, in one pass per particle: add the incoming contacts, total force (contacts +
 /// gravity + applied − damping), v ← v + F/m·h/2, kinetic energy of free particles, and the
 /// NaN / escape flags for the health check.
-#[allow(clippy::too_many_arguments)]
 pub fn integrate_second_half(
     config: Res<IntegratorConfig>,
     health: Res<HealthConfig>,

@@ -249,7 +249,10 @@ fn write_restart_state(
 /// Write this step: scalars, bodies and walls every step, particles at the interval.
 /// Nothing is written for a step that failed the health check, so the recording ends at
 /// the last good step.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a system: its parameters are the resources it reads and writes"
+)]
 pub fn record_step(
     clock: Res<SimulationClock>,
     ledger: Res<EnergyLedger>,

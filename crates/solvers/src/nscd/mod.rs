@@ -23,7 +23,9 @@
 //! the run as in the explicit solver.
 
 pub mod anderson;
+pub mod contact;
 pub mod dump;
+mod groups;
 pub mod nlgs;
 mod step;
 
@@ -153,5 +155,10 @@ pub fn add_nscd_solver(schedule: &mut Schedule) {
             .chain()
             .in_set(StepSystems::EndOfStep),
     );
-    schedule.add_systems((shared::record_step, record_nscd).in_set(StepSystems::Record));
+    schedule.add_systems(
+        // each step's NSCD norms are written before its scalars (the recordings' byte order)
+        (record_nscd, shared::record_step)
+            .chain()
+            .in_set(StepSystems::Record),
+    );
 }

@@ -84,7 +84,10 @@ fn wall_geometry(shape: &WallShape, back: Vector, x: Vector, r: f64) -> Option<(
 }
 
 /// Solve one Moreau–Jean step (see the module docs of [`super`]).
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a system: its parameters are the resources it reads and writes"
+)]
 pub fn nscd_step(
     integrator: Res<IntegratorConfig>,
     config: Res<NscdConfig>,
@@ -179,7 +182,10 @@ pub fn nscd_step(
 }
 
 /// Build the contacts of the step from the Verlet list and the wall candidates.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the workspace, the store and the step's geometry"
+)]
 fn detect(
     w: &mut NscdWorkspace,
     s: &ParticleStore,
@@ -293,7 +299,10 @@ fn detect(
 /// Add a detected contact to the step's problem with its law's local problem and the warm
 /// start from its history (impulse in `tangential`, stick flag in `extra`); a law with no
 /// reaction this step leaves it out.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the workspace, the store and the step's geometry"
+)]
 fn enrol(
     w: &mut NscdWorkspace,
     mut c: Contact,
