@@ -25,10 +25,12 @@ pub mod model;
 pub mod profile;
 pub mod report;
 pub mod samples;
+mod selection;
 pub mod simulated;
 pub mod stats;
 pub mod synth;
 pub mod tribometer;
+mod verdict;
 
 pub use case::Case;
 pub use diagnosis::{diagnose, diagnose_against_simulation, diagnose_file, Diagnosis};
