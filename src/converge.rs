@@ -14,7 +14,7 @@ use std::process::ExitCode;
 use tribodem_contact_laws::{LawSpec, NormalSpec, TangentialSpec};
 use tribodem_core::Drive;
 use tribodem_scenarios::{Scenario, ShapeSpec};
-use tribodem_solvers::wear::CycleRecord;
+use tribodem_solvers::measure::wear::CycleRecord;
 
 /// The numerical parameter a study varies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]

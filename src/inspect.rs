@@ -240,7 +240,7 @@ fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
     let tmp = std::env::temp_dir().join(format!("tribodem-verify-{}.mcap", std::process::id()));
     let (_, mut experiment) = crate::run::prepare(text, &source, threads, steps, Some(&tmp))?;
     let sim = &mut experiment.simulation;
-    tribodem_solvers::explicit::record_initial_state(&mut sim.world);
+    tribodem_solvers::shared::record_initial_state(&mut sim.world);
     let _ = sim.run(last_step, |_| {});
     sim.finish_recording().map_err(anyhow::Error::msg)?;
     let rerun = tribodem_io::read(&tmp)?;

@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use tribodem_scenarios::{BuildOptions, PairGroups, Scenario};
-use tribodem_solvers::indentation::{IndentationProbe, IndentationSummary};
+use tribodem_solvers::measure::indentation::{IndentationProbe, IndentationSummary};
 
 /// Arguments of `tribodem parametric`.
 #[derive(Args, Debug)]

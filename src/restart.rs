@@ -82,7 +82,7 @@ fn restore(
     // them now (the first step's gather then finds the same values and books no work) and
     // put the frame's forces and torques there, which the first half-kick uses
     world
-        .run_system_once(tribodem_solvers::explicit::systems::sync_into_store)
+        .run_system_once(tribodem_solvers::shared::sync_into_store)
         .map_err(|e| anyhow::anyhow!("gathering the restored particles: {e}"))?;
     {
         let mut store = world.resource_mut::<ParticleStore>();
@@ -93,7 +93,7 @@ fn restore(
     }
     // drives as the stage plan had them at this step, with their start and last reaction
     let plan = world
-        .resource::<tribodem_solvers::explicit::StagePlan>()
+        .resource::<tribodem_solvers::shared::StagePlan>()
         .clone();
     let changes = |name: &str| {
         plan.changes
@@ -298,7 +298,7 @@ pub fn restart(rec: &Recording, step: u64, out: &Path, threads: usize) -> Result
     let sim = &mut experiment.simulation;
     sim.interrupt = crate::interrupt::flag();
     restore(sim, rec, &frame, state)?;
-    tribodem_solvers::explicit::record_initial_state(&mut sim.world);
+    tribodem_solvers::shared::record_initial_state(&mut sim.world);
     let outcome = sim.run(last - from, |_| {});
     sim.finish_recording().map_err(anyhow::Error::msg)?;
     crate::outln!(

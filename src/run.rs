@@ -252,11 +252,11 @@ pub struct Summary {
     pub recording: Option<String>,
     /// Per-cycle wear numbers of a `wear` measurement.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub cycles: Option<Vec<tribodem_solvers::wear::CycleRecord>>,
+    pub cycles: Option<Vec<tribodem_solvers::measure::wear::CycleRecord>>,
     /// Bead force–displacement numbers of an `indentation` measurement (`max_force`,
     /// `adhesive_force`, `transferred_particles`, ...).
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    pub indentation: Option<tribodem_solvers::indentation::IndentationSummary>,
+    pub indentation: Option<tribodem_solvers::measure::indentation::IndentationSummary>,
     /// NLGS statistics of an `nscd` run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nscd: Option<NscdSummary>,
@@ -408,7 +408,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     }
     sim.interrupt = crate::interrupt::flag();
     let initial_energy = initial_kinetic_energy(&mut sim.world);
-    tribodem_solvers::explicit::record_initial_state(&mut sim.world);
+    tribodem_solvers::shared::record_initial_state(&mut sim.world);
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -501,12 +501,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         cycles: experiment
             .simulation
             .world
-            .get_resource::<tribodem_solvers::wear::WearProbe>()
+            .get_resource::<tribodem_solvers::measure::wear::WearProbe>()
             .map(|w| w.cycles.clone()),
         indentation: experiment
             .simulation
             .world
-            .get_resource::<tribodem_solvers::indentation::IndentationProbe>()
+            .get_resource::<tribodem_solvers::measure::indentation::IndentationProbe>()
             .map(|p| p.summary.clone()),
         nscd: experiment
             .simulation
@@ -582,7 +582,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 eprintln!(
                     "  warning: in cycle {} local (numerical) damping dissipated more than {:.0} % of the frictional dissipation: that cycle's energy COF rests on a numerical term; read its force-ratio COF",
                     c.cycle,
-                    100.0 * tribodem_solvers::wear::NUMERICAL_SHARE_LIMIT
+                    100.0 * tribodem_solvers::measure::wear::NUMERICAL_SHARE_LIMIT
                 );
             }
         }

@@ -220,7 +220,7 @@ fn resimulate(
         let (_, mut experiment) =
             crate::run::prepare(&text, &info.scenario_source, 0, None, Some(&path))?;
         let sim = &mut experiment.simulation;
-        tribodem_solvers::explicit::record_initial_state(&mut sim.world);
+        tribodem_solvers::shared::record_initial_state(&mut sim.world);
         let steps = experiment.info.total_steps;
         if let tribodem_core::RunOutcome::Halted { diagnosis, .. } = sim.run(steps, |_| {}) {
             bail!("the run stopped: {diagnosis}");

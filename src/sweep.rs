@@ -8,7 +8,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use tribodem_core::Drive;
-use tribodem_solvers::wear::{CycleRecord, WearProbe};
+use tribodem_solvers::measure::wear::{CycleRecord, WearProbe};
 
 /// Arguments of `tribodem sweep`.
 #[derive(Args, Debug)]

@@ -4,6 +4,9 @@
 //!   contact laws from `tribodem-contact-laws`.
 //! * [`nscd`]: non-smooth contact dynamics of rigid discs (Moreau–Jean, NLGS), LMGC90's
 //!   local laws from `tribodem-contact-laws::impulse`.
+//! * [`shared`]: the systems both solvers run (drives, neighbour list, write-back, clock,
+//!   health checks, recording).
+//! * [`measure`]: measurement systems (Hertz probe, wear, indentation).
 //! * [`timestep`]: critical time-step estimates (SPEC.md EX-2, EX-5).
 
 #![allow(
@@ -12,11 +15,10 @@
 )]
 
 pub mod explicit;
-pub mod hertz_probe;
-pub mod indentation;
+pub mod measure;
 pub mod nscd;
+pub mod shared;
 pub mod timestep;
-pub mod wear;
 
 pub use explicit::add_explicit_solver;
 pub use nscd::add_nscd_solver;

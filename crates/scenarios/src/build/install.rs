@@ -13,7 +13,7 @@ use bevy_ecs::schedule::LogLevel;
 use tribodem_core::health::EnergyWatch;
 use tribodem_core::*;
 use tribodem_geometry::{NeighbourList, NeighbourSettings, Vector};
-use tribodem_solvers::explicit::RunPlan;
+use tribodem_solvers::shared::RunPlan;
 
 /// A world holding the planned run, and its step schedule with the solver's and the
 /// measurements' systems (not yet initialised).
@@ -60,7 +60,7 @@ pub(crate) fn install(
     world.insert_resource(EnergyLedger::default());
     world.insert_resource(health);
     world.insert_resource(EnergyWatch::default());
-    world.insert_resource(tribodem_solvers::explicit::StepFlags::default());
+    world.insert_resource(tribodem_solvers::shared::StepFlags::default());
     world.insert_resource(Halt::default());
     world.insert_resource(stages);
     world.insert_resource(RunPlan { total_steps });

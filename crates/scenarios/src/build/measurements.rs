@@ -9,9 +9,9 @@ use crate::error::ScenarioError;
 use crate::spec::*;
 use bevy_ecs::prelude::*;
 use tribodem_core::{Drive, StepSystems};
-use tribodem_solvers::hertz_probe::{record_hertz_predictions, HertzProbe, HertzProbes};
-use tribodem_solvers::indentation::{measure_indentation, IndentationProbe};
-use tribodem_solvers::wear::{measure_wear, WearProbe};
+use tribodem_solvers::measure::hertz_probe::{record_hertz_predictions, HertzProbe, HertzProbes};
+use tribodem_solvers::measure::indentation::{measure_indentation, IndentationProbe};
+use tribodem_solvers::measure::wear::{measure_wear, WearProbe};
 
 /// The checked measurements of a scenario, ready to install.
 pub(crate) struct Measurements {

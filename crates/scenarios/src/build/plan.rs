@@ -14,8 +14,8 @@ use crate::spec::*;
 use tribodem_contact_laws::LawRegistry;
 use tribodem_core::{MaterialTable, PairTable, ParticleShape};
 use tribodem_geometry::Vector;
-use tribodem_solvers::explicit::StagePlan;
 use tribodem_solvers::nscd::NscdLawTable;
+use tribodem_solvers::shared::StagePlan;
 
 /// A checked scenario's run, before a world exists.
 pub(crate) struct Plan {

@@ -3,7 +3,7 @@
 use super::context::Ctx;
 use crate::error::ScenarioError;
 use crate::spec::Scenario;
-use tribodem_solvers::explicit::{StageChange, StagePlan};
+use tribodem_solvers::shared::{StageChange, StagePlan};
 
 /// The stages in order with their first steps, and every drive change, whose target must be
 /// a body or a wall; the total number of steps of all stages is returned beside it.

@@ -1,8 +1,8 @@
 //! Velocity Verlet for discs and spheres on the solver arrays, with local and viscous
 //! damping; and the synchronisation of the arrays with the components.
 
-use super::drives::drive_velocity;
-use super::{parallel, SERIAL_BELOW};
+use super::parallel;
+use crate::shared::{outside_domain, StepFlags};
 use bevy_ecs::prelude::*;
 use tribodem_core::*;
 use tribodem_geometry::neighbour::moved_beyond;
@@ -17,113 +17,6 @@ use tribodem_geometry::Vector;
 /// threads' last items short.
 pub(crate) fn chunk(n: usize) -> usize {
     (n / 20).clamp(256, 1024)
-}
-
-type Synced<'a> = (
-    &'a ParticleId,
-    &'a Position,
-    &'a Velocity,
-    &'a Angle,
-    &'a AngularVelocity,
-    &'a Radius,
-    &'a Mass,
-    &'a MomentOfInertia,
-    &'a MaterialIndex,
-    &'a Motion,
-    Option<&'a Drive>,
-);
-
-/// The state a user system may edit between steps. Angle, inertia, material, force, torque
-/// and drives are set-up data or solver output; editing them mid-run needs a stage change
-/// (or a matching edit of one of these). Watching fewer components keeps the scan cheap.
-type AnyChange = Or<(
-    Changed<Position>,
-    Changed<Velocity>,
-    Changed<AngularVelocity>,
-    Changed<Motion>,
-    Changed<Radius>,
-    Changed<Mass>,
-)>;
-
-/// Gather into the arrays the particles whose components someone changed since the last step
-/// (all of them at the first step). The solver's own write-back bypasses change detection,
-/// so this sees only edits by user systems, stage changes and set-up. The scan for changes
-/// runs in parallel; the (rare) changed particles are then copied in id order. Inside a
-/// `run` with only the built-in systems ([`ComponentSync`]) no one can edit, and the scan is
-/// skipped.
-///
-/// An edit is work done by an outside agent: its change of kinetic energy and of gravity's
-/// potential energy is booked as external work, so the energy budget still balances.
-pub fn sync_into_store(
-    config: Res<IntegratorConfig>,
-    sync: Option<Res<ComponentSync>>,
-    mut ledger: ResMut<EnergyLedger>,
-    mut store: ResMut<ParticleStore>,
-    all: Query<&ParticleId>,
-    changed: Query<(Entity, &ParticleId), AnyChange>,
-    data: Query<Synced>,
-) {
-    let n = all.iter().len();
-    let first_gather = store.len() != n;
-    if first_gather {
-        // allocated together, not each in a mapping of its own: see `placement`
-        tribodem_core::placement::in_heap(|| store.resize(n));
-    } else if sync.is_some_and(|s| !s.this_step) {
-        // inside a run with only the built-in systems: nobody can have edited a particle
-        return;
-    }
-    // changes are rare (all particles only at the first step): one lock per changed particle
-    let found = std::sync::Mutex::new(Vec::new());
-    let push = |(e, id): (Entity, &ParticleId)| {
-        found
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .push((id.0, e));
-    };
-    if n < SERIAL_BELOW {
-        changed.iter().for_each(push);
-    } else {
-        changed.par_iter().for_each(push);
-    }
-    let mut found = found.into_inner().unwrap_or_else(|p| p.into_inner());
-    found.sort_unstable_by_key(|(id, _)| *id);
-    found.dedup_by_key(|(id, _)| *id);
-    let s = &mut *store;
-    for (_, e) in found {
-        let Ok((id, x, v, a, w, r, m, inertia, mat, motion, drive)) = data.get(e) else {
-            continue;
-        };
-        let i = id.0 as usize;
-        if !first_gather && s.motion[i].is_free() && motion.is_free() {
-            let kinetic =
-                |m: f64, i: f64, v: Vector, w: f64| 0.5 * m * v.length_squared() + 0.5 * i * w * w;
-            ledger.external_work += kinetic(m.0, inertia.0, v.0, w.0)
-                - kinetic(
-                    s.mass[i],
-                    s.inertia[i],
-                    s.velocity[i],
-                    s.angular_velocity[i],
-                )
-                - m.0 * config.gravity.dot(x.0 - s.position[i]);
-        }
-        s.position[i] = x.0;
-        s.velocity[i] = v.0;
-        s.angle[i] = a.0;
-        s.angular_velocity[i] = w.0;
-        s.radius[i] = r.0;
-        s.mass[i] = m.0;
-        s.inertia[i] = inertia.0;
-        s.material[i] = mat.0;
-        s.set_motion(i, *motion);
-        let applied = match drive {
-            Some(Drive::Force { force }) => *force,
-            // the spring's force is a function of the state, set with the drift
-            // (`move_kinematic_bodies`); an edit or a stage change keeps it
-            Some(Drive::Spring { .. }) => s.applied(i),
-            _ => Vector::ZERO,
-        };
-        s.set_applied(i, applied);
-    }
 }
 
 /// First half: v ← v + F/m·h/2 and x ← x + v·h for free particles; prescribed particles move
@@ -277,105 +170,6 @@ struct DriftResult {
     moved: bool,
 }
 
-/// Kinematically driven rigid bodies take their drive's velocity for this step (their work on
-/// the particles is booked in `measure_reactions`, once the new reaction is known).
-#[expect(
-    clippy::type_complexity,
-    reason = "a system's queries over bodies and walls"
-)]
-pub fn move_kinematic_bodies(
-    config: Res<IntegratorConfig>,
-    clock: Res<SimulationClock>,
-    plan: Option<Res<super::drives::StagePlan>>,
-    nscd: Option<Res<crate::nscd::NscdConfig>>,
-    mut store: ResMut<ParticleStore>,
-    mut contacts: ResMut<ContactStore>,
-    mut bodies: Query<
-        (
-            &ParticleId,
-            &RigidBody,
-            &Drive,
-            &mut DriveStart,
-            &Reaction,
-            Option<&SpringAnchor>,
-        ),
-        With<RigidBody>,
-    >,
-) {
-    let h = config.dt;
-    for (id, body, drive, mut start, reaction, anchor) in &mut bodies {
-        let i = id.0 as usize;
-        // the position before this step's drift (the first half already moved prescribed bodies)
-        let before = match store.motion[i] {
-            Motion::Prescribed => store.position[i] - store.velocity[i] * h,
-            _ => store.position[i],
-        };
-        let velocity = drive_velocity(drive, &start, before, reaction.0, clock.time, h);
-        super::drives::advance_servo_integral(drive, &mut start, reaction.0, clock.time, h);
-        match velocity {
-            Some(velocity) => {
-                let angular_velocity = match drive {
-                    Drive::Velocity {
-                        angular_velocity, ..
-                    } => *angular_velocity,
-                    _ => 0.0,
-                };
-                store.set_motion(i, Motion::Prescribed);
-                store.velocity[i] = velocity;
-                store.angular_velocity[i] = angular_velocity;
-                store.position[i] = before + velocity * h;
-                // moved after the first half-kick's skin test: the list tests again
-                contacts.drift_moved = None;
-            }
-            None => {
-                if !store.motion[i].is_free() {
-                    // switched from kinematic to free: integrated from the next step on
-                    store.set_motion(i, Motion::Free);
-                }
-                let applied = match (drive, anchor, plan.as_deref()) {
-                    (Drive::Force { force }, ..) => *force,
-                    (
-                        Drive::Spring {
-                            stiffness, damping, ..
-                        },
-                        Some(anchor),
-                        Some(plan),
-                    ) => {
-                        // the explicit solver has drifted to the end of the step: the force
-                        // there; NSCD has not started it: the force at t + (1 − θ) h, at the
-                        // configuration it detects contacts in, q + (1 − θ) h v
-                        let (x, v) = (store.position[i], store.velocity[i]);
-                        let (at, lead) = match nscd.as_deref() {
-                            Some(c) => (clock.step, (1.0 - c.theta) * h),
-                            None => (clock.step + 1, 0.0),
-                        };
-                        let (xa, va) =
-                            super::drives::spring_anchor(plan, &body.name, anchor, at, h);
-                        (xa + va * lead - x - v * lead) * *stiffness - (v - va) * *damping
-                    }
-                    _ => Vector::ZERO,
-                };
-                store.set_applied(i, applied);
-            }
-        }
-    }
-}
-
-/// Walls move with their drive's velocity (work booked in `measure_reactions`).
-pub fn move_walls(
-    config: Res<IntegratorConfig>,
-    clock: Res<SimulationClock>,
-    mut walls: Query<(&mut Wall, &Drive, &DriveStart, &Reaction)>,
-) {
-    let h = config.dt;
-    for (mut wall, drive, start, reaction) in &mut walls {
-        let v = drive_velocity(drive, start, wall.displacement, reaction.0, clock.time, h)
-            .unwrap_or(Vector::ZERO);
-        wall.velocity = v;
-        wall.displacement += v * h;
-    }
-}
-
 /// Cundall local damping: each component of F is reduced by α|F_k| against v_k (PFC).
 #[inline]
 fn local_damping(force: Vector, velocity: Vector, alpha: f64) -> Vector {
@@ -387,23 +181,6 @@ fn local_damping(force: Vector, velocity: Vector, alpha: f64) -> Vector {
         }
     };
     Vector::new(c(force.x, velocity.x), c(force.y, velocity.y))
-}
-
-/// First particle (in id order) found non-finite or outside the domain by the second
-/// half-kick; read by the health check.
-#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
-pub struct StepFlags {
-    /// First particle with a non-finite position, velocity or force.
-    pub first_non_finite: Option<usize>,
-    /// First particle outside the domain.
-    pub first_escaped: Option<usize>,
-}
-
-/// Whether position x (m) lies outside the health check's domain, lower corner `lo`, upper
-/// corner `hi` (m); a NaN position does not (the non-finite flag takes it).
-#[inline]
-pub fn outside_domain(x: Vector, lo: Vector, hi: Vector) -> bool {
-    x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y
 }
 
 #[derive(Clone, Copy, Default)]
@@ -606,65 +383,6 @@ pub fn integrate_second_half(
     ledger.local_damping += dissipated;
     *flags = step_flags;
 }
-
-/// Write the arrays back to the components (in parallel; no change ticks, so that
-/// `sync_into_store` sees only other writers): the rigid bodies every step, the particles
-/// when [`ComponentSync`] asks for it or a particle frame is recorded at the end of the step.
-pub fn write_back_components(
-    store: Res<ParticleStore>,
-    sync: Option<Res<ComponentSync>>,
-    clock: Res<SimulationClock>,
-    plan: Option<Res<super::RunPlan>>,
-    recorder: Option<Res<Recorder>>,
-    mut bodies: Query<WriteBack, With<RigidBody>>,
-    mut particles: Query<WriteBack, Without<RigidBody>>,
-) {
-    let s = &*store;
-    let write = |(id, mut x, mut v, mut a, mut w, mut motion): WriteBackItem| {
-        let i = id.0 as usize;
-        x.bypass_change_detection().0 = s.position[i];
-        v.bypass_change_detection().0 = s.velocity[i];
-        a.bypass_change_detection().0 = s.angle[i];
-        w.bypass_change_detection().0 = s.angular_velocity[i];
-        *motion.bypass_change_detection() = s.motion[i];
-    };
-    bodies.iter_mut().for_each(write);
-    // the step the record system is about to write (the clock advances in between)
-    let next = clock.step + 1;
-    let frame_due = recorder.is_some_and(|r| {
-        r.writer.is_some()
-            && (next.is_multiple_of(r.state_interval.max(1))
-                || plan.is_some_and(|p| next == p.total_steps))
-    });
-    if !(frame_due || sync.is_none_or(|s| s.this_step)) {
-        return;
-    }
-    // bevy's task pool wakes up for a parallel pass at a cost that a few thousand particles
-    // do not repay (a 1,022-disc run was 20 % slower on two threads than on one)
-    if s.len() < SERIAL_BELOW {
-        particles.iter_mut().for_each(write);
-    } else {
-        particles.par_iter_mut().for_each(write);
-    }
-}
-
-type WriteBack = (
-    &'static ParticleId,
-    &'static mut Position,
-    &'static mut Velocity,
-    &'static mut Angle,
-    &'static mut AngularVelocity,
-    &'static mut Motion,
-);
-
-type WriteBackItem<'a> = (
-    &'a ParticleId,
-    Mut<'a, Position>,
-    Mut<'a, Velocity>,
-    Mut<'a, Angle>,
-    Mut<'a, AngularVelocity>,
-    Mut<'a, Motion>,
-);
 
 #[cfg(test)]
 mod tests {

@@ -126,7 +126,7 @@ impl NscdLawTable {
 
 /// Add the NSCD solver's systems to a step schedule (in place of the explicit solver's).
 pub fn add_nscd_solver(schedule: &mut Schedule) {
-    use crate::explicit::systems as shared;
+    use crate::shared;
     schedule.add_systems(
         (shared::apply_stage_changes, shared::sync_into_store)
             .chain()

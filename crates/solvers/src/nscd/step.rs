@@ -3,8 +3,8 @@
 use super::dump::{write_if_wanted, NscdDump};
 use super::nlgs::{self, Contact, Increments, Inverse, NlgsReport, NO_BODY};
 use super::{NscdConfig, NscdLawTable};
-use crate::explicit::systems::incoming_contact_force;
-use crate::explicit::{outside_domain, StepFlags};
+use crate::shared::incoming_contact_force;
+use crate::shared::{outside_domain, StepFlags};
 use bevy_ecs::prelude::*;
 use tribodem_contact_laws::{ContactHistory, ImpulseLaw, Local, LocalStatus};
 use tribodem_core::*;

@@ -89,7 +89,7 @@ pub fn measure_indentation(
     clock: Res<SimulationClock>,
     store: Res<ParticleStore>,
     contacts: Res<ContactStore>,
-    plan: Res<crate::explicit::RunPlan>,
+    plan: Res<crate::shared::RunPlan>,
     mut probe: ResMut<IndentationProbe>,
     mut recorder: ResMut<Recorder>,
     bodies: Query<(&RigidBody, &ParticleId, &Position, &Velocity, &Reaction)>,

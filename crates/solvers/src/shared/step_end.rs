@@ -1,9 +1,9 @@
 //! End of step: clock and health checks.
 
-use super::integrate::StepFlags;
 use bevy_ecs::prelude::*;
 use tribodem_core::health::EnergyWatch;
 use tribodem_core::*;
+use tribodem_geometry::Vector;
 
 /// Advance the clock; time = steps × h, so it does not accumulate rounding.
 pub fn advance_clock(config: Res<IntegratorConfig>, mut clock: ResMut<SimulationClock>) {
@@ -78,4 +78,21 @@ pub fn check_health(
     if !above {
         halt.last_good_step = clock.step;
     }
+}
+
+/// First particle (in id order) found non-finite or outside the domain by the second
+/// half-kick; read by the health check.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepFlags {
+    /// First particle with a non-finite position, velocity or force.
+    pub first_non_finite: Option<usize>,
+    /// First particle outside the domain.
+    pub first_escaped: Option<usize>,
+}
+
+/// Whether position x (m) lies outside the health check's domain, lower corner `lo`, upper
+/// corner `hi` (m); a NaN position does not (the non-finite flag takes it).
+#[inline]
+pub fn outside_domain(x: Vector, lo: Vector, hi: Vector) -> bool {
+    x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y
 }
