@@ -213,19 +213,7 @@ pub fn first_channel_difference(
 /// The scenario a recording embeds: its text, where it came from, and the step override
 /// the run had (`--steps`).
 pub fn embedded_scenario(rec: &Recording) -> Result<(&str, String, Option<u64>)> {
-    let Some(text) = rec.metadata.get("scenario") else {
-        bail!("the recording has no embedded scenario (metadata record `tribodem`)");
-    };
-    let source = rec
-        .metadata
-        .get("scenario_source")
-        .cloned()
-        .unwrap_or_default();
-    let steps = rec
-        .metadata
-        .get("steps")
-        .and_then(|s| s.parse::<u64>().ok());
-    Ok((text, source, steps))
+    Ok(tribodem_scenarios::restart::embedded_scenario(rec)?)
 }
 
 fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {

@@ -7,9 +7,8 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use tribodem_core::{EnergyLedger, Position, Reaction, Recorder, RigidBody, RunOutcome};
-use tribodem_io::{RecordingMetadata, RecordingWriter, WriterOptions};
-use tribodem_scenarios::{BuildOptions, Experiment, Scenario};
+use tribodem_core::{EnergyLedger, Position, Reaction, RigidBody, RunOutcome};
+use tribodem_scenarios::{Experiment, Scenario};
 
 /// Arguments of `tribodem run`.
 #[derive(Args, Debug)]
@@ -310,47 +309,10 @@ pub fn prepare(
     steps: Option<u64>,
     out: Option<&Path>,
 ) -> Result<(Scenario, Experiment)> {
-    let scenario = tribodem_scenarios::parse(text, source)?;
-    let recorder = match out {
-        Some(path) => {
-            let meta = RecordingMetadata {
-                scenario: text.to_owned(),
-                scenario_source: source.to_owned(),
-                tool_version: env!("CARGO_PKG_VERSION").to_owned(),
-                seed: scenario.seed,
-                extra: [(
-                    "steps".to_string(),
-                    steps.map_or("scenario".into(), |s| s.to_string()),
-                )]
-                .into(),
-            };
-            let writer = RecordingWriter::create(path, &meta, WriterOptions::default())?;
-            Some({
-                let mut r = Recorder::new(writer, scenario.recording.state_interval);
-                let interval = scenario.recording.state_interval.max(1);
-                r.restart_interval = scenario
-                    .recording
-                    .restart_interval
-                    .unwrap_or(10 * interval)
-                    .max(interval);
-                r
-            })
-        }
-        None => None,
-    };
-    let experiment = tribodem_scenarios::build(
-        &scenario,
-        BuildOptions {
-            file: source.to_owned(),
-            registry: None,
-            threads,
-            recorder,
-            steps,
-            ..Default::default()
-        },
-    )?;
-    tribodem_core::placement::release_free_memory();
-    Ok((scenario, experiment))
+    let version = env!("CARGO_PKG_VERSION");
+    Ok(tribodem_scenarios::prepare(
+        text, source, threads, steps, out, version,
+    )?)
 }
 
 pub fn run(args: RunArgs) -> Result<ExitCode> {

@@ -39,6 +39,22 @@ pub enum ScenarioError {
         /// What is wrong and what would be valid.
         message: String,
     },
+    /// A recording that a run cannot be restarted from, or its output that cannot be
+    /// written: what it lacks.
+    #[error("{message}")]
+    Recording {
+        /// What is missing or does not match.
+        message: String,
+    },
+}
+
+impl ScenarioError {
+    /// A [`ScenarioError::Recording`] with this message.
+    pub fn recording(message: impl Into<String>) -> Self {
+        Self::Recording {
+            message: message.into(),
+        }
+    }
 }
 
 /// The field name closest before (line, column) in the text: the last `name:` seen.

@@ -14,10 +14,13 @@ pub mod error;
 pub mod generators;
 pub mod limits;
 pub mod packing;
+mod prepare;
+pub mod restart;
 pub mod spec;
 
 pub use build::{build, BuildInfo, BuildOptions, Experiment};
 pub use error::ScenarioError;
+pub use prepare::prepare;
 pub use spec::*;
 
 /// Bundled scenarios by name.
