@@ -1,13 +1,13 @@
-//! Where glibc's allocator puts the large arrays. Two settings, both measured on the
-//! 20,000-disc benchmark (2 threads):
+//! Where glibc's allocator puts the large arrays. Two settings (their measurements:
+//! BENCHMARKS.md, "Thresholds"):
 //!
 //! - By default glibc raises its mmap threshold each time a large block is freed, so after
 //!   the first neighbour-list rebuild the list's arrays are allocated in the brk heap, which
-//!   then fragments: 29,050 KiB peak instead of 23,400 KiB. [`fix_mmap_threshold`] keeps every
+//!   then fragments. [`fix_mmap_threshold`] keeps every
 //!   block of [`MMAP_THRESHOLD`] or more in a mapping of its own, returned on free.
 //! - But a block in a mapping of its own starts at the same offset in its page as every
 //!   other. The two dozen per-particle arrays, read together at the same index, then fall
-//!   into the same L1 cache sets: 18.6 M particle-steps/s instead of 20.4 M. [`in_heap`]
+//!   into the same L1 cache sets. [`in_heap`]
 //!   allocates them together in the heap, staggered; they live for the whole run, so they
 //!   do not fragment it.
 //!

@@ -79,9 +79,8 @@ struct CellGrid {
     size: f64,
     /// Largest radius among the ordinary grains (m).
     ordinary: f64,
-    /// The radii (m) `ordinary` was found from: it is found again only when they change. (It
-    /// takes a serial median of every radius: found at every rebuild, it made the rebuilds
-    /// of the 20,000-disc bench 3–6 % slower, alternate rebuilds of one run.)
+    /// The radii (m) `ordinary` was found from: it is found again only when they change (it
+    /// takes a serial median of every radius, too slow for every rebuild).
     radii_seen: Vec<f64>,
     nx: usize,
     ny: usize,

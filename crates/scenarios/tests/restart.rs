@@ -41,12 +41,15 @@ fn a_restart_from_a_full_state_frame_ends_bit_identical_to_the_run() {
     e.simulation.finish_recording().unwrap();
     let (a, b) = (frames(&original), frames(&restarted));
     let last = |f: &[ParticleFrame]| f.last().map(|f| (f.step, f.rows.clone())).unwrap();
-    let bits = |rows: Vec<[f64; 13]>| -> Vec<u64> {
-        rows.iter().flatten().map(|x| x.to_bits()).collect()
-    };
+    let bits =
+        |rows: Vec<[f64; 13]>| -> Vec<u64> { rows.iter().flatten().map(|x| x.to_bits()).collect() };
     let ((sa, ra), (sb, rb)) = (last(&a), last(&b));
     assert_eq!((sa, sb), (1500, 1500));
-    assert_eq!(bits(ra), bits(rb), "the restarted run ends in the run's state");
+    assert_eq!(
+        bits(ra),
+        bits(rb),
+        "the restarted run ends in the run's state"
+    );
     // a step before the first full state is refused, saying where the full states are
     let err = restart(&rec, 1_000_000, &dir.join("x.mcap"), 1, "test").err();
     assert!(err.is_some_and(|e| e.to_string().contains("1500 steps")));

@@ -175,8 +175,8 @@ pub fn particle_contact_forces(
             // three copies of the loop: with one built-in law it is called directly, so that
             // its response stays in registers (through the general `respond`, which may call
             // a user law's trait object, it went through memory); `gran/hooke/history` has a
-            // response of its own, without the other models' terms (the kernel 8–9 % faster
-            // on the bench, 1 and 2 threads, alternate steps of one run; same bits)
+            // response of its own, without the other models' terms (same bits; BENCHMARKS.md,
+            // "Thresholds")
             let pairs = match (hooke, builtin) {
                 (Some((law, range)), _) => contact_kernel(
                     &input,

@@ -11,10 +11,8 @@ use tribodem_geometry::Vector;
 
 /// Particles per work item of the half-kicks, for `n` particles: n / 20 within [256, 1,024].
 /// It depends on n alone, so the sums do not depend on the thread count. Each item costs a
-/// hand-out (an atomic word both threads take items from, two locks): on the 20,000-disc
-/// bench, two threads, steps with items of 1,024 were 1.5 % faster than steps with items of
-/// 256, and items of 64 5.5 % slower (alternate steps of one run). About 20 items keep the
-/// threads' last items short.
+/// hand-out (an atomic word both threads take items from, two locks), so items are large;
+/// about 20 of them keep the threads' last items short (BENCHMARKS.md, "Thresholds").
 pub(crate) fn chunk(n: usize) -> usize {
     (n / 20).clamp(256, 1024)
 }
@@ -95,8 +93,8 @@ struct DriftInputs<'a> {
 /// step's total in, zero out (this step's sums start from it).
 ///
 /// Each particle's state is read into locals and stored once at the end: updated in place,
-/// each stored value was loaded again (the velocity for the drift, the position for the skin
-/// test), and the pass ran 6–10 % slower (alternate steps of one bench run, 1 and 2 threads).
+/// each stored value would be loaded again (the velocity for the drift, the position for the
+/// skin test).
 #[expect(
     clippy::too_many_arguments,
     reason = "a pure kernel over the plain arrays of one half-kick"

@@ -21,14 +21,13 @@ pub use step_end::{advance_clock, check_health, outside_domain, StepFlags};
 pub use store::{sync_into_store, write_back_components};
 
 /// Below this many particles the passes over the particle components run on one thread:
-/// bevy's task pool wakes up at a cost that a few thousand particles do not repay (a 1,022-disc
-/// settling run was 20 % slower on two threads than on one).
+/// bevy's task pool wakes up at a cost that a few thousand particles do not repay
+/// (BENCHMARKS.md, "Thresholds").
 pub(crate) const SERIAL_BELOW: usize = 8192;
 
 /// Below this many particles (or bonds, or wall candidates) a per-step loop of the solver runs
-/// on one thread: waking a second one costs more than it saves (the 1,022-disc, 2,864-bond
-/// reduced wear case was 10 % slower on two threads than on one), while from a few thousand
-/// on it pays (5,000 settling discs: 15.7 M particle-steps/s on two threads, 11.8 M on one).
+/// on one thread: waking a second one costs more than it saves, while from a few thousand on
+/// it pays (BENCHMARKS.md, "Thresholds").
 const PARALLEL_FROM: usize = 4096;
 
 /// Whether a per-step loop over `count` elements runs on more than one thread (see
@@ -44,9 +43,7 @@ pub(crate) fn parallel(count: usize) -> bool {
 ///
 /// The loops also set `with_max_len(1)`, so that rayon splits them down to single work items:
 /// otherwise the thread that starts a loop keeps its last quarter of the items as one job,
-/// which the other thread cannot take a piece of when it runs out (on two threads, 20,000
-/// settling discs, the second thread was idle in 44 % of its samples over the first 8,000
-/// steps; with single items, 24 %).
+/// which the other thread cannot take a piece of when it runs out.
 pub(crate) fn min_split(count: usize) -> usize {
     if count < PARALLEL_FROM {
         usize::MAX

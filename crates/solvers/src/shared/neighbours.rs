@@ -50,8 +50,8 @@ fn wall_gap(shape: &WallShape, x: Vector, r: f64) -> f64 {
 /// carrying history over.
 ///
 /// The search runs in the particle list's blocks on the pool's threads (every particle
-/// against every wall: a serial pass took 0.2 ms a rebuild in the 20,000-disc bench); the
-/// blocks' candidates are joined in particle order.
+/// against every wall is a pass of its own size; BENCHMARKS.md, "Thresholds"); the blocks'
+/// candidates are joined in particle order, so they do not depend on the thread count.
 pub fn rebuild_wall_candidates(store: &ParticleStore, walls: &mut WallStore, search_gap: f64) {
     const BLOCK: usize = tribodem_geometry::neighbour::BUILD_BLOCK;
     let shapes = &walls.shapes;

@@ -146,7 +146,7 @@ pub fn write_back_components(
         return;
     }
     // bevy's task pool wakes up for a parallel pass at a cost that a few thousand particles
-    // do not repay (a 1,022-disc run was 20 % slower on two threads than on one)
+    // do not repay (`SERIAL_BELOW`)
     if s.len() < SERIAL_BELOW {
         particles.iter_mut().for_each(write);
     } else {
