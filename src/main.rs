@@ -44,7 +44,7 @@ enum Command {
     /// adhesion W (J/m²) a bead of radius R measures on it (MoS2 study Eq. 1, Derjaguin):
     /// W = N_c F_c / (2π R), N_c = 2√(2(R + d/2) d_w)/d discs within d_w.
     Cohesion(analytics::CohesionArgs),
-    /// Run the validation suite (SPEC.md cases) and print expected vs obtained.
+    /// Run the validation suite (docs/VALIDATION.md cases) and print expected vs obtained.
     Validate(analytics::ValidateArgs),
     /// Calibrate a bonded material's micro-parameters by virtual tests (L27 design,
     /// Pearson table, regression, inverse solve, fine-tuning); resumable.

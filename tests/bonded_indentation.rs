@@ -1,9 +1,9 @@
 //! DEM indentation of a bonded coating by a rigid cylinder with the Hertz analytics beside
 //! it (`scenarios/bonded/indentation.ron`): both are recorded, and the contact half-width
 //! the particles carry agrees with Hertz's line-contact b = √(4P'R/(πE*)) to within one
-//! top-coat particle spacing (SPEC.md §3.2: for a 2D line contact check b, not δ). And on a
+//! top-coat particle spacing (docs/VALIDATION.md §3.2: for a 2D line contact check b, not δ). And on a
 //! regular bonded lattice whose elastic constants are known (`scenarios/bonded/hertz-line.ron`,
-//! SPEC.md BPM-5), the DEM's half-width and peak pressure, recorded beside Hertz's, agree
+//! docs/VALIDATION.md BPM-5), the DEM's half-width and peak pressure, recorded beside Hertz's, agree
 //! with Hertz to a few per cent and converge to it as the lattice is refined.
 
 mod common;
@@ -90,7 +90,7 @@ fn last_message(path: &std::path::Path, topic: &str) -> serde_json::Value {
 }
 
 /// The DEM's contact on `/hertz/indenter` of a run of `scenario` against Hertz's for the
-/// load it measures: b = √(4P'R/(πE*)), p0 = 2P'/(πb) (SPEC.md HZ-5, Johnson ch. 4), with
+/// load it measures: b = √(4P'R/(πE*)), p0 = 2P'/(πb) (docs/VALIDATION.md HZ-5, Johnson ch. 4), with
 /// E* = E_2D/t = √3 Kn/t = 173.2 GPa, ν = 0 (BPM-5, Kn = Ks).
 struct LineErrors {
     /// Relative error of the fitted half-width (`measured_contact_radius`).
@@ -157,7 +157,7 @@ fn hertz_line_errors(scenario: &std::path::Path, out: &std::path::Path) -> LineE
 /// within 3 % (measured −2.39 %, +1.57 %). Twice as fine: fitted b and p0 within 1.5 %
 /// (−0.71 %, +1.08 %); the fit-free b and p0 closer to Hertz by at least a third (−1.26 %,
 /// +0.84 %: first order in s, as a surface sampled at spacing s is), and their first-order
-/// Richardson extrapolation to s → 0, 2 e(s/2) − e(s), within SPEC.md's DEM tolerance of
+/// Richardson extrapolation to s → 0, 2 e(s/2) − e(s), within docs/VALIDATION.md's DEM tolerance of
 /// 0.5 % (HZ-2; measured −0.13 %, +0.11 %). A lattice three times as fine gives −0.93 % and
 /// +0.67 % (README).
 #[test]

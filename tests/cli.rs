@@ -31,7 +31,7 @@ fn hertz_wc_on_lzo(name: &str, extra: &[&str]) -> serde_json::Value {
     json(&out)
 }
 
-/// `tribodem hertz` reproduces SPEC.md HZ-2…HZ-4 at 25 N (WC on LZO, R = 0.15 mm).
+/// `tribodem hertz` reproduces docs/VALIDATION.md HZ-2…HZ-4 at 25 N (WC on LZO, R = 0.15 mm).
 #[test]
 fn analytic_hertz_command_point_contact() {
     let v = hertz_wc_on_lzo("hertz", &["--load", "25", "--kic", "1.6e6"]);
@@ -46,7 +46,7 @@ fn analytic_hertz_command_point_contact() {
     assert!(v["cone_crack_length"].as_f64().unwrap() > 0.0);
 }
 
-/// `--line`: SPEC.md HZ-5, P' = 5 N/mm → b = 2.571 µm, p0 = 1.238 GPa.
+/// `--line`: docs/VALIDATION.md HZ-5, P' = 5 N/mm → b = 2.571 µm, p0 = 1.238 GPa.
 #[test]
 fn analytic_hertz_command_line_contact() {
     let v = hertz_wc_on_lzo(
@@ -93,7 +93,7 @@ fn validate_command_writes_the_table_and_json() {
         assert!(c["passed"].as_bool().unwrap());
         assert!(c["expected"].is_number() && c["got"].is_number() && c["tolerance"].is_object());
     }
-    // every SPEC.md case is supported now: none is listed as unsupported
+    // every docs/VALIDATION.md case is supported now: none is listed as unsupported
     let o = tribodem(&["validate", "--only", "AD"]);
     assert!(o.status.success());
     assert!(

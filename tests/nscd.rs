@@ -1,7 +1,7 @@
 //! The NSCD solver end to end: a small columnar coating under a rigid bead (the MoS2 study's
 //! experiment, section 4, at a size a test can run), the adhesive force against the
 //! bead–coating cohesion, solver/law mismatches refused at load, determinism across threads.
-//! The SPEC.md NS cases are in tests/validation.rs.
+//! The docs/VALIDATION.md NS cases are in tests/validation.rs.
 
 mod common;
 use common::*;

@@ -1,4 +1,4 @@
-//! SPEC.md cases as tests, one per id (expected values, sources and tolerances are in
+//! docs/VALIDATION.md cases as tests, one per id (expected values, sources and tolerances are in
 //! `crates/validation`).
 
 fn assert_case(id: &str) {

@@ -96,7 +96,7 @@ fn issue_wear_cycle_reports_friction_cracks_debris_and_hertz_depth() {
 
 /// The loaded check's depths, below the original surface and below the ball's lowest point,
 /// lie within a coating particle diameter (the largest LZO disc: 2 × 10 µm) of Hertz's
-/// 0.786 b at the load the ball held (SPEC.md HZ-5; Johnson 1985, ch. 4).
+/// 0.786 b at the load the ball held (docs/VALIDATION.md HZ-5; Johnson 1985, ch. 4).
 fn assert_hertz_depth(loaded: &serde_json::Value, label: &str) {
     let get = |k: &str| loaded[k].as_f64().unwrap_or(f64::NAN);
     let hertz = get("hertz_shear_depth");

@@ -103,7 +103,7 @@ pub struct MacroTargets {
     pub fracture_toughness: Option<f64>,
 }
 
-/// How 2D (disc) results are read as material constants (SPEC.md §3.5).
+/// How 2D (disc) results are read as material constants (docs/VALIDATION.md §3.5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlaneReading {

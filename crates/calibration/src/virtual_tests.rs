@@ -1,4 +1,4 @@
-//! The virtual tests of the TBC study (section 2.1, Fig. 1; SPEC.md §3.5): uniaxial
+//! The virtual tests of the TBC study (section 2.1, Fig. 1; docs/VALIDATION.md §3.5): uniaxial
 //! compression, uniaxial tension, three-point bending, single-edge-notched bending, and
 //! the Brazilian disc. Each builds its specimen, loads it quasi-statically at a constant
 //! platen or loader speed (strain control) until the load has dropped well past its peak,
@@ -163,7 +163,7 @@ impl TestReport {
     }
 }
 
-/// Y(a/W) of the SENB specimen with S/W = 4 (ASTM E399; SPEC.md BPM-9).
+/// Y(a/W) of the SENB specimen with S/W = 4 (ASTM E399; docs/VALIDATION.md BPM-9).
 pub fn senb_y(x: f64) -> f64 {
     (1.99 - x * (1.0 - x) * (2.15 - 3.93 * x + 2.7 * x * x))
         / ((1.0 + 2.0 * x) * (1.0 - x).powf(1.5))
@@ -184,7 +184,7 @@ pub fn brazilian_strength(p: f64, d: f64, t: f64) -> f64 {
     2.0 * p / (std::f64::consts::PI * d * t)
 }
 
-/// (E, ν) read from the 2D model's (E', ν') (SPEC.md §3.5).
+/// (E, ν) read from the 2D model's (E', ν') (docs/VALIDATION.md §3.5).
 pub fn read_plane(e: f64, nu: f64, reading: PlaneReading) -> (f64, f64) {
     match reading {
         PlaneReading::PlaneStress => (e, nu),
@@ -716,13 +716,13 @@ mod tests {
 
     #[test]
     fn bpm8_brazilian_formula() {
-        // SPEC.md BPM-8: D = 50 mm, t = 25 mm, P = 10 kN → σt = 5.0930 MPa (rel 1e-6, ISRM)
+        // docs/VALIDATION.md BPM-8: D = 50 mm, t = 25 mm, P = 10 kN → σt = 5.0930 MPa (rel 1e-6, ISRM)
         assert!((brazilian_strength(10e3, 0.05, 0.025) / 5.0930e6 - 1.0).abs() < 1e-4);
     }
 
     #[test]
     fn bpm9_bending_and_senb_formulas() {
-        // SPEC.md BPM-9 (ASTM E399): S = 40, B = 5, W = 10, a = 5 mm, P = 200 N
+        // docs/VALIDATION.md BPM-9 (ASTM E399): S = 40, B = 5, W = 10, a = 5 mm, P = 200 N
         assert!((flexural_strength(200.0, 0.04, 0.005, 0.010) / 24.0e6 - 1.0).abs() < 1e-9);
         assert!((senb_y(0.5) / 2.5102 - 1.0).abs() < 1e-4);
         let k = senb_toughness(200.0, 0.04, 0.005, 0.010, 0.005);

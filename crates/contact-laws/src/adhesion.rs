@@ -1,7 +1,7 @@
 //! Adhesive contact of a sphere on a flat beyond DMT: the JKR curve (Johnson, Kendall &
 //! Roberts 1971), its pull-off under load and under displacement control found on the curve
 //! itself, the multi-asperity inversion of an AFM pull-off, and Tabor's parameter that tells
-//! which model applies (SPEC.md §3.8, AD-2 … AD-5).
+//! which model applies (docs/VALIDATION.md §3.8, AD-2 … AD-5).
 
 use std::f64::consts::PI;
 

@@ -1,7 +1,7 @@
 //! Bonds between particles: the parallel bond of Potyondy & Cundall (2004) (PFC
 //! `linearpbond`) and the contact bond (PFC `linearcbond`), as pure functions of the bond's
 //! parameters, its state and the relative motion of one step (2D: one normal, one shear and
-//! one bending component; SPEC.md §3.3).
+//! one bending component; docs/VALIDATION.md §3.3).
 //!
 //! Sign conventions: the normal force is positive in tension; increments are those of the
 //! second particle (b) relative to the first (a): Δδn > 0 opens the bond, Δδs is the slip of
@@ -173,7 +173,7 @@ pub fn advance_bond(
 }
 
 /// Peak tensile stress σ̄ = F̄n/Ā + β̄|M̄|R̄/Ī and shear stress τ̄ = |F̄s|/Ā of a parallel bond
-/// (Pa; SPEC.md §3.3).
+/// (Pa; docs/VALIDATION.md §3.3).
 pub fn parallel_bond_stresses(p: &ParallelBond, state: &BondState) -> (f64, f64) {
     let sigma = state.normal_force / p.area
         + p.moment_contribution * state.moment.abs() * p.radius / p.inertia;
@@ -209,7 +209,7 @@ pub fn bond_stiffness(model: &BondModel) -> (f64, f64, f64) {
 
 #[cfg(test)]
 mod tests {
-    //! SPEC.md BPM-1…BPM-4 on the kernel alone (2D, t = 1 m).
+    //! docs/VALIDATION.md BPM-1…BPM-4 on the kernel alone (2D, t = 1 m).
     use super::*;
 
     /// R_A = R_B = 0.5 mm, λ̄ = 1, Ē* = 30 GPa → k̄n = 3e13 Pa/m, k̄s = k̄n/2.5, σ̄c = 50 MPa,
@@ -250,7 +250,7 @@ mod tests {
     #[test]
     fn bpm1_pure_tension_breaks_at_the_tensile_strength() {
         // Expected: F̄n = k̄n Ā Δδn; break at Δδn = σ̄c/k̄n = 1.6667 µm, F = σ̄cĀ = 5.0e4 N
-        // (SPEC.md BPM-1; P&C 2004), elastic rel 1e-9, break within one step.
+        // (docs/VALIDATION.md BPM-1; P&C 2004), elastic rel 1e-9, break within one step.
         let m = spec_bond();
         let d = 1e-9; // m per step
         let (s, _) = load(

@@ -1,7 +1,7 @@
 //! Mappings between a restitution coefficient and the damping of a contact law.
 
 /// Damping ratio ζ of a linear spring–dashpot that gives restitution e:
-/// ζ = −ln e / √(π² + ln² e) (SPEC.md EX-3; valid without tensile clipping).
+/// ζ = −ln e / √(π² + ln² e) (docs/VALIDATION.md EX-3; valid without tensile clipping).
 pub fn lsd_damping_ratio(restitution: f64) -> f64 {
     if restitution <= 0.0 {
         return 1.0;
@@ -11,14 +11,14 @@ pub fn lsd_damping_ratio(restitution: f64) -> f64 {
 }
 
 /// Restitution of a linear spring–dashpot of damping ratio ζ < 1:
-/// e = exp(−π ζ / √(1 − ζ²)) (SPEC.md EX-3).
+/// e = exp(−π ζ / √(1 − ζ²)) (docs/VALIDATION.md EX-3).
 pub fn lsd_restitution(damping_ratio: f64) -> f64 {
     (-std::f64::consts::PI * damping_ratio / (1.0 - damping_ratio * damping_ratio).sqrt()).exp()
 }
 
 /// Thornton et al. (2013) damping factor γ(e) for Hertz contact with viscous damping
 /// F_d = −2 γ √(m* S_n) v_n, S_n = 2 E* √(R* δ), and the total normal force clipped ≥ 0
-/// (the polynomial used by YADE's Chung & Ooi scripts; SPEC.md §3.7, EX-4):
+/// (the polynomial used by YADE's Chung & Ooi scripts; docs/VALIDATION.md §3.7, EX-4):
 /// α = Σ_{i=1}^{10} h_i eⁱ, γ = √(1 / (1 − (1 + e)² exp(α)) − 1).
 pub fn thornton_gamma(restitution: f64) -> f64 {
     const H: [f64; 10] = [
@@ -41,7 +41,7 @@ pub fn thornton_gamma(restitution: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// SPEC.md EX-3: ζ(0.2) = 0.45595, ζ(0.5) = 0.21545, ζ(0.8) = 0.07085, ζ(0.98) = 0.00643.
+    /// docs/VALIDATION.md EX-3: ζ(0.2) = 0.45595, ζ(0.5) = 0.21545, ζ(0.8) = 0.07085, ζ(0.98) = 0.00643.
     #[test]
     fn analytic_lsd_damping_ratio() {
         for (e, z) in [
@@ -55,7 +55,7 @@ mod tests {
         }
     }
 
-    /// SPEC.md EX-4: γ(0.2)=0.66681, γ(0.4)=0.32376, γ(0.6)=0.16511, γ(0.8)=0.06790,
+    /// docs/VALIDATION.md EX-4: γ(0.2)=0.66681, γ(0.4)=0.32376, γ(0.6)=0.16511, γ(0.8)=0.06790,
     /// γ(0.98)=0.00819.
     #[test]
     fn analytic_thornton_gamma() {
@@ -161,7 +161,7 @@ mod exact_tests {
         assert!((hertz_restitution(0.0) - 1.0).abs() < 1e-9);
     }
 
-    /// Where SPEC.md EX-4 confirms Thornton's polynomial (e = 0.2 … 0.8, e_out within 2e-4),
+    /// Where docs/VALIDATION.md EX-4 confirms Thornton's polynomial (e = 0.2 … 0.8, e_out within 2e-4),
     /// the exact mapping agrees with it.
     #[test]
     fn exact_mapping_agrees_with_thornton_where_confirmed() {

@@ -1,4 +1,4 @@
-//! Hertz contact analytics (Johnson, *Contact Mechanics*, 1985, ch. 3–4; SPEC.md §3.1–3.2).
+//! Hertz contact analytics (Johnson, *Contact Mechanics*, 1985, ch. 3–4; docs/VALIDATION.md §3.1–3.2).
 //!
 //! * Point contact (sphere on flat), load P (N):
 //!   a = (3PR*/(4E*))^{1/3}, p0 = 3P/(2πa²), δ = a²/R*, edge tension σ_r = (1 − 2ν)p0/3,
@@ -13,7 +13,7 @@
 //!   c = (χ P / K_IC)^{2/3}.
 //!
 //! E* is the standard 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2: for WC on LZO it gives 144.49 GPa, not
-//! the study's 133.43 GPa, which no standard variant reproduces (SPEC.md HZ-1, §2.5).
+//! the study's 133.43 GPa, which no standard variant reproduces (docs/VALIDATION.md HZ-1, §2.5).
 
 use serde::Serialize;
 
@@ -176,7 +176,7 @@ pub fn analyse(
 
 /// The Hertz line-contact pressure profile p(x) = p0 √(1 − ((x − x_c)/b)²) read from the
 /// normal forces of the discrete contacts that carry a probe (a DEM measurement of b and p0,
-/// SPEC.md §3.2: a 2D line contact is verified on b and p0).
+/// docs/VALIDATION.md §3.2: a 2D line contact is verified on b and p0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LineProfile {
     /// Centre of the contact x_c (m, along the surface).
@@ -340,7 +340,7 @@ mod tests {
 
     use super::*;
 
-    /// SPEC.md HZ-3 and HZ-5: τ1 = 0.3146 p0 at 0.4742a (ν = 0.28), 0.3100 p0 at 0.4809a
+    /// docs/VALIDATION.md HZ-3 and HZ-5: τ1 = 0.3146 p0 at 0.4742a (ν = 0.28), 0.3100 p0 at 0.4809a
     /// (ν = 0.30); line: 0.3003 p0 at 0.7862b. Tolerance 1e-3 relative.
     #[test]
     fn analytic_subsurface_shear_maxima() {

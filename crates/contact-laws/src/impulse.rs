@@ -1,5 +1,5 @@
 //! Local laws of non-smooth contact dynamics (Moreau–Jean time stepping), on the impulses of
-//! one step, with LMGC90's names (SPEC.md §3.6; Jean 1999, "The non-smooth contact dynamics
+//! one step, with LMGC90's names (docs/VALIDATION.md §3.6; Jean 1999, "The non-smooth contact dynamics
 //! method", Comput. Methods Appl. Mech. Engrg. 177).
 //!
 //! Every quantity is in the local frame of the contact, ordered (t, n) as in LMGC90: n points
@@ -416,7 +416,7 @@ pub fn cohesion_for_work_of_adhesion(
 mod tests {
     use super::*;
 
-    /// SPEC.md NS-9: W = [[3, 0.5], [0.5, 2]] in (t, n) order, μ = 0.3 (LMGC90
+    /// docs/VALIDATION.md NS-9: W = [[3, 0.5], [0.5, 2]] in (t, n) order, μ = 0.3 (LMGC90
     /// `mu_clb_solver_2d`), tolerance 1e-9... 1e-6 on the printed digits.
     const W: Delassus = [[3.0, 0.5], [0.5, 2.0]];
 

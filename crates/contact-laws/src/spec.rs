@@ -47,9 +47,9 @@ pub enum DampingSpec {
         gamma_n: f64,
     },
     /// Damping chosen to give the restitution coefficient e: for Hooke the linear
-    /// spring–dashpot c = 2ζ√(m* k_n), ζ(e) of SPEC.md EX-3 (no tensile clipping); for Hertz
+    /// spring–dashpot c = 2ζ√(m* k_n), ζ(e) of docs/VALIDATION.md EX-3 (no tensile clipping); for Hertz
     /// c = 2γ√(m* S_n) with the total force clipped ≥ 0 (the model of Thornton et al. 2013,
-    /// SPEC.md EX-4), γ(e) solved exactly from the dimensionless impact rather than from
+    /// docs/VALIDATION.md EX-4), γ(e) solved exactly from the dimensionless impact rather than from
     /// their polynomial fit, which overdamps near e = 1 (see `hertz_gamma_for_restitution`).
     Restitution {
         /// Normal restitution coefficient e (0 < e ≤ 1).
@@ -74,7 +74,7 @@ pub enum TangentialSpec {
         friction: f64,
     },
     /// Incremental Mindlin (no-slip) stiffness k_t = 8 G* a, a = √(R* δ), with Coulomb limit
-    /// (Mindlin 1949; as YADE's `Law2_ScGeom_MindlinPhys_Mindlin`, SPEC.md §2.3).
+    /// (Mindlin 1949; as YADE's `Law2_ScGeom_MindlinPhys_Mindlin`, docs/VALIDATION.md §2.3).
     Mindlin {
         /// Coulomb friction coefficient μ (dimensionless).
         friction: f64,

@@ -2,7 +2,7 @@
 //!
 //! TBC study (`001_8d81360b06c19305`): LZO (La₂Zr₂O₇ top coat), NiCrAlY bond coat, GH4169
 //! (Inconel 718) substrate, WC ball. MoS2 study (`000_1b8b1ba13f05011a`): AISI 440C bead, MoS2.
-//! Chung & Ooi: SPEC.md §2.1.
+//! Chung & Ooi: docs/VALIDATION.md §2.1.
 
 use crate::Material;
 
@@ -49,7 +49,7 @@ pub fn nicraly() -> Material {
 pub fn gh4169() -> Material {
     Material::new("GH4169", 220e9, 0.31, 8240.0)
 }
-/// WC ball of the wear test: E = 550 GPa, ν = 0.30 (SPEC.md HZ-1).
+/// WC ball of the wear test: E = 550 GPa, ν = 0.30 (docs/VALIDATION.md HZ-1).
 pub fn tungsten_carbide() -> Material {
     Material::new("WC", 550e9, 0.30, 15600.0)
 }

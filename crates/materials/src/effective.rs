@@ -1,4 +1,4 @@
-//! Effective contact properties (Johnson 1985; SPEC.md "Conventions").
+//! Effective contact properties (Johnson 1985; docs/VALIDATION.md "Conventions").
 //!
 //! * 1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2 (a rigid counter-face drops its term)
 //! * 1/G* = (2 − ν1)/G1 + (2 − ν2)/G2 (Mindlin)
@@ -41,7 +41,7 @@ pub fn effective_mass(m1: f64, m2: f64) -> f64 {
 }
 
 /// Rayleigh time step dt_R = π R √(ρ/G) / (0.1631 ν + 0.8766) (s), for a particle of radius
-/// R (m) of this material (LIGGGHTS `fix check/timestep/gran`; SPEC.md EX-5).
+/// R (m) of this material (LIGGGHTS `fix check/timestep/gran`; docs/VALIDATION.md EX-5).
 pub fn rayleigh_time_step(material: &Material, radius: f64) -> f64 {
     std::f64::consts::PI * radius * (material.density / material.shear_modulus()).sqrt()
         / (0.1631 * material.poisson_ratio + 0.8766)
@@ -56,7 +56,7 @@ mod tests {
         ((a - b) / b).abs()
     }
 
-    /// SPEC.md HZ-1: WC on LZO, standard formula, E* = 144.491 GPa (ν1 = 0.30), tol 1e-6
+    /// docs/VALIDATION.md HZ-1: WC on LZO, standard formula, E* = 144.491 GPa (ν1 = 0.30), tol 1e-6
     /// on the quoted digits.
     #[test]
     fn analytic_effective_modulus_wc_on_lzo() {
@@ -67,7 +67,7 @@ mod tests {
         assert!(rel(effective_modulus(&wc23, Some(&lzo)), 143.097e9) < 5e-6);
     }
 
-    /// SPEC.md EX-5, glass R = 10 mm: dt_R = 1.2928e-5 s (all six materials are the EX-5
+    /// docs/VALIDATION.md EX-5, glass R = 10 mm: dt_R = 1.2928e-5 s (all six materials are the EX-5
     /// validation case, crates/validation).
     #[test]
     fn analytic_rayleigh_time_step_glass() {

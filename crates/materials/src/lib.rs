@@ -1,5 +1,5 @@
 //! Materials for tribodem: elastic properties, the effective-property rules used by contact
-//! laws (SPEC.md "Conventions"), time-step estimates, and a catalogue of the materials of the
+//! laws (docs/VALIDATION.md "Conventions"), time-step estimates, and a catalogue of the materials of the
 //! two source studies and of the Chung & Ooi (2011) benchmarks.
 
 pub mod catalogue;

@@ -7,7 +7,7 @@
 //! * [`shared`]: the systems both solvers run (drives, neighbour list, write-back, clock,
 //!   health checks, recording).
 //! * [`measure`]: measurement systems (Hertz probe, wear, indentation).
-//! * [`timestep`]: critical time-step estimates (SPEC.md EX-2, EX-5).
+//! * [`timestep`]: critical time-step estimates (docs/VALIDATION.md EX-2, EX-5).
 
 #![allow(
     clippy::type_complexity,

@@ -1,4 +1,4 @@
-//! Critical time step of the explicit scheme (SPEC.md EX-2, EX-5; §3.7).
+//! Critical time step of the explicit scheme (docs/VALIDATION.md EX-2, EX-5; §3.7).
 //!
 //! Velocity Verlet is stable for an undamped oscillator iff ω h < 2, ω = √(k/m*); with a
 //! dashpot of damping ratio ζ the limit is h_c = (2/ω)(√(1+ζ²) − ζ). For each material pair
@@ -70,7 +70,7 @@ mod tests {
     use tribodem_contact_laws::*;
     use tribodem_materials::Material;
 
-    /// SPEC.md EX-2: undamped m–k oscillator: h_c = 2√(m*/k).
+    /// docs/VALIDATION.md EX-2: undamped m–k oscillator: h_c = 2√(m*/k).
     #[test]
     fn analytic_critical_step_of_linear_spring() {
         let m = Material::new("a", 1e9, 0.3, 1000.0);

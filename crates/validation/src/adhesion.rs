@@ -1,4 +1,4 @@
-//! SPEC.md §1.6 (AD-1 … AD-5): adhesion — the DMT law's pull-off, the JKR pull-offs under
+//! docs/VALIDATION.md §1.6 (AD-1 … AD-5): adhesion — the DMT law's pull-off, the JKR pull-offs under
 //! load and displacement control, the AFM inversion of a pull-off force, Tabor's regimes.
 
 use crate::{Check, Tolerance};
@@ -17,7 +17,7 @@ fn rel(t: f64) -> Tolerance {
 
 /// AD-1: the `dmt` normal law pulls 2πWR* as the overlap goes to zero.
 pub fn ad1() -> Vec<Check> {
-    let src = "SPEC.md AD-1 (Derjaguin–Muller–Toporov 1975: F_pull = 2πWR*)";
+    let src = "docs/VALIDATION.md AD-1 (Derjaguin–Muller–Toporov 1975: F_pull = 2πWR*)";
     let steel = Material::new("steel", 200e9, 0.3, 7800.0);
     let ctx = PairContext::new("steel", &steel, "steel", Some(&steel));
     let mut checks = Vec::new();
@@ -58,7 +58,7 @@ pub fn ad1() -> Vec<Check> {
 
 /// AD-2 and AD-3: the JKR pull-offs found on the curve P(a), δ(a).
 pub fn ad2() -> Vec<Check> {
-    let src = "SPEC.md AD-2 (JKR 1971, load control)";
+    let src = "docs/VALIDATION.md AD-2 (JKR 1971, load control)";
     let (r, e, w) = (10e-6, 1e9, 0.1);
     let p = jkr_pull_off_load_control(r, e, w);
     let a0 = jkr_zero_load_radius(r, e, w);
@@ -93,7 +93,7 @@ pub fn ad2() -> Vec<Check> {
 
 /// AD-3: fixed-grip (displacement-controlled) JKR pull-off.
 pub fn ad3() -> Vec<Check> {
-    let src = "SPEC.md AD-3 (computed from the JKR equations)";
+    let src = "docs/VALIDATION.md AD-3 (computed from the JKR equations)";
     let (r, e, w) = (10e-6, 1e9, 0.1);
     let g = jkr_pull_off_fixed_grip(r, e, w);
     let scale = (PI * PI * w * w * r / (e * e)).cbrt();
@@ -119,7 +119,7 @@ pub fn ad3() -> Vec<Check> {
 
 /// AD-4: the work of adhesion from an AFM pull-off.
 pub fn ad4() -> Vec<Check> {
-    let src = "SPEC.md AD-4 (AFM inversion)";
+    let src = "docs/VALIDATION.md AD-4 (AFM inversion)";
     let (r, f) = (20e-9, 10e-9);
     vec![
         Check::new(
@@ -151,7 +151,7 @@ pub fn ad4() -> Vec<Check> {
 
 /// AD-5: Tabor's parameter and the regime it selects.
 pub fn ad5() -> Vec<Check> {
-    let src = "SPEC.md AD-5 (Tabor 1977; Johnson & Greenwood 1997)";
+    let src = "docs/VALIDATION.md AD-5 (Tabor 1977; Johnson & Greenwood 1997)";
     let small = tabor_parameter(20e-9, 0.1, 100e9, 0.3e-9);
     let large = tabor_parameter(10e-6, 0.1, 1e9, 0.3e-9);
     vec![

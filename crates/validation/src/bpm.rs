@@ -1,4 +1,4 @@
-//! SPEC.md §1.3: the bonded-particle model (BPM-1…BPM-6), run through the ECS with bonds
+//! docs/VALIDATION.md §1.3: the bonded-particle model (BPM-1…BPM-6), run through the ECS with bonds
 //! installed by the scenario builder, except BPM-4 (the kernel alone: an eccentric force
 //! is not a drive the scenarios offer).
 
@@ -9,10 +9,10 @@ use tribodem_core::*;
 use tribodem_geometry::Vector;
 use tribodem_scenarios::Scenario;
 
-const P_AND_C: &str = "Potyondy & Cundall 2004; PFC linearpbond (SPEC.md BPM)";
+const P_AND_C: &str = "Potyondy & Cundall 2004; PFC linearpbond (docs/VALIDATION.md BPM)";
 
 /// A two-disc experiment: disc 0 fixed at the origin, disc 1 (a rigid body `b`, radius
-/// 0.5 mm, centre at 1 mm) driven by `drive`; parallel bond of SPEC.md BPM-1…3 (t = 1 m).
+/// 0.5 mm, centre at 1 mm) driven by `drive`; parallel bond of docs/VALIDATION.md BPM-1…3 (t = 1 m).
 fn two_discs(drive: &str, steps: u64, dt: f64) -> Scenario {
     let text = format!(
         r#"Scenario(
@@ -285,7 +285,7 @@ pub fn bpm5() -> Vec<Check> {
         let nu = lambda / (lambda + 2.0 * mu);
         let formula_e = 2.0 * 3f64.sqrt() * (1.0 + ks) / (3.0 + ks);
         let formula_nu = (1.0 - ks) / (3.0 + ks);
-        let src = "SPEC.md §3.4: E = 2√3Kn(Kn+Ks)/(3Kn+Ks), ν = (Kn−Ks)/(3Kn+Ks)";
+        let src = "docs/VALIDATION.md §3.4: E = 2√3Kn(Kn+Ks)/(3Kn+Ks), ν = (Kn−Ks)/(3Kn+Ks)";
         out.push(Check::new(
             "BPM-5",
             &format!("E_2D (N/m), Ks/Kn = {ks}"),
@@ -309,7 +309,7 @@ pub fn bpm5() -> Vec<Check> {
             e_expected,
             formula_e,
             Tolerance::Absolute(1e-5),
-            "SPEC.md BPM-5 table",
+            "docs/VALIDATION.md BPM-5 table",
         ));
         out.push(Check::new(
             "BPM-5",
@@ -317,7 +317,7 @@ pub fn bpm5() -> Vec<Check> {
             nu_expected,
             formula_nu,
             Tolerance::Absolute(1e-5),
-            "SPEC.md BPM-5 table",
+            "docs/VALIDATION.md BPM-5 table",
         ));
     }
     out
@@ -369,7 +369,7 @@ pub fn bpm6() -> Vec<Check> {
         2.6625e-2 / 1e-3,
         -tip.y / p,
         Tolerance::Relative(1e-6),
-        "SPEC.md BPM-6 (rigid-body-spring algebra)",
+        "docs/VALIDATION.md BPM-6 (rigid-body-spring algebra)",
     )]
 }
 
@@ -410,7 +410,7 @@ fn ideal_specimen() -> (
 }
 
 /// BPM-7: the uniaxial compression test's reading chain (platens, strains of the particle
-/// field, fit window) on an ideal bonded lattice, against the lattice's E and ν (SPEC.md
+/// field, fit window) on an ideal bonded lattice, against the lattice's E and ν (docs/VALIDATION.md
 /// §3.4: E/Ē* = 2√3(1+1/k̄*)/(3+1/k̄*) = 1.4264, ν = 0.1765 at k̄* = 2.5; a free-edge block
 /// of N = 15 columns is within ≈ 0.54/N = 3.6 % of them), and the plane-strain reading.
 pub fn bpm7() -> Vec<Check> {
@@ -422,7 +422,7 @@ pub fn bpm7() -> Vec<Check> {
     let ks = 1.0 / 2.5;
     let e_lattice = 2.0 * 3f64.sqrt() * (1.0 + ks) / (3.0 + ks) * micro.bond_modulus;
     let nu_lattice = (1.0 - ks) / (3.0 + ks);
-    let src = "SPEC.md §3.4 lattice elasticity; free-edge error ≈ 0.54/N";
+    let src = "docs/VALIDATION.md §3.4 lattice elasticity; free-edge error ≈ 0.54/N";
     let (e_strain, nu_strain) =
         read_plane(1.0, 0.25, tribodem_calibration::PlaneReading::PlaneStrain);
     vec![
@@ -448,7 +448,7 @@ pub fn bpm7() -> Vec<Check> {
             1.5 / 1.5625,
             e_strain,
             Tolerance::Relative(1e-12),
-            "SPEC.md §3.5",
+            "docs/VALIDATION.md §3.5",
         ),
         Check::new(
             "BPM-7",
@@ -456,7 +456,7 @@ pub fn bpm7() -> Vec<Check> {
             0.2,
             nu_strain,
             Tolerance::Relative(1e-12),
-            "SPEC.md §3.5",
+            "docs/VALIDATION.md §3.5",
         ),
     ]
 }
@@ -470,14 +470,14 @@ pub fn bpm8() -> Vec<Check> {
         5.0930e6,
         brazilian_strength(10e3, 0.05, 0.025),
         Tolerance::Relative(1e-4),
-        "ISRM suggested method (SPEC.md BPM-8; 5.0930 printed to 5 digits)",
+        "ISRM suggested method (docs/VALIDATION.md BPM-8; 5.0930 printed to 5 digits)",
     )]
 }
 
 /// BPM-9: three-point bending and SENB formulas (ASTM E399).
 pub fn bpm9() -> Vec<Check> {
     use tribodem_calibration::virtual_tests::{flexural_strength, senb_toughness, senb_y};
-    let src = "ASTM E399 (SPEC.md BPM-9, §3.5)";
+    let src = "ASTM E399 (docs/VALIDATION.md BPM-9, §3.5)";
     let (p, s, b, w, a) = (200.0, 0.04, 0.005, 0.010, 0.005);
     vec![
         Check::new(

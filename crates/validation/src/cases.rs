@@ -1,4 +1,4 @@
-//! The case table: every id of SPEC.md, with the code that runs it or why it is unsupported.
+//! The case table: every id of docs/VALIDATION.md, with the code that runs it or why it is unsupported.
 
 use crate::explicit as ex;
 use crate::Case;
@@ -250,7 +250,7 @@ pub fn ex5() -> Vec<crate::Check> {
             expected,
             rayleigh_time_step(&m, r),
             crate::Tolerance::Relative(5e-5),
-            "SPEC.md EX-5 (LIGGGHTS check/timestep/gran); tolerance = the 5 digits quoted",
+            "docs/VALIDATION.md EX-5 (LIGGGHTS check/timestep/gran); tolerance = the 5 digits quoted",
         )
     })
     .collect()

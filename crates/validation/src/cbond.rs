@@ -260,7 +260,7 @@ fn confined_stress(strain: f64) -> f64 {
 }
 
 /// CB-2: the confined modulus M = λ + 2μ of a hexagonal lattice bonded across gaps, in
-/// compression and in tension. The lattice constants do not depend on the spacing (SPEC.md
+/// compression and in tension. The lattice constants do not depend on the spacing (docs/VALIDATION.md
 /// §3.4 with Kn, Ks of the bond): M = E/(1 − ν²), E = 2√3Kn(Kn+Ks)/(3Kn+Ks),
 /// ν = (Kn−Ks)/(3Kn+Ks); Ks/Kn = 1/2 gives M = 1.51554 N/m.
 pub fn cb2() -> Vec<Check> {
@@ -269,7 +269,7 @@ pub fn cb2() -> Vec<Check> {
     let nu = (kn - ks) / (3.0 * kn + ks);
     let m = e / (1.0 - nu * nu);
     let eps = 1e-9;
-    let src = "SPEC.md §3.4 lattice constants; PFC linearcbond";
+    let src = "docs/VALIDATION.md §3.4 lattice constants; PFC linearcbond";
     vec![
         Check::new(
             "CB-2",
@@ -293,7 +293,7 @@ pub fn cb2() -> Vec<Check> {
             1.51554,
             m,
             Tolerance::Absolute(1e-5),
-            "E = 1.48461, ν = 0.14286 (SPEC.md BPM-5 table, Ks/Kn = 0.5)",
+            "E = 1.48461, ν = 0.14286 (docs/VALIDATION.md BPM-5 table, Ks/Kn = 0.5)",
         ),
     ]
 }

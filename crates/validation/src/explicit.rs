@@ -1,4 +1,4 @@
-//! Chung & Ooi (2011) tests 1–4 and the explicit-integrator checks EX-1…EX-8 (SPEC.md §1.1,
+//! Chung & Ooi (2011) tests 1–4 and the explicit-integrator checks EX-1…EX-8 (docs/VALIDATION.md §1.1,
 //! §1.5), run as real simulations of the bundled scenarios.
 
 use crate::probe::{self, crossing};
@@ -10,7 +10,7 @@ use tribodem_scenarios::{ParticleSpec, Scenario};
 
 const REL: fn(f64) -> Tolerance = Tolerance::Relative;
 
-/// Hertz elastic impact: (δmax, Fmax, tc) for approach speed v (Johnson 1985; SPEC.md §3.1):
+/// Hertz elastic impact: (δmax, Fmax, tc) for approach speed v (Johnson 1985; docs/VALIDATION.md §3.1):
 /// δmax = (15 m* v² / (16 E* √R*))^{2/5}, Fmax = (4/3) E* √R* δmax^{3/2}, tc = 2.9433 δmax / v.
 pub fn hertz_impact(m_star: f64, r_star: f64, e_star: f64, v: f64) -> (f64, f64, f64) {
     let dmax = (15.0 * m_star * v * v / (16.0 * e_star * r_star.sqrt())).powf(0.4);
@@ -126,7 +126,7 @@ pub fn co1(
         effective_modulus(&m, Some(&m)),
         20.0,
     );
-    let src = "SPEC.md CO-1 (Chung & Ooi 2011 test 1; Hertz, Johnson 1985)";
+    let src = "docs/VALIDATION.md CO-1 (Chung & Ooi 2011 test 1; Hertz, Johnson 1985)";
     let expected = Expected {
         fmax: expected_fmax,
         tc: expected_tc,
@@ -156,7 +156,7 @@ pub fn co2(
     let hit = floor_impact(&s, r);
     let m = Material::new("m", e, nu, rho);
     let (dmax, fmax, tc) = hertz_impact(sphere_mass(r, rho), r, effective_modulus(&m, None), 0.2);
-    let src = "SPEC.md CO-2 (Chung & Ooi 2011 test 2)";
+    let src = "docs/VALIDATION.md CO-2 (Chung & Ooi 2011 test 2)";
     let expected = Expected {
         fmax: expected_fmax,
         tc: expected_tc,
@@ -171,13 +171,13 @@ pub fn co2(
     )
 }
 
-/// The values SPEC.md quotes for an elastic impact.
+/// The values docs/VALIDATION.md quotes for an elastic impact.
 struct Expected {
     fmax: f64,
     tc: f64,
 }
 
-/// The checks of an elastic Hertz impact (CO-1, CO-2): SPEC.md's quoted Fmax and tc against
+/// The checks of an elastic Hertz impact (CO-1, CO-2): docs/VALIDATION.md's quoted Fmax and tc against
 /// the analytic formula, the simulation against the formula, and the rebound speed ratio.
 fn elastic_impact_checks(
     id: &str,
@@ -246,13 +246,13 @@ pub fn co3(id: &str, e: f64, nu: f64, rho: f64) -> Vec<Check> {
             e_in,
             hit.after.velocity.y / 3.9,
             Tolerance::Absolute(1e-3),
-            "SPEC.md CO-3, EX-4 (Thornton et al. 2013 damping)",
+            "docs/VALIDATION.md CO-3, EX-4 (Thornton et al. 2013 damping)",
         ));
     }
     checks
 }
 
-/// CO-4a: oblique impact, gross-sliding branch θ ≥ 35°, rigid-body limits of SPEC.md §2.2.
+/// CO-4a: oblique impact, gross-sliding branch θ ≥ 35°, rigid-body limits of docs/VALIDATION.md §2.2.
 pub fn co4(id: &str, e_mod: f64, nu: f64, rho: f64) -> Vec<Check> {
     let (mu, e, speed, r) = (0.092, 0.98, 3.9, 0.0025);
     let mut checks = Vec::new();
@@ -273,7 +273,7 @@ pub fn co4(id: &str, e_mod: f64, nu: f64, rho: f64) -> Vec<Check> {
         let phi = ((a.velocity.x + r * omega) / a.velocity.y)
             .atan()
             .to_degrees();
-        let src = "SPEC.md CO-4 §2.2 rigid-body sliding limits";
+        let src = "docs/VALIDATION.md CO-4 §2.2 rigid-body sliding limits";
         checks.push(Check::new(
             id,
             &format!("e_t at {deg}°"),
@@ -340,7 +340,7 @@ pub fn ex1() -> Vec<Check> {
             1.0,
             ratio,
             Tolerance::Absolute(1e-4),
-            "SPEC.md EX-1 (measured 1+1.5e-5 at f = 0.1)",
+            "docs/VALIDATION.md EX-1 (measured 1+1.5e-5 at f = 0.1)",
         ));
     }
     checks
@@ -393,7 +393,7 @@ pub fn ex2() -> Vec<Check> {
             stable as u8 as f64,
             bounded as u8 as f64,
             Tolerance::Absolute(0.0),
-            "SPEC.md EX-2: stable iff ω h < 2",
+            "docs/VALIDATION.md EX-2: stable iff ω h < 2",
         ));
     }
     out
@@ -422,7 +422,7 @@ pub fn ex3() -> Vec<Check> {
             e,
             hit.after.velocity.y / 0.2,
             Tolerance::Absolute(2e-4),
-            "SPEC.md EX-3: ζ = −ln e/√(π² + ln² e)",
+            "docs/VALIDATION.md EX-3: ζ = −ln e/√(π² + ln² e)",
         ));
     }
     out
@@ -446,7 +446,7 @@ pub fn ex6() -> Vec<Check> {
             tc,
             hit.contact_time,
             REL(5e-3),
-            "SPEC.md EX-6: tc = 2.868(m*²/(R*E*²v))^(1/5)",
+            "docs/VALIDATION.md EX-6: tc = 2.868(m*²/(R*E*²v))^(1/5)",
         ));
         durations.push(hit.contact_time);
     }
@@ -456,7 +456,7 @@ pub fn ex6() -> Vec<Check> {
         4f64.powf(-0.2),
         durations[1] / durations[0],
         REL(5e-3),
-        "SPEC.md EX-6",
+        "docs/VALIDATION.md EX-6",
     ));
     out
 }
@@ -505,7 +505,7 @@ pub fn ex7() -> Vec<Check> {
         } else {
             (u0 / (3.0 * mu * g), 2.0 * u0 / 3.0, "disc")
         };
-        let src = "SPEC.md EX-7 (MFIX DEM04)";
+        let src = "docs/VALIDATION.md EX-7 (MFIX DEM04)";
         out.push(Check::new(
             "EX-7",
             &format!("{label}: time to rolling (s)"),
@@ -557,7 +557,7 @@ pub fn ex8() -> Vec<Check> {
         .map(|k| probe::particle(&mut sim, k).position.y)
         .collect();
     let mut out = Vec::new();
-    let src = "SPEC.md EX-8: δ_k = k m g / kn";
+    let src = "docs/VALIDATION.md EX-8: δ_k = k m g / kn";
     // contacts from the top: between discs 4–3 (k = 1) … floor–0 (k = 5)
     for k in 1..=5usize {
         let overlap = if k == 5 {
@@ -590,7 +590,7 @@ fn spin_law(s: &mut Scenario) {
 }
 
 /// CO-6: sphere onto a rigid plane, V_n = 0.2 m/s, no translation along the plane, spin ω0;
-/// gross-sliding branch (χ = 3.5μ(1+e)V_n/(Rω0) ≤ 1): β = −V'_c/V_c = χ − 1 (SPEC.md §2.2).
+/// gross-sliding branch (χ = 3.5μ(1+e)V_n/(Rω0) ≤ 1): β = −V'_c/V_c = χ − 1 (docs/VALIDATION.md §2.2).
 pub fn co6() -> Vec<Check> {
     let (mu, e, vn, r) = (0.4, 0.5, 0.2, 0.1);
     let mut out = Vec::new();
@@ -616,7 +616,7 @@ pub fn co6() -> Vec<Check> {
             chi - 1.0,
             -vc_after / vc,
             REL(1e-2),
-            "SPEC.md CO-6 §2.2 (gross sliding)",
+            "docs/VALIDATION.md CO-6 §2.2 (gross sliding)",
         ));
     }
     out
@@ -650,7 +650,7 @@ pub fn co7() -> Vec<Check> {
     }
     let hit = pair_impact(&s, 2.0 * r);
     let a = hit.after;
-    let src = "SPEC.md CO-7 (exact: no relative slip, no tangential force)";
+    let src = "docs/VALIDATION.md CO-7 (exact: no relative slip, no tangential force)";
     vec![
         Check::new(
             "CO-7",
@@ -680,7 +680,7 @@ pub fn co7() -> Vec<Check> {
 }
 
 /// CO-5: a 10 µm steel sphere hits a rigid plane with V_n = 5 m/s and V_t = x μ V_n; in gross
-/// sliding (x ≥ 7) Rω'/(μV_n) = −2.5(1+e) = −5 and V'_c/(μV'_n) = x − 7 (SPEC.md §2.2, e = 1).
+/// sliding (x ≥ 7) Rω'/(μV_n) = −2.5(1+e) = −5 and V'_c/(μV'_n) = x − 7 (docs/VALIDATION.md §2.2, e = 1).
 pub fn co5() -> Vec<Check> {
     let (mu, vn, r) = (0.3, 5.0, 10e-6);
     let mut out = Vec::new();
@@ -712,7 +712,7 @@ pub fn co5() -> Vec<Check> {
         s.stages[0].steps = 2000;
         let hit = floor_impact(&s, r);
         let a = hit.after;
-        let src = "SPEC.md CO-5 §2.2 (gross sliding, e = 1)";
+        let src = "docs/VALIDATION.md CO-5 §2.2 (gross sliding, e = 1)";
         out.push(Check::new(
             "CO-5",
             &format!("Rω'/(μV_n) at x = {x}"),
@@ -734,7 +734,7 @@ pub fn co5() -> Vec<Check> {
 }
 
 /// CO-8: a spinning Al-alloy sphere (R1 = 0.1 m, V_n = 0.2 m/s) onto a quasi-fixed sphere
-/// (R2 = 5 R1, ρ2 = 1000 ρ1); gross-sliding branch β = χ − 1 as CO-6 (SPEC.md §2.2).
+/// (R2 = 5 R1, ρ2 = 1000 ρ1); gross-sliding branch β = χ − 1 as CO-6 (docs/VALIDATION.md §2.2).
 pub fn co8() -> Vec<Check> {
     let (mu, e, vn, r1) = (0.4, 0.5, 0.2, 0.1);
     let mut out = Vec::new();
@@ -764,7 +764,7 @@ pub fn co8() -> Vec<Check> {
             chi - 1.0,
             -(a.velocity.x + r1 * a.angular_velocity) / vc,
             REL(1e-2),
-            "SPEC.md CO-8 §2.2 (gross sliding, as CO-6)",
+            "docs/VALIDATION.md CO-8 §2.2 (gross sliding, as CO-6)",
         ));
     }
     out

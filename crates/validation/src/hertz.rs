@@ -1,12 +1,12 @@
-//! HZ-1…HZ-6 of SPEC.md: Hertz analytics, and the Hertz law in a DEM push.
+//! HZ-1…HZ-6 of docs/VALIDATION.md: Hertz analytics, and the Hertz law in a DEM push.
 
 use crate::probe;
 use crate::{Check, Tolerance};
 use tribodem_contact_laws::hertz::{analyse, line_max_shear, point_max_shear, HertzGeometry};
 use tribodem_materials::{effective_modulus, Material};
 
-const SRC: &str = "SPEC.md §1.2 (Johnson 1985)";
-/// Tolerance for values SPEC.md quotes to 5 significant digits.
+const SRC: &str = "docs/VALIDATION.md §1.2 (Johnson 1985)";
+/// Tolerance for values docs/VALIDATION.md quotes to 5 significant digits.
 const QUOTED: Tolerance = Tolerance::Relative(5e-5);
 
 fn wc(nu: f64) -> Material {

@@ -1,4 +1,4 @@
-//! The validation suite: the cases of SPEC.md (`../shared/validation/SPEC.md`) as code.
+//! The validation suite: the cases of docs/VALIDATION.md (`docs/VALIDATION.md`) as code.
 //!
 //! Each case runs real simulations (or kernels) and returns [`Check`]s: the quantity, the
 //! expected value with its source, what tribodem got, and the tolerance. `cargo test` runs
@@ -73,7 +73,7 @@ impl Check {
 
 /// A case of the suite.
 pub struct Case {
-    /// Id as in SPEC.md.
+    /// Id as in docs/VALIDATION.md.
     pub id: &'static str,
     /// Short name.
     pub name: &'static str,
@@ -83,7 +83,7 @@ pub struct Case {
     pub run: fn() -> Vec<Check>,
 }
 
-/// Every case of SPEC.md, supported or not.
+/// Every case of docs/VALIDATION.md, supported or not.
 pub fn all_cases() -> Vec<Case> {
     cases::all()
 }

@@ -1,4 +1,4 @@
-//! SPEC.md §1.4 (NS-1 … NS-9): the NSCD solver (Moreau–Jean + NLGS) on the classical
+//! docs/VALIDATION.md §1.4 (NS-1 … NS-9): the NSCD solver (Moreau–Jean + NLGS) on the classical
 //! rigid-body problems, each built as a scenario file and run through the scenario loader.
 
 use crate::probe::{self, particle, wall_reaction};
@@ -131,7 +131,7 @@ fn slide(alpha: f64, law: &str, locked: bool) -> (f64, f64, f64, f64) {
 /// NS-1: a rotation-locked block on an incline, IQS_CLB with μ = 0.5 (α* = 26.565°).
 pub fn ns1() -> Vec<Check> {
     let mut checks = Vec::new();
-    let src = "SPEC.md NS-1 (classical; a = g(sin α − μ cos α) when sliding)";
+    let src = "docs/VALIDATION.md NS-1 (classical; a = g(sin α − μ cos α) when sliding)";
     let law = r#"(pair: ("disc", "ground"), law: nscd(iqs_clb(friction: 0.5)))"#;
     for (alpha, expected) in [(20.0, 0.0), (27.0, 0.08326), (35.0, 1.60884)] {
         let (a, rn, rt, _) = slide(alpha, law, true);
@@ -173,7 +173,7 @@ pub fn ns1() -> Vec<Check> {
 /// NS-2: a free disc (I = mr²/2) on an incline with μ = 0.2: rolls iff tan α ≤ 3μ (30.96°).
 pub fn ns2() -> Vec<Check> {
     let mut checks = Vec::new();
-    let src = "SPEC.md NS-2 (rolling a = (2/3) g sin α; slipping a = g(sin α − μ cos α), ω̇ = 2μg cos α / r)";
+    let src = "docs/VALIDATION.md NS-2 (rolling a = (2/3) g sin α; slipping a = g(sin α − μ cos α), ω̇ = 2μg cos α / r)";
     let law = r#"(pair: ("disc", "ground"), law: nscd(iqs_clb(friction: 0.2)))"#;
     for (alpha, expected, rolling) in [
         (20.0, 2.23681, true),
@@ -239,7 +239,7 @@ pub fn ns3() -> Vec<Check> {
         .collect();
     forces.push(wall_reaction(&sim, 0).length());
     forces.sort_by(f64::total_cmp);
-    let src = "SPEC.md NS-3 (exact statics: r_n/h = k m g from the top)";
+    let src = "docs/VALIDATION.md NS-3 (exact statics: r_n/h = k m g from the top)";
     let mut checks = vec![Check::new(
         "NS-3",
         "contacts carrying force",
@@ -287,7 +287,7 @@ fn row_impact(e: f64, gaps: &[f64], steps: u64) -> Vec<f64> {
 
 /// NS-4: binary head-on collision with restitution e: v1' = (1 − e)v/2, v2' = (1 + e)v/2.
 pub fn ns4() -> Vec<Check> {
-    let src = "SPEC.md NS-4 (exact)";
+    let src = "docs/VALIDATION.md NS-4 (exact)";
     let mut checks = Vec::new();
     for e in [1.0, 0.5, 0.0] {
         let v = row_impact(e, &[0.0], 5);
@@ -314,7 +314,7 @@ pub fn ns4() -> Vec<Check> {
 /// NS-5: Newton's cradle of three discs, e = 1: simultaneous (gaps 0) and sequential impacts.
 pub fn ns5() -> Vec<Check> {
     let src =
-        "SPEC.md NS-5 (Moreau-law algebra: simultaneous (−1/3, 2/3, 2/3), sequential (0, 0, 1))";
+        "docs/VALIDATION.md NS-5 (Moreau-law algebra: simultaneous (−1/3, 2/3, 2/3), sequential (0, 0, 1))";
     let mut checks = Vec::new();
     let simultaneous = row_impact(1.0, &[0.0, 0.0], 3);
     for (k, expected) in [-1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0].into_iter().enumerate() {
@@ -347,7 +347,7 @@ const WET: &str = r#"(pair: ("disc", "ground"), law: nscd(iqs_wet_ds_clb(cohesio
 /// NS-6: a disc of 1 kg held on the floor by a cohesion of 5 N (d_w = 0.1 mm) and pulled up
 /// by a force F: held iff F ≤ mg + F_c, then a = (F − mg − F_c)/m inside d_w.
 pub fn ns6() -> Vec<Check> {
-    let src = "SPEC.md NS-6 (LMGC90 IQS_WET_DS_CLB)";
+    let src = "docs/VALIDATION.md NS-6 (LMGC90 IQS_WET_DS_CLB)";
     let mut checks = Vec::new();
     for (f, held) in [(10.0, true), (14.0, true), (15.5, false), (20.0, false)] {
         let body = format!(
@@ -417,7 +417,7 @@ pub fn ns6() -> Vec<Check> {
 /// NS-7: a rotation-locked block on an incline with cohesion: sticks iff
 /// mg sin α ≤ μ_s (mg cos α + F_c) (Coulomb on R̄_n = r_n + F_c h).
 pub fn ns7() -> Vec<Check> {
-    let src = "SPEC.md NS-7 (LMGC90 IQS_WET_DS_CLB: Coulomb on r_n + cohn·h)";
+    let src = "docs/VALIDATION.md NS-7 (LMGC90 IQS_WET_DS_CLB: Coulomb on r_n + cohn·h)";
     let mut checks = Vec::new();
     // without cohesion both angles slide (tan α > 0.3); with F_c = 5 N the first sticks
     for alpha in [25.0f64, 26.0] {
@@ -445,7 +445,7 @@ pub fn ns7() -> Vec<Check> {
 
 /// NS-8: a disc rolling without slip on a horizontal floor keeps v, ω; r_t = 0.
 pub fn ns8() -> Vec<Check> {
-    let src = "SPEC.md NS-8 (exact)";
+    let src = "docs/VALIDATION.md NS-8 (exact)";
     let law = r#"(pair: ("disc", "ground"), law: nscd(iqs_clb(friction: 0.5)))"#;
     let s = scenario(
         Vector::new(0.0, -G),
@@ -488,7 +488,7 @@ pub fn ns8() -> Vec<Check> {
 
 /// NS-9: the local 2×2 Signorini–Coulomb solve (LMGC90 `mu_clb_solver_2d`).
 pub fn ns9() -> Vec<Check> {
-    let src = "SPEC.md NS-9";
+    let src = "docs/VALIDATION.md NS-9";
     let w = [[3.0, 0.5], [0.5, 2.0]];
     let mut checks = Vec::new();
     let cases: [([f64; 2], LocalStatus, [f64; 2]); 4] = [

@@ -148,7 +148,7 @@ fn separated_contact_forgets_history() {
     assert_eq!(h, ContactHistory::default());
 }
 
-/// SPEC.md HZ-6: F = (4/3)E*√R δ^{3/2}, tangent stiffness 2E*√(Rδ).
+/// docs/VALIDATION.md HZ-6: F = (4/3)E*√R δ^{3/2}, tangent stiffness 2E*√(Rδ).
 #[test]
 fn analytic_hertz_force_and_stiffness() {
     let wc = Material::new("WC", 550e9, 0.30, 15600.0);

@@ -1,4 +1,4 @@
-//! Bond forces and breakage (PFC `linearpbond` / `linearcbond`; SPEC.md §3.3).
+//! Bond forces and breakage (PFC `linearpbond` / `linearcbond`; docs/VALIDATION.md §3.3).
 //!
 //! Per intact bond, in parallel: the relative motion of the bond centre over the step
 //! (half-step velocities, as the contact laws use) advances the bond kernel; then, in bond

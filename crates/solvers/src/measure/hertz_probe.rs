@@ -1,6 +1,6 @@
 //! The Hertz analytics as a system beside a DEM solver: each step, for a probe body, the
 //! Hertz predictions for the load the DEM measures on it are recorded on `/hertz/BODY`,
-//! next to the measured `/bodies/BODY` (SPEC.md §3.1–3.2). For a line contact the DEM's own
+//! next to the measured `/bodies/BODY` (docs/VALIDATION.md §3.1–3.2). For a line contact the DEM's own
 //! half-width and peak pressure are recorded beside them (`measured_contact_radius`,
 //! `measured_max_pressure`): the Hertz profile fitted to the normal forces of the contacts
 //! that carry the body ([`tribodem_contact_laws::hertz::fit_line_profile`]), and the

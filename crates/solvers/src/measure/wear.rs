@@ -22,7 +22,7 @@
 //!   how many lie in the track;
 //! * the depth below the surface of the largest lateral (along the sliding) inter-particle
 //!   force in the coating under the ball, at the cycle's end, beside the Hertz line-contact
-//!   prediction for the depth of the largest subsurface shear, 0.786 b (SPEC.md §3.2);
+//!   prediction for the depth of the largest subsurface shear, 0.786 b (docs/VALIDATION.md §3.2);
 //! * in the first cycle, `loaded`: the same depth when the ball first holds its target load,
 //!   before sliding (or, where the coating gives way first, at the largest load it carried),
 //!   with that load, Hertz's depth for it, and the cracks so far ([`LoadedCheck`]);

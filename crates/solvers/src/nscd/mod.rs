@@ -1,6 +1,6 @@
 //! Non-smooth contact dynamics (NSCD) of rigid discs: Moreau–Jean θ time stepping with a
 //! non-linear Gauss–Seidel (NLGS) solve of the contact impulses, as LMGC90 (Jean 1999; Moreau
-//! 1988; SPEC.md §3.6).
+//! 1988; docs/VALIDATION.md §3.6).
 //!
 //! Per step (h = time step, θ ∈ [½, 1]):
 //! 1. `IntegrateFirstHalf`: driven bodies and walls take their drive's velocity and move to

@@ -1,5 +1,5 @@
 //! The non-linear Gauss–Seidel solve of the contact impulses of one Moreau–Jean step, on plain
-//! arrays (SPEC.md §3.6 steps 3–6; LMGC90 `nlgs`).
+//! arrays (docs/VALIDATION.md §3.6 steps 3–6; LMGC90 `nlgs`).
 //!
 //! The Delassus operator is never assembled: each body keeps the velocity change that the
 //! current impulses give it, Δv = M⁻¹ Σ H r, so the local velocity of contact α with every
@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use tribodem_contact_laws::{solve_local, Local, LocalStatus};
 use tribodem_geometry::random::SplitMix64;
 
-/// The convergence check of LMGC90's `nlgs` (SPEC.md §3.6 step 6).
+/// The convergence check of LMGC90's `nlgs` (docs/VALIDATION.md §3.6 step 6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ConvergenceNorm {
@@ -465,7 +465,7 @@ mod tests {
     }
 
     /// The natural map vanishes on the exact local solutions (open, stick, slide, cohesive
-    /// tension) and not on a wrong impulse (SPEC.md NS-9's block, μ = 0.3).
+    /// tension) and not on a wrong impulse (docs/VALIDATION.md NS-9's block, μ = 0.3).
     #[test]
     fn natural_map_is_zero_exactly_on_local_solutions() {
         use tribodem_contact_laws::LocalProblem;
@@ -596,7 +596,7 @@ mod tests {
 
     /// Parallel colour groups give the same impulses on 1 and 2 threads, and the exact
     /// answers: a head-on pair with e = 1 swaps velocities (r_n = 1 N·s for m = 1), the
-    /// cradle's simultaneous impact gives (−1/3, 2/3, 2/3) (SPEC.md NS-4, NS-5).
+    /// cradle's simultaneous impact gives (−1/3, 2/3, 2/3) (docs/VALIDATION.md NS-4, NS-5).
     #[test]
     fn parallel_sweeps_are_thread_count_independent_and_exact() {
         let (one, report) = run(1);
