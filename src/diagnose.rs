@@ -40,7 +40,14 @@ pub fn print(d: &Diagnosis) {
         d.noise, d.channel, d.noise_correlation_samples, d.effective_samples, d.spikes_excluded
     );
     for (k, v) in &d.baseline_parameters {
-        let _ = writeln!(out, "  baseline {k} = {v:.4e}");
+        let s = d
+            .baseline_uncertainties
+            .get(k)
+            .map_or(String::new(), |s| format!(" ± {s:.2e}"));
+        let _ = writeln!(out, "  baseline {k} = {v:.4e}{s}");
+    }
+    for f in &d.flags {
+        let _ = writeln!(out, "  note: {}", f.sentence());
     }
     for (k, v) in &d.parameters {
         let s = d

@@ -440,6 +440,35 @@ fn real_afm_modulus_agrees_with_nanite() {
     }
 }
 
+/// Flags and uncertainties are typed fields, not 1.0 values among the parameters: a real AFM
+/// curve reports its approach modulus with a one-sigma uncertainty beside the value, and the
+/// public AFM control (a contact far stiffer than the lever) flags its modulus.
+#[test]
+fn flags_and_baseline_uncertainties_are_fields_of_their_own() {
+    let (Some(real), Some(cases)) = (shared("real-afm"), shared("cases")) else {
+        return;
+    };
+    let diagnose = |path: PathBuf| {
+        let (case, samples) = tribodem_diagnose::diagnosis::load(&path).unwrap();
+        tribodem_diagnose::diagnosis::diagnose(&case, &samples)
+    };
+    let d = diagnose(real.join("jpk-spot3").join("case.ron"));
+    let e = d.baseline_parameters["sample_youngs_modulus"];
+    let sigma = d.baseline_uncertainties["sample_youngs_modulus"];
+    assert!(sigma > 0.0 && sigma < 0.2 * e, "{e} ± {sigma}");
+    assert!(d.flags.is_empty(), "{:?}", d.flags);
+    let d = diagnose(cases.join("afm-control-1").join("case.ron"));
+    use tribodem_diagnose::diagnosis::Flag;
+    assert_eq!(d.flags, vec![Flag::SampleYoungsModulusPoorlyConstrained]);
+    let readings = d.baseline_parameters.keys().chain(d.parameters.keys());
+    for k in readings {
+        assert!(
+            !k.ends_with("_poorly_constrained") && !k.ends_with("_is_lower_bound"),
+            "a flag among the readings: {k}"
+        );
+    }
+}
+
 /// An MCAP lab recording (one JSON channel `/lab/samples`) reads like its CSV twin, and a
 /// truncated one is read up to its last complete chunk or refused with a message.
 #[test]

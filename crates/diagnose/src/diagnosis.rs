@@ -51,6 +51,13 @@ pub struct Diagnosis {
     pub intervals_90: std::collections::BTreeMap<String, [f64; 2]>,
     /// The calibrated baseline's own parameters.
     pub baseline_parameters: Readings,
+    /// One-sigma uncertainties of baseline parameters where one is claimed, inflated for
+    /// correlated noise (the AFM approach segment's modulus).
+    #[serde(skip_serializing_if = "Readings::is_empty")]
+    pub baseline_uncertainties: Readings,
+    /// What a reader must know about reported values beside them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub flags: Vec<Flag>,
     /// The instrument model as calibrated (offsets, drifts, hum, hysteresis, crosstalk).
     pub instrument: Readings,
     /// Where the calibrated baseline misses the recording.
@@ -98,6 +105,28 @@ pub struct Diagnosis {
     /// Curves for plots (not serialised).
     #[serde(skip)]
     pub curves: Curves,
+}
+
+/// What a reader must know about a reported value, beside the value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flag {
+    /// The AFM probe was still in contact at the end of the retract: the pull-off force and
+    /// the work of adhesion reported are lower bounds, the largest pull the recording shows.
+    WorkOfAdhesionIsLowerBound,
+    /// The AFM contact is far stiffer than the lever, so the approach segment cannot give the
+    /// sample's modulus: the full instrument model's value is reported, poorly constrained.
+    SampleYoungsModulusPoorlyConstrained,
+}
+
+impl Flag {
+    /// The flag as a sentence.
+    pub fn sentence(self) -> &'static str {
+        match self {
+            Self::WorkOfAdhesionIsLowerBound => "the probe was still in contact at the end of the retract: the pull-off force and the work of adhesion are lower bounds",
+            Self::SampleYoungsModulusPoorlyConstrained => "the contact is far stiffer than the lever: the approach segment cannot give the sample's modulus; the full model's value is poorly constrained",
+        }
+    }
 }
 
 /// The scenario of a `--simulation` baseline run again with the fitted mechanism added as
@@ -325,11 +354,13 @@ fn diagnose_model(
     // in an AFM curve "retract" is the probe still touching on the way back
     let held_to_the_end = matches!(case.experiment, Experiment::AfmForceCurve { .. })
         && final_phases.last() == Some(&"retract");
+    let mut flags = Vec::new();
     if held_to_the_end && final_fit.set.contains(&Mechanism::Adhesion) {
         adhesion_lower_bound(case, model, final_fit, &mut parameters);
+        flags.push(Flag::WorkOfAdhesionIsLowerBound);
     }
     let mut intervals_90 = crate::profile::intervals(model, final_fit, &parameters, noise, 0.90);
-    if parameters.contains_key("work_of_adhesion_is_lower_bound") {
+    if flags.contains(&Flag::WorkOfAdhesionIsLowerBound) {
         // the fit's W is not the reported lower bound
         intervals_90.remove("work_of_adhesion");
     }
@@ -338,16 +369,15 @@ fn diagnose_model(
         widen(&parameters, &mut uncertainties, &mut intervals_90, &spread);
     }
     let mut baseline_parameters = model.baseline_readings(&baseline.params, &baseline.values);
+    let mut baseline_uncertainties = Readings::new();
     if let Some(spikes_afm) = afm_spikes {
         let approach = (samples, spikes_afm);
-        afm_approach_readings(
-            case,
-            approach,
-            fits,
-            selection.chosen,
-            tau,
-            &mut baseline_parameters,
-        );
+        let readings = (&mut baseline_parameters, &mut baseline_uncertainties);
+        if let Some(flag) =
+            afm_approach_readings(case, approach, fits, selection.chosen, tau, readings)
+        {
+            flags.push(flag);
+        }
     }
     let (mut refused, warnings) = doubts(baseline, final_fit, n_eff, selection.samples, tau);
     let model_form = matches!(case.experiment, Experiment::Indentation { .. })
@@ -370,7 +400,7 @@ fn diagnose_model(
         verdict = format!("no verdict: {why}");
         mechanisms.clear();
     }
-    if parameters.contains_key("work_of_adhesion_is_lower_bound") {
+    if flags.contains(&Flag::WorkOfAdhesionIsLowerBound) {
         verdict.push_str(" (the probe was still in contact at the end of the retract: the work of adhesion is a lower bound)");
     }
     Diagnosis {
@@ -381,6 +411,8 @@ fn diagnose_model(
         uncertainties,
         intervals_90,
         baseline_parameters,
+        baseline_uncertainties,
+        flags,
         instrument: instrument_readings(model, final_fit),
         mismatch,
         rms_before: baseline.rms(w),
@@ -435,21 +467,21 @@ fn adhesion_lower_bound(
         );
         parameters.remove("work_of_adhesion_jkr");
     }
-    parameters.insert("work_of_adhesion_is_lower_bound".into(), 1.0);
 }
 
 /// The sample's modulus as AFM analysis software reads it: the approach segment after the
 /// contact point, force offset and contact point fitted (Hertz, rigid probe), beside the
-/// full instrument model's value, into the baseline readings. `fits[0]` is the baseline,
-/// `fits[chosen]` the final fit.
+/// full instrument model's value, into the baseline readings and their uncertainties.
+/// `fits[0]` is the baseline, `fits[chosen]` the final fit. The flag of a poorly constrained
+/// modulus, when the approach cannot give it.
 fn afm_approach_readings(
     case: &Case,
     (samples, spikes): (&Samples, &[usize]),
     fits: &[CandidateFit],
     chosen: usize,
     tau: f64,
-    readings: &mut Readings,
-) {
+    (readings, uncertainties): (&mut Readings, &mut Readings),
+) -> Option<Flag> {
     let (baseline, final_fit) = (&fits[0], &fits[chosen]);
     let fit = crate::afm::approach_hertz_modulus(case, samples, spikes);
     readings.insert("sample_youngs_modulus_approach".into(), fit.modulus);
@@ -462,10 +494,11 @@ fn afm_approach_readings(
     if fit.indentation_ratio >= MIN_INDENTATION_RATIO {
         // √τ: the approach residual is as correlated as the whole curve's
         readings.insert("sample_youngs_modulus".into(), fit.modulus);
-        readings.insert(
-            "sample_youngs_modulus_uncertainty".into(),
+        uncertainties.insert(
+            "sample_youngs_modulus".into(),
             fit.modulus_sigma * tau.sqrt(),
         );
+        None
     } else {
         // a contact far stiffer than the lever: the approach reading is an artefact of the
         // piezo and the virtual deflection; the full instrument model's value stands, and
@@ -474,7 +507,7 @@ fn afm_approach_readings(
             .value("sample_youngs_modulus")
             .unwrap_or(baseline.values[1]);
         readings.insert("sample_youngs_modulus".into(), e);
-        readings.insert("sample_youngs_modulus_poorly_constrained".into(), 1.0);
+        Some(Flag::SampleYoungsModulusPoorlyConstrained)
     }
 }
 

@@ -49,7 +49,7 @@ impl Mechanism {
     }
 }
 
-/// A named parameter value with its one-sigma uncertainty.
+/// Named parameter values (SI), by name.
 pub type Readings = BTreeMap<String, f64>;
 
 /// The samples a model is fitted to.

@@ -151,6 +151,9 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
         neff = d.effective_samples,
         spikes = d.spikes_excluded
     );
+    for f in &d.flags {
+        let _ = write!(html, "<p><b>Note:</b> {}.</p>", f.sentence());
+    }
     let params: Vec<Vec<String>> = d
         .parameters
         .iter()
@@ -207,9 +210,15 @@ pub fn write(d: &Diagnosis, dir: &Path) -> std::io::Result<()> {
         .baseline_parameters
         .iter()
         .chain(&d.instrument)
-        .map(|(k, v)| vec![k.clone(), format!("{v:.4e}")])
+        .map(|(k, v)| {
+            let sigma = d
+                .baseline_uncertainties
+                .get(k)
+                .map_or(String::new(), |s| format!("{s:.2e}"));
+            vec![k.clone(), format!("{v:.4e}"), sigma]
+        })
         .collect();
-    html.push_str(&table(&base, &["parameter", "value (SI)"]));
+    html.push_str(&table(&base, &["parameter", "value (SI)", "1σ"]));
     html.push_str("<h2>Plots</h2><img src=\"overlay.png\" alt=\"overlay\"><img src=\"residuals.png\" alt=\"residuals\">");
     html.push_str("<h2>Where the calibrated baseline misses</h2>");
     let windows: Vec<Vec<String>> = d
