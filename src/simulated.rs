@@ -206,37 +206,50 @@ fn resimulate(
         "{},{},work_of_adhesion={work_of_adhesion}",
         setup.body_material, setup.coating
     );
-    let text = crate::run::with_law_changes(
-        &info.scenario,
-        &info.scenario_source,
-        std::slice::from_ref(&change),
-    )?;
-    let path = std::env::temp_dir().join(format!(
-        "tribodem-resimulation-{}-{}.mcap",
-        std::process::id(),
-        work_of_adhesion.to_bits()
-    ));
-    let result = (|| -> Result<SimulatedIndentation> {
-        let (_, mut experiment) =
-            crate::run::prepare(&text, &info.scenario_source, 0, None, Some(&path))?;
-        let sim = &mut experiment.simulation;
-        tribodem_solvers::shared::record_initial_state(&mut sim.world);
-        let steps = experiment.info.total_steps;
-        if let tribodem_core::RunOutcome::Halted { diagnosis, .. } = sim.run(steps, |_| {}) {
-            bail!("the run stopped: {diagnosis}");
-        }
-        sim.finish_recording().map_err(anyhow::Error::msg)?;
-        let (curve, _) =
-            SimulatedIndentation::read(&path, Some(&info.body)).map_err(anyhow::Error::msg)?;
-        Ok(curve)
-    })();
-    let _ = std::fs::remove_file(&path);
+    let curve = run_with_work_of_adhesion(info, &setup, work_of_adhesion)?;
     let (rms, prediction) =
-        tribodem_diagnose::diagnosis::calibrated_against_simulation(case, samples, &result?)
+        tribodem_diagnose::diagnosis::calibrated_against_simulation(case, samples, &curve)
             .map_err(anyhow::Error::msg)?;
     Ok(tribodem_diagnose::diagnosis::Resimulation {
         law: change,
         rms,
         prediction,
+    })
+}
+
+/// The recording's scenario with the bead–coating pair's work of adhesion set to `w`
+/// (J/m²), edited and run in memory (no recording), and the bead's indentation curve.
+fn run_with_work_of_adhesion(
+    info: &SimulationInfo,
+    setup: &ProbeSetup,
+    w: f64,
+) -> Result<SimulatedIndentation> {
+    let source = &info.scenario_source;
+    let mut scenario = tribodem_scenarios::parse(&info.scenario, source)?;
+    let pair = (setup.body_material.as_str(), setup.coating.as_str());
+    scenario
+        .set_law_parameter(pair, PairGroups::Any, "work_of_adhesion", w)
+        .map_err(anyhow::Error::msg)?;
+    let options = tribodem_scenarios::BuildOptions {
+        file: source.clone(),
+        ..Default::default()
+    };
+    let mut experiment = tribodem_scenarios::build(&scenario, options)?;
+    let steps = experiment.info.total_steps;
+    let sim = &mut experiment.simulation;
+    if let tribodem_core::RunOutcome::Halted { diagnosis, .. } = sim.run(steps, |_| {}) {
+        bail!("the run stopped: {diagnosis}");
+    }
+    let probe = sim
+        .world
+        .get_resource::<tribodem_solvers::measure::indentation::IndentationProbe>()
+        .filter(|p| p.body == info.body)
+        .context("the scenario run again has no indentation probe on the bead")?;
+    Ok(SimulatedIndentation {
+        source: format!("{source} with W = {w} J/m²"),
+        time: probe.time.clone(),
+        displacement: probe.curve.iter().map(|c| c.0).collect(),
+        force: probe.curve.iter().map(|c| c.1).collect(),
+        reduced_radius_sum: probe.reduced_radius_sum.clone(),
     })
 }

@@ -66,6 +66,11 @@ pub struct IndentationProbe {
     pub summary: IndentationSummary,
     /// (displacement (m), force (N)) at every step, for plots of several runs.
     pub curve: Vec<(f64, f64)>,
+    /// The time (s) of each step of `curve`.
+    pub time: Vec<f64>,
+    /// The sum of the reduced radii of the bead's touching contacts ΣR* (m) at each step of
+    /// `curve`.
+    pub reduced_radius_sum: Vec<f64>,
 }
 
 impl IndentationProbe {
@@ -80,6 +85,8 @@ impl IndentationProbe {
             first_contact: None,
             summary: IndentationSummary::default(),
             curve: Vec::new(),
+            time: Vec::new(),
+            reduced_radius_sum: Vec::new(),
         }
     }
 }
@@ -115,6 +122,8 @@ pub fn measure_indentation(
         s.adhesive_force = s.adhesive_force.min(force);
     }
     let (contacts_now, reduced_radius_sum) = touching(&store, &contacts, id.0 as usize);
+    probe.time.push(clock.time);
+    probe.reduced_radius_sum.push(reduced_radius_sum);
     if contacts_now > 0 && probe.first_contact.is_none() {
         probe.first_contact = Some(store.position.clone());
     }
