@@ -68,8 +68,15 @@ impl Recorder {
         self.keep(r);
     }
 
-    /// Write any JSON value on `topic` with a permissive schema named `schema_name`.
-    pub fn json(&mut self, topic: &str, schema_name: &str, time: f64, value: &serde_json::Value) {
+    /// Write a message of a typed channel (`tribodem_io::channels`), its schema named
+    /// `schema_name`.
+    pub fn typed<T: serde::Serialize>(
+        &mut self,
+        topic: &str,
+        schema_name: &str,
+        time: f64,
+        message: &T,
+    ) {
         let Some(w) = self.writer.as_mut() else {
             return;
         };
@@ -81,8 +88,17 @@ impl Recorder {
         let Some(w) = self.writer.as_mut() else {
             return;
         };
-        let r = w.write(topic, time, &serde_json::to_vec(value).unwrap_or_default());
+        let r = w.write(
+            topic,
+            time,
+            &serde_json::to_vec(message).unwrap_or_default(),
+        );
         self.keep(r);
+    }
+
+    /// Write any JSON value on `topic` with a permissive schema named `schema_name`.
+    pub fn json(&mut self, topic: &str, schema_name: &str, time: f64, value: &serde_json::Value) {
+        self.typed(topic, schema_name, time, value);
     }
 
     /// Write a particle frame.

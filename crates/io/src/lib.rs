@@ -8,12 +8,15 @@
 //!   panel and a bit-exact state for `replay --verify`;
 //! * `/scalars` — every step: time, energies, contact count (`tribodem.Scalars`);
 //! * `/bodies/NAME`, `/walls/NAME` — every step: position, velocity, reaction force;
+//! * `/state` — every `restart_interval` steps: contact histories and bond states
+//!   ([`RestartState`]; the typed channels are in [`channels`]);
 //! * anything a user system adds.
 //!
 //! The writer finishes a chunk at a set size and writes it straight to the file, so a run
 //! killed with SIGKILL leaves a file whose complete chunks are all readable by [`read()`](fn@read).
 
 pub mod atomic;
+pub mod channels;
 pub mod csv;
 pub mod frame;
 pub mod read;
@@ -21,6 +24,7 @@ pub mod svg;
 pub mod write;
 
 pub use atomic::{same_file, write_atomic};
+pub use channels::RestartState;
 pub use frame::{ParticleFrame, PARTICLE_FIELDS};
 pub use read::{read, ReadStatus, RecordedMessage, Recording};
 pub use write::{RecordingMetadata, RecordingWriter, WriterOptions};

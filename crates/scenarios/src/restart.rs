@@ -15,6 +15,7 @@ use std::path::Path;
 use tribodem_contact_laws::{BondState, ContactHistory};
 use tribodem_core::*;
 use tribodem_geometry::{Vector, WallCandidate};
+use tribodem_io::channels::{history_columns, RestartState};
 use tribodem_io::{ParticleFrame, Recording};
 
 /// A run rebuilt from a recording and put in the state of one of its full-state frames.
@@ -57,18 +58,15 @@ pub fn restart(
     tool_version: &str,
 ) -> Result<Restarted, ScenarioError> {
     let (text, source, steps) = embedded_scenario(rec)?;
-    let states: Vec<Value> = rec
-        .topic("/state")
+    let states: Vec<RestartState> = rec
+        .topic(RestartState::TOPIC)
         .filter_map(|m| serde_json::from_slice(&m.data).ok())
         .collect();
-    let Some(state) = states
-        .iter()
-        .rfind(|s| s["step"].as_u64().is_some_and(|k| k <= step))
-    else {
-        let have: Vec<u64> = states.iter().filter_map(|s| s["step"].as_u64()).collect();
+    let Some(state) = states.iter().rfind(|s| s.step <= step) else {
+        let have: Vec<u64> = states.iter().map(|s| s.step).collect();
         return Err(missing(format!("no full-state frame at or before step {step}; the recording has them at steps {have:?}")));
     };
-    let from = state["step"].as_u64().unwrap_or(0);
+    let from = state.step;
     let frame = rec
         .topic("/particles")
         .filter_map(|m| ParticleFrame::from_json(&m.data).ok())
@@ -100,12 +98,6 @@ fn json_at(rec: &Recording, topic: &str, time: f64) -> Option<Value> {
         .find(|v| v["time"].as_f64() == Some(time))
 }
 
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-        .unwrap_or_default()
-}
-
 /// A recorded history row: tangential x, y, rolling, extra; recordings written before the
 /// history had one free slot have a fifth column, always zero for the built-in laws.
 fn history(row: &[f64]) -> ContactHistory {
@@ -116,22 +108,12 @@ fn history(row: &[f64]) -> ContactHistory {
     }
 }
 
-/// Columns per history row in a `/state` with `pairs` rows and these numbers (4, or 5 in
-/// recordings from before the history had one free slot).
-fn history_columns(numbers: &[f64], pairs: usize) -> usize {
-    if pairs > 0 && numbers.len() == 5 * pairs {
-        5
-    } else {
-        4
-    }
-}
-
 /// Put the recorded state of `frame` (and its `/state`) into a freshly built simulation.
 fn restore(
     sim: &mut Simulation,
     rec: &Recording,
     frame: &ParticleFrame,
-    state: &Value,
+    state: &RestartState,
 ) -> Result<(), ScenarioError> {
     let world = &mut sim.world;
     restore_particles(world, frame)?;
@@ -270,13 +252,8 @@ fn restore_energies(world: &mut World, rec: &Recording, time: f64) -> Result<(),
 }
 
 /// The bonds' states and intact flags; the broken ones' entities despawned.
-fn restore_bonds(world: &mut World, state: &Value) -> Result<(), ScenarioError> {
-    let bond_state = numbers(&state["bonds"]["state"]);
-    let intact: Vec<bool> = state["bonds"]["intact"]
-        .as_array()
-        .map(|a| a.iter().map(|b| b.as_bool().unwrap_or(true)).collect())
-        .unwrap_or_default();
-    let breaks = numbers(&state["bonds"]["breaks"]);
+fn restore_bonds(world: &mut World, state: &RestartState) -> Result<(), ScenarioError> {
+    let (bond_state, intact) = (&state.bonds.state, &state.bonds.intact);
     let broken: Vec<bevy_ecs::entity::Entity> = {
         let mut bonds = world.resource_mut::<BondStore>();
         if bonds.states.len() * 4 != bond_state.len() || intact.len() != bonds.intact.len() {
@@ -295,13 +272,11 @@ fn restore_bonds(world: &mut World, state: &Value) -> Result<(), ScenarioError> 
         }
         bonds.intact = intact.clone();
         bonds.intact_count = intact.iter().filter(|b| **b).count() as u64;
-        if breaks.len() == 2 {
-            bonds.breaks = [breaks[0] as u64, breaks[1] as u64];
-        }
+        bonds.breaks = state.bonds.breaks;
         bonds
             .entities
             .iter()
-            .zip(&intact)
+            .zip(intact)
             .filter(|(_, ok)| !**ok)
             .map(|(e, _)| *e)
             .collect()
@@ -317,22 +292,21 @@ fn restore_bonds(world: &mut World, state: &Value) -> Result<(), ScenarioError> 
 fn restore_contacts(
     world: &mut World,
     frame: &ParticleFrame,
-    state: &Value,
+    state: &RestartState,
 ) -> Result<(), ScenarioError> {
     let positions: Vec<Vector> = frame.rows.iter().map(|r| Vector::new(r[1], r[2])).collect();
     let radii: Vec<f64> = frame.rows.iter().map(|r| r[4]).collect();
-    let owner = numbers(&state["contacts"]["owner"]);
-    let partner = numbers(&state["contacts"]["partner"]);
-    let rows = numbers(&state["contacts"]["history"]);
-    let columns = history_columns(&rows, owner.len());
+    let c = &state.contacts;
+    let (owner, partner, rows) = (&c.owner, &c.partner, &c.history);
+    let columns = history_columns(rows, owner.len());
     if rows.len() < columns * owner.len() {
         return Err(missing(
             "the recorded contact histories are shorter than their pair list",
         ));
     }
     let mut recorded: std::collections::HashMap<(u32, u32), ContactHistory> = Default::default();
-    for (k, (o, p)) in owner.iter().zip(&partner).enumerate() {
-        recorded.insert((*o as u32, *p as u32), history(&rows[columns * k..]));
+    for (k, (o, p)) in owner.iter().zip(partner).enumerate() {
+        recorded.insert((*o, *p), history(&rows[columns * k..]));
     }
     let mut contacts = world.resource_mut::<ContactStore>();
     let c = &mut *contacts;
@@ -355,11 +329,10 @@ fn restore_contacts(
 }
 
 /// The particle–wall candidates and their histories.
-fn restore_wall_contacts(world: &mut World, state: &Value) -> Result<(), ScenarioError> {
-    let wp = numbers(&state["walls"]["particle"]);
-    let ww = numbers(&state["walls"]["wall"]);
-    let wrows = numbers(&state["walls"]["history"]);
-    let wcolumns = history_columns(&wrows, wp.len());
+fn restore_wall_contacts(world: &mut World, state: &RestartState) -> Result<(), ScenarioError> {
+    let w = &state.walls;
+    let (wp, ww, wrows) = (&w.particle, &w.wall, &w.history);
+    let wcolumns = history_columns(wrows, wp.len());
     if wrows.len() < wcolumns * wp.len() {
         return Err(missing(
             "the recorded wall-contact histories are shorter than their pair list",
@@ -368,10 +341,10 @@ fn restore_wall_contacts(world: &mut World, state: &Value) -> Result<(), Scenari
     let mut walls = world.resource_mut::<WallStore>();
     walls.candidates = wp
         .iter()
-        .zip(&ww)
+        .zip(ww)
         .map(|(p, w)| WallCandidate {
-            particle: *p as u32,
-            wall: *w as u32,
+            particle: *p,
+            wall: *w,
         })
         .collect();
     walls.history = (0..wp.len())

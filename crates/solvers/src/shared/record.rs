@@ -2,6 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use tribodem_core::*;
+use tribodem_io::channels::{BondStates, PairHistories, RestartState, WallHistories};
 use tribodem_io::ParticleFrame;
 
 /// Total steps of the run (the last step always gets a particle frame).
@@ -215,35 +216,43 @@ fn write_restart_state(
         [h.tangential.x, h.tangential.y, h.rolling, h.extra]
     };
     let n = &contacts.neighbours;
-    let (mut owner, mut partner, mut history) = (Vec::new(), Vec::new(), Vec::new());
+    let mut pairs = PairHistories::default();
     for (k, h) in contacts.history.iter().enumerate() {
         if *h != zero {
-            owner.push(n.owners[k]);
-            partner.push(n.partners[k]);
-            history.extend(row(h));
+            pairs.owner.push(n.owners[k]);
+            pairs.partner.push(n.partners[k]);
+            pairs.history.extend(row(h));
         }
     }
-    let (mut particle, mut wall, mut wall_history) = (Vec::new(), Vec::new(), Vec::new());
+    let mut wall_pairs = WallHistories::default();
     for (c, h) in walls.candidates.iter().zip(&walls.history) {
         if *h != zero {
-            particle.push(c.particle);
-            wall.push(c.wall);
-            wall_history.extend(row(h));
+            wall_pairs.particle.push(c.particle);
+            wall_pairs.wall.push(c.wall);
+            wall_pairs.history.extend(row(h));
         }
     }
-    let bond_state: Vec<f64> = bonds
-        .states
-        .iter()
-        .flat_map(|s| [s.normal_force, s.shear_force, s.moment, s.opening])
-        .collect();
-    let value = serde_json::json!({
-        "step": clock.step,
-        "time": clock.time,
-        "contacts": {"owner": owner, "partner": partner, "history": history},
-        "walls": {"particle": particle, "wall": wall, "history": wall_history},
-        "bonds": {"state": bond_state, "intact": bonds.intact, "breaks": bonds.breaks},
-    });
-    recorder.json("/state", "tribodem.RestartState", clock.time, &value);
+    let state = RestartState {
+        bonds: BondStates {
+            breaks: bonds.breaks,
+            intact: bonds.intact.clone(),
+            state: bonds
+                .states
+                .iter()
+                .flat_map(|s| [s.normal_force, s.shear_force, s.moment, s.opening])
+                .collect(),
+        },
+        contacts: pairs,
+        step: clock.step,
+        time: clock.time,
+        walls: wall_pairs,
+    };
+    recorder.typed(
+        RestartState::TOPIC,
+        RestartState::SCHEMA,
+        clock.time,
+        &state,
+    );
 }
 
 /// Write this step: scalars, bodies and walls every step, particles at the interval.

@@ -1,0 +1,122 @@
+//! Typed recording channels: one type per channel, with its topic and schema name, written
+//! and read through that type. (The particle frame is [`crate::ParticleFrame`].)
+//!
+//! The fields of each type are declared in alphabetical order: that is the order in which
+//! recordings written before the types existed (through `serde_json::json!`, whose maps are
+//! sorted) hold them, so the bytes of a message do not depend on which of the two wrote it.
+
+use serde::{Deserialize, Serialize};
+
+/// `/state`, every `restart_interval` steps: what a run restarts from beyond the particle
+/// frame and the per-step channels.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RestartState {
+    /// Every bond's state.
+    pub bonds: BondStates,
+    /// The particle pairs with a non-zero contact history.
+    pub contacts: PairHistories,
+    /// The step (after it).
+    pub step: u64,
+    /// Its time (s).
+    pub time: f64,
+    /// The particle–wall pairs with a non-zero contact history.
+    pub walls: WallHistories,
+}
+
+impl RestartState {
+    /// The channel's topic.
+    pub const TOPIC: &'static str = "/state";
+    /// The channel's schema name.
+    pub const SCHEMA: &'static str = "tribodem.RestartState";
+}
+
+/// Bond states in bond order.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BondStates {
+    /// Bonds broken in tension and in shear so far.
+    pub breaks: [u64; 2],
+    /// Whether each bond is intact.
+    pub intact: Vec<bool>,
+    /// Four numbers per bond: normal force (N), shear force (N), moment (N·m), opening (m).
+    pub state: Vec<f64>,
+}
+
+/// Contact histories of particle pairs.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PairHistories {
+    /// One row per pair: tangential x, y (m), rolling (rad), extra; recordings from before the
+    /// history had one free slot have a fifth column ([`history_columns`]).
+    pub history: Vec<f64>,
+    /// The pairs' owners (particle ids).
+    pub owner: Vec<u32>,
+    /// The pairs' partners (particle ids).
+    pub partner: Vec<u32>,
+}
+
+/// Contact histories of particle–wall pairs.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct WallHistories {
+    /// One row per pair, as [`PairHistories::history`].
+    pub history: Vec<f64>,
+    /// The particles (ids).
+    pub particle: Vec<u32>,
+    /// The walls (indices).
+    pub wall: Vec<u32>,
+}
+
+/// Columns per history row for `pairs` rows holding these numbers: 4, or 5 in recordings from
+/// before the history had one free slot (the fifth always zero for the built-in laws).
+pub fn history_columns(numbers: &[f64], pairs: usize) -> usize {
+    if pairs > 0 && numbers.len() == 5 * pairs {
+        5
+    } else {
+        4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The typed state writes the bytes `serde_json::json!` wrote for the same values.
+    #[test]
+    fn the_restart_state_writes_the_bytes_of_the_untyped_writer() {
+        let s = RestartState {
+            bonds: BondStates {
+                breaks: [1, 2],
+                intact: vec![true, false],
+                state: vec![1.5, -2.0, 3e-9, 0.1, 0.0, 0.0, 0.0, 0.0],
+            },
+            contacts: PairHistories {
+                history: vec![1e-7, -2e-7, 0.0, 0.0],
+                owner: vec![3],
+                partner: vec![1],
+            },
+            step: 500,
+            time: 0.05,
+            walls: WallHistories {
+                history: vec![],
+                particle: vec![],
+                wall: vec![],
+            },
+        };
+        let untyped = serde_json::json!({
+            "step": s.step,
+            "time": s.time,
+            "contacts": {"owner": s.contacts.owner, "partner": s.contacts.partner, "history": s.contacts.history},
+            "walls": {"particle": s.walls.particle, "wall": s.walls.wall, "history": s.walls.history},
+            "bonds": {"state": s.bonds.state, "intact": s.bonds.intact, "breaks": s.bonds.breaks},
+        });
+        let typed = serde_json::to_vec(&s).unwrap();
+        assert_eq!(
+            String::from_utf8(typed.clone()).unwrap(),
+            untyped.to_string()
+        );
+        let back: RestartState = serde_json::from_slice(&typed).unwrap();
+        assert_eq!(back, s);
+    }
+}
