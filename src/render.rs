@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use tribodem_io::channels::BondBreakRecord;
 use tribodem_io::{ParticleFrame, Recording};
 use tribodem_render::{Colouring, Disc, Scene, Segment};
 
@@ -173,30 +174,30 @@ fn walls(rec: &Recording, t: f64, view: ((f64, f64), (f64, f64))) -> Vec<Segment
     out
 }
 
+/// The bond breaks recorded up to time t (s).
+fn breaks_until(rec: &Recording, t: f64) -> impl Iterator<Item = BondBreakRecord> + '_ {
+    rec.topic(BondBreakRecord::TOPIC)
+        .filter_map(|m| serde_json::from_slice::<BondBreakRecord>(&m.data).ok())
+        .filter(move |v| v.time <= t * (1.0 + 1e-12))
+}
+
 /// Crack segments of every break up to time t, one mean diameter long.
 fn cracks(rec: &Recording, t: f64, diameter: f64) -> Vec<Segment> {
-    rec.topic("/bonds/breaks")
-        .filter_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
-        .filter(|v| v["time"].as_f64().is_some_and(|bt| bt <= t * (1.0 + 1e-12)))
-        .filter_map(|v| {
-            let (x, y, angle) = (
-                v["x"].as_f64()?,
-                v["y"].as_f64()?,
-                v["crack_angle"].as_f64()?,
-            );
+    breaks_until(rec, t)
+        .map(|v| {
             let half = 0.5 * diameter;
-            let (dx, dy) = (half * angle.cos(), half * angle.sin());
-            let colour = if v["mode"] == "shear" {
+            let (dx, dy) = (half * v.crack_angle.cos(), half * v.crack_angle.sin());
+            let colour = if v.is_shear() {
                 [30, 90, 220]
             } else {
                 [220, 30, 30]
             };
-            Some(Segment {
-                a: (x - dx, y - dy),
-                b: (x + dx, y + dy),
+            Segment {
+                a: (v.x - dx, v.y - dy),
+                b: (v.x + dx, v.y + dy),
                 colour,
                 width: 2.0,
-            })
+            }
         })
         .collect()
 }
@@ -223,15 +224,9 @@ fn debris(rec: &Recording, t: f64, n: usize) -> Vec<bool> {
     };
     let (a, b) = (ids("a"), ids("b"));
     let mut broken = vec![false; a.len()];
-    for m in rec.topic("/bonds/breaks") {
-        if let Ok(v) = serde_json::from_slice::<serde_json::Value>(&m.data) {
-            if v["time"].as_f64().is_some_and(|bt| bt <= t * (1.0 + 1e-12)) {
-                if let Some(k) = v["bond"].as_u64() {
-                    if let Some(x) = broken.get_mut(k as usize) {
-                        *x = true;
-                    }
-                }
-            }
+    for v in breaks_until(rec, t) {
+        if let Some(x) = broken.get_mut(v.bond as usize) {
+            *x = true;
         }
     }
     let mut bonded = vec![false; n];

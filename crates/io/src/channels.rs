@@ -68,6 +68,44 @@ pub struct WallHistories {
     pub wall: Vec<u32>,
 }
 
+/// `/bonds/breaks`, one message per bond that broke: where, how and what it released.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BondBreakRecord {
+    /// The first particle (id).
+    pub a: u32,
+    /// The second particle (id).
+    pub b: u32,
+    /// The bond (index in `/bonds/list`).
+    pub bond: u32,
+    /// Crack orientation (rad, in (−π/2, π/2]): perpendicular to the line joining the two
+    /// particles.
+    pub crack_angle: f64,
+    /// Strain energy the bond released (J).
+    pub energy: f64,
+    /// `tension` or `shear`.
+    pub mode: String,
+    /// The step of the break.
+    pub step: u64,
+    /// Its time (s).
+    pub time: f64,
+    /// The bond centre (m).
+    pub x: f64,
+    /// The bond centre (m).
+    pub y: f64,
+}
+
+impl BondBreakRecord {
+    /// The channel's topic.
+    pub const TOPIC: &'static str = "/bonds/breaks";
+    /// The channel's schema name.
+    pub const SCHEMA: &'static str = "tribodem.BondBreak";
+
+    /// Whether the bond broke in shear.
+    pub fn is_shear(&self) -> bool {
+        self.mode == "shear"
+    }
+}
+
 /// Columns per history row for `pairs` rows holding these numbers: 4, or 5 in recordings from
 /// before the history had one free slot (the fifth always zero for the built-in laws).
 pub fn history_columns(numbers: &[f64], pairs: usize) -> usize {
@@ -118,5 +156,27 @@ mod tests {
         );
         let back: RestartState = serde_json::from_slice(&typed).unwrap();
         assert_eq!(back, s);
+    }
+
+    /// The same for a bond break.
+    #[test]
+    fn a_bond_break_writes_the_bytes_of_the_untyped_writer() {
+        let b = BondBreakRecord {
+            a: 4,
+            b: 9,
+            bond: 17,
+            crack_angle: -0.25,
+            energy: 1.5e-12,
+            mode: "shear".into(),
+            step: 1200,
+            time: 1.2e-4,
+            x: 3e-6,
+            y: -1e-6,
+        };
+        let untyped = serde_json::json!({
+            "step": b.step, "time": b.time, "bond": b.bond, "a": b.a, "b": b.b,
+            "x": b.x, "y": b.y, "crack_angle": b.crack_angle, "mode": b.mode, "energy": b.energy,
+        });
+        assert_eq!(serde_json::to_string(&b).unwrap(), untyped.to_string());
     }
 }

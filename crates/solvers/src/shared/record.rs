@@ -2,7 +2,9 @@
 
 use bevy_ecs::prelude::*;
 use tribodem_core::*;
-use tribodem_io::channels::{BondStates, PairHistories, RestartState, WallHistories};
+use tribodem_io::channels::{
+    BondBreakRecord, BondStates, PairHistories, RestartState, WallHistories,
+};
 use tribodem_io::ParticleFrame;
 
 /// Total steps of the run (the last step always gets a particle frame).
@@ -150,19 +152,20 @@ fn write_bonds(
         ],
     );
     for b in &breaks.0 {
-        let value = serde_json::json!({
-            "step": b.step,
-            "time": b.time,
-            "bond": b.bond,
-            "a": b.particles.0,
-            "b": b.particles.1,
-            "x": b.position.x,
-            "y": b.position.y,
-            "crack_angle": b.crack_angle,
-            "mode": b.mode.name(),
-            "energy": b.energy,
-        });
-        recorder.json("/bonds/breaks", "tribodem.BondBreak", time, &value);
+        let record = BondBreakRecord {
+            a: b.particles.0,
+            b: b.particles.1,
+            bond: b.bond,
+            crack_angle: b.crack_angle,
+            energy: b.energy,
+            mode: b.mode.name().to_owned(),
+            step: b.step,
+            time: b.time,
+            x: b.position.x,
+            y: b.position.y,
+        };
+        let (topic, schema) = (BondBreakRecord::TOPIC, BondBreakRecord::SCHEMA);
+        recorder.typed(topic, schema, time, &record);
     }
 }
 
