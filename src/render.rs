@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use tribodem_io::channels::BondBreakRecord;
+use tribodem_io::channels::{BondBreakRecord, BondList, Groups};
 use tribodem_io::{ParticleFrame, Recording};
 use tribodem_render::{Colouring, Disc, Scene, Segment};
 
@@ -206,23 +206,15 @@ fn cracks(rec: &Recording, t: f64, diameter: f64) -> Vec<Segment> {
 /// (`/bonds/list`) less those broken by then (`/bonds/breaks`).
 fn debris(rec: &Recording, t: f64, n: usize) -> Vec<bool> {
     let Some(list) = rec
-        .topic("/bonds/list")
-        .find_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
+        .topic(BondList::TOPIC)
+        .find_map(|m| serde_json::from_slice::<BondList>(&m.data).ok())
     else {
         return vec![false; n];
     };
-    let ids = |key: &str| -> Vec<usize> {
-        list[key]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|v| v.as_u64())
-                    .map(|v| v as usize)
-                    .collect()
-            })
-            .unwrap_or_default()
-    };
-    let (a, b) = (ids("a"), ids("b"));
+    let (a, b): (Vec<usize>, Vec<usize>) = (
+        list.a.iter().map(|&x| x as usize).collect(),
+        list.b.iter().map(|&x| x as usize).collect(),
+    );
     let mut broken = vec![false; a.len()];
     for v in breaks_until(rec, t) {
         if let Some(x) = broken.get_mut(v.bond as usize) {
@@ -306,13 +298,9 @@ fn body_rows(rec: &Recording, frame: &ParticleFrame) -> Vec<usize> {
 
 /// Group of each particle (`/groups`), empty when not recorded.
 fn groups(rec: &Recording) -> Vec<f64> {
-    rec.topic("/groups")
-        .find_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
-        .and_then(|v| {
-            v["groups"]
-                .as_array()
-                .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-        })
+    rec.topic(Groups::TOPIC)
+        .find_map(|m| serde_json::from_slice::<Groups>(&m.data).ok())
+        .map(|g| g.groups.into_iter().map(f64::from).collect())
         .unwrap_or_default()
 }
 
@@ -629,7 +617,7 @@ pub(crate) fn report_frames(rec: &Recording, dir: &Path) -> Result<Vec<(String, 
     let (Some(first), Some(last)) = (all.first(), all.last()) else {
         return Ok(Vec::new());
     };
-    let bonded = rec.channels.contains_key("/bonds/list");
+    let bonded = rec.channels.contains_key(BondList::TOPIC);
     let args = RenderArgs {
         file: PathBuf::new(),
         out: None,

@@ -106,6 +106,40 @@ impl BondBreakRecord {
     }
 }
 
+/// `/bonds/list`, once at step 0: the bonds as installed, by index (with `/bonds/breaks`
+/// every later bond network follows).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BondList {
+    /// The first particle of each bond (id).
+    pub a: Vec<u32>,
+    /// The second particle of each bond (id).
+    pub b: Vec<u32>,
+}
+
+impl BondList {
+    /// The channel's topic.
+    pub const TOPIC: &'static str = "/bonds/list";
+    /// The channel's schema name.
+    pub const SCHEMA: &'static str = "tribodem.BondList";
+}
+
+/// `/groups`, once at step 0 when any particle has a group: each particle's group (column of
+/// a columnar coating; 0 = none), by particle id.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Groups {
+    /// The group of each particle.
+    pub groups: Vec<u32>,
+}
+
+impl Groups {
+    /// The channel's topic.
+    pub const TOPIC: &'static str = "/groups";
+    /// The channel's schema name.
+    pub const SCHEMA: &'static str = "tribodem.Groups";
+}
+
 /// Columns per history row for `pairs` rows holding these numbers: 4, or 5 in recordings from
 /// before the history had one free slot (the fifth always zero for the built-in laws).
 pub fn history_columns(numbers: &[f64], pairs: usize) -> usize {

@@ -3,7 +3,7 @@
 use bevy_ecs::prelude::*;
 use tribodem_core::*;
 use tribodem_io::channels::{
-    BondBreakRecord, BondStates, PairHistories, RestartState, WallHistories,
+    BondBreakRecord, BondList, BondStates, Groups, PairHistories, RestartState, WallHistories,
 };
 use tribodem_io::ParticleFrame;
 
@@ -325,15 +325,17 @@ pub fn record_step(
 pub fn record_initial_state(world: &mut World) {
     let bond_list = world.get_resource::<BondStore>().and_then(|b| {
         (!b.pairs.is_empty()).then(|| {
-            let (a, c): (Vec<u32>, Vec<u32>) = b.pairs.iter().copied().unzip();
-            serde_json::json!({ "a": a, "b": c })
+            let (a, b): (Vec<u32>, Vec<u32>) = b.pairs.iter().copied().unzip();
+            BondList { a, b }
         })
     });
     // the group (column) of each particle, when any has one (`tribodem render --color group`)
     let groups = world
         .get_resource::<ParticleGroups>()
         .filter(|g| g.0.iter().any(|&x| x != 0))
-        .map(|g| serde_json::json!({ "groups": g.0 }));
+        .map(|g| Groups {
+            groups: g.0.clone(),
+        });
     let mut state: bevy_ecs::system::SystemState<(
         Res<SimulationClock>,
         ResMut<Recorder>,
@@ -355,9 +357,9 @@ pub fn record_initial_state(world: &mut World) {
     recorder.frame(&frame);
     // the bonds as installed: with `/bonds/breaks`, any later bond network follows
     if let Some(bonds) = bond_list {
-        recorder.json("/bonds/list", "tribodem.BondList", clock.time, &bonds);
+        recorder.typed(BondList::TOPIC, BondList::SCHEMA, clock.time, &bonds);
     }
     if let Some(groups) = groups {
-        recorder.json("/groups", "tribodem.Groups", clock.time, &groups);
+        recorder.typed(Groups::TOPIC, Groups::SCHEMA, clock.time, &groups);
     }
 }
