@@ -104,10 +104,10 @@ fn plot(
     let series: Vec<(String, Vec<(f64, f64)>)> = channels
         .iter()
         .map(|(topic, field)| {
-            let y = crate::render::field(rec, topic, field);
+            let y = tribodem_render::recording::field(rec, topic, field);
             let points = match x {
                 None => y,
-                Some((xt, xf)) => crate::render::field(rec, xt, xf)
+                Some((xt, xf)) => tribodem_render::recording::field(rec, xt, xf)
                     .iter()
                     .zip(&y)
                     .map(|(a, b)| (a.1, b.1))

@@ -7,6 +7,7 @@
 
 mod font;
 pub mod plot;
+pub mod recording;
 
 use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
