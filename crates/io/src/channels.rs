@@ -140,6 +140,32 @@ impl Groups {
     pub const SCHEMA: &'static str = "tribodem.Groups";
 }
 
+/// `/forces`, at each particle frame: every particle–particle contact that carries force and
+/// every intact bond, as parallel arrays (for force-chain pictures).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PairForces {
+    /// 1 for a bond, 0 for a contact.
+    pub bond: Vec<u8>,
+    /// The magnitude of the pair's force (N).
+    pub force: Vec<f64>,
+    /// The first particle (id).
+    pub i: Vec<u32>,
+    /// The second particle (id).
+    pub j: Vec<u32>,
+    /// The step of the frame.
+    pub step: u64,
+    /// Its time (s).
+    pub time: f64,
+}
+
+impl PairForces {
+    /// The channel's topic.
+    pub const TOPIC: &'static str = "/forces";
+    /// The channel's schema name.
+    pub const SCHEMA: &'static str = "tribodem.PairForces";
+}
+
 /// Columns per history row for `pairs` rows holding these numbers: 4, or 5 in recordings from
 /// before the history had one free slot (the fifth always zero for the built-in laws).
 pub fn history_columns(numbers: &[f64], pairs: usize) -> usize {
@@ -190,6 +216,23 @@ mod tests {
         );
         let back: RestartState = serde_json::from_slice(&typed).unwrap();
         assert_eq!(back, s);
+    }
+
+    /// The same for the pair forces.
+    #[test]
+    fn the_pair_forces_write_the_bytes_of_the_untyped_writer() {
+        let p = PairForces {
+            bond: vec![0, 1],
+            force: vec![2.5e-3, 1e-9],
+            i: vec![1, 4],
+            j: vec![0, 2],
+            step: 300,
+            time: 3e-5,
+        };
+        let untyped = serde_json::json!({
+            "step": p.step, "time": p.time, "i": p.i, "j": p.j, "force": p.force, "bond": p.bond,
+        });
+        assert_eq!(serde_json::to_string(&p).unwrap(), untyped.to_string());
     }
 
     /// The same for a bond break.

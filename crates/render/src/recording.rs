@@ -3,7 +3,7 @@
 //! particles, and the view.
 
 use crate::Segment;
-use tribodem_io::channels::{BondBreakRecord, BondList, Groups};
+use tribodem_io::channels::{BondBreakRecord, BondList, Groups, PairForces};
 use tribodem_io::{ParticleFrame, Recording};
 
 /// Numbers of a JSON channel's field, with the message times (s).
@@ -96,19 +96,13 @@ pub fn debris(rec: &Recording, t: f64, n: usize) -> Vec<bool> {
 /// Pair-force lines of the frame at `step` (`/forces`), width ∝ force.
 pub fn force_chains(rec: &Recording, frame: &ParticleFrame) -> Vec<Segment> {
     let Some(v) = rec
-        .topic("/forces")
-        .filter_map(|m| serde_json::from_slice::<serde_json::Value>(&m.data).ok())
-        .find(|v| v["step"].as_u64() == Some(frame.step))
+        .topic(PairForces::TOPIC)
+        .filter_map(|m| serde_json::from_slice::<PairForces>(&m.data).ok())
+        .find(|v| v.step == frame.step)
     else {
         return Vec::new();
     };
-    let nums = |key: &str| -> Vec<f64> {
-        v[key]
-            .as_array()
-            .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-            .unwrap_or_default()
-    };
-    let (i, j, f) = (nums("i"), nums("j"), nums("force"));
+    let (i, j, f) = (v.i, v.j, v.force);
     let largest = f.iter().copied().fold(0.0, f64::max);
     if largest <= 0.0 {
         return Vec::new();

@@ -3,7 +3,8 @@
 use bevy_ecs::prelude::*;
 use tribodem_core::*;
 use tribodem_io::channels::{
-    BondBreakRecord, BondList, BondStates, Groups, PairHistories, RestartState, WallHistories,
+    BondBreakRecord, BondList, BondStates, Groups, PairForces, PairHistories, RestartState,
+    WallHistories,
 };
 use tribodem_io::ParticleFrame;
 
@@ -178,30 +179,32 @@ fn write_interactions(
     contacts: &ContactStore,
     bonds: &BondStore,
 ) {
-    let (mut i, mut j, mut f, mut kind) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut pairs = PairForces {
+        step: clock.step,
+        time: clock.time,
+        ..Default::default()
+    };
+    let mut push = |a: u32, b: u32, force: f64, bond: u8| {
+        pairs.i.push(a);
+        pairs.j.push(b);
+        pairs.force.push(force);
+        pairs.bond.push(bond);
+    };
     let n = &contacts.neighbours;
     for (k, (&a, &b)) in n.owners.iter().zip(&n.partners).enumerate() {
         let magnitude = contacts.force.get(k).map_or(0.0, |v| v.length());
         if magnitude > 0.0 {
-            i.push(a);
-            j.push(b);
-            f.push(magnitude);
-            kind.push(0u8);
+            push(a, b, magnitude, 0);
         }
     }
     for (k, &(a, b)) in bonds.pairs.iter().enumerate() {
         if bonds.intact[k] {
             let st = bonds.states[k];
-            i.push(a);
-            j.push(b);
-            f.push(st.normal_force.hypot(st.shear_force));
-            kind.push(1u8);
+            push(a, b, st.normal_force.hypot(st.shear_force), 1);
         }
     }
-    let value = serde_json::json!({
-        "step": clock.step, "time": clock.time, "i": i, "j": j, "force": f, "bond": kind,
-    });
-    recorder.json("/forces", "tribodem.PairForces", clock.time, &value);
+    let (topic, schema) = (PairForces::TOPIC, PairForces::SCHEMA);
+    recorder.typed(topic, schema, clock.time, &pairs);
 }
 
 /// The state a run restarts from, beyond the particle frame and the per-step channels
