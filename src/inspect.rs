@@ -210,14 +210,8 @@ pub fn first_channel_difference(
     None
 }
 
-/// The scenario a recording embeds: its text, where it came from, and the step override
-/// the run had (`--steps`).
-pub fn embedded_scenario(rec: &Recording) -> Result<(&str, String, Option<u64>)> {
-    Ok(tribodem_scenarios::restart::embedded_scenario(rec)?)
-}
-
 fn verify(rec: &Recording, threads: usize) -> Result<ExitCode> {
-    let (text, source, steps) = embedded_scenario(rec)?;
+    let (text, source, steps) = tribodem_scenarios::restart::embedded_scenario(rec)?;
     let recorded: Vec<ParticleFrame> = rec
         .topic("/particles")
         .map(|m| ParticleFrame::from_json(&m.data))

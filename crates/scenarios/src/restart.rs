@@ -32,7 +32,7 @@ pub struct Restarted {
 /// with when it overrode the stages').
 pub fn embedded_scenario(rec: &Recording) -> Result<(&str, String, Option<u64>), ScenarioError> {
     let Some(text) = rec.metadata.get("scenario") else {
-        return Err(missing(
+        return Err(ScenarioError::recording(
             "the recording has no embedded scenario (metadata record `tribodem`)",
         ));
     };
@@ -64,18 +64,18 @@ pub fn restart(
         .collect();
     let Some(state) = states.iter().rfind(|s| s.step <= step) else {
         let have: Vec<u64> = states.iter().map(|s| s.step).collect();
-        return Err(missing(format!("no full-state frame at or before step {step}; the recording has them at steps {have:?}")));
+        return Err(ScenarioError::recording(format!("no full-state frame at or before step {step}; the recording has them at steps {have:?}")));
     };
     let from = state.step;
     let frame = rec
         .topic("/particles")
         .filter_map(|m| ParticleFrame::from_json(&m.data).ok())
         .find(|f| f.step == from)
-        .ok_or_else(|| missing("the full-state step has no particle frame"))?;
+        .ok_or_else(|| ScenarioError::recording("the full-state step has no particle frame"))?;
     let (_, mut experiment) = prepare(text, &source, threads, steps, Some(out), tool_version)?;
     let last = experiment.info.total_steps;
     if step > last {
-        return Err(missing(format!(
+        return Err(ScenarioError::recording(format!(
             "--from {step}: the recorded run has {last} steps"
         )));
     }
@@ -86,10 +86,6 @@ pub fn restart(
         from,
         time: frame.time,
     })
-}
-
-fn missing(message: impl Into<String>) -> ScenarioError {
-    ScenarioError::recording(message)
 }
 
 fn json_at(rec: &Recording, topic: &str, time: f64) -> Option<Value> {
@@ -140,10 +136,9 @@ fn restore_particles(world: &mut World, frame: &ParticleFrame) -> Result<(), Sce
     )>();
     let mut loads = vec![(Vector::ZERO, 0.0); frame.rows.len()];
     for (id, mut x, mut v, mut a, mut w) in q.iter_mut(world) {
-        let r = frame
-            .rows
-            .get(id.0 as usize)
-            .ok_or_else(|| missing("the frame has fewer particles than the scenario"))?;
+        let r = frame.rows.get(id.0 as usize).ok_or_else(|| {
+            ScenarioError::recording("the frame has fewer particles than the scenario")
+        })?;
         x.0 = Vector::new(r[1], r[2]);
         v.0 = Vector::new(r[5], r[6]);
         a.0 = r[7];
@@ -154,7 +149,7 @@ fn restore_particles(world: &mut World, frame: &ParticleFrame) -> Result<(), Sce
     // them now (the first step's gather then finds the same values and books no work)
     world
         .run_system_once(tribodem_solvers::shared::sync_into_store)
-        .map_err(|e| missing(format!("gathering the restored particles: {e}")))?;
+        .map_err(|e| ScenarioError::recording(format!("gathering the restored particles: {e}")))?;
     let mut store = world.resource_mut::<ParticleStore>();
     for (i, (f, t)) in loads.into_iter().enumerate().take(store.len()) {
         store.force[i] = f;
@@ -184,6 +179,23 @@ fn restore_drives(
     let xy = |v: &Value, a: &str, b: &str| {
         Vector::new(v[a].as_f64().unwrap_or(0.0), v[b].as_f64().unwrap_or(0.0))
     };
+    // the drive of the last stage change of `name` (a body or a wall) up to the frame, and
+    // its start: the time of the change and the position (`keys` of `topic`) it had then
+    let staged = |name: &str, topic: &str, what: &str, keys: (&str, &str)| {
+        let Some(change) = changes(name) else {
+            return Ok(None);
+        };
+        let at = change.at_step as f64 * dt;
+        let then = json_at(rec, topic, at).ok_or_else(|| {
+            ScenarioError::recording(format!("the {what} channel lacks the drive change's step"))
+        })?;
+        let start = DriveStart {
+            time: at,
+            position: xy(&then, keys.0, keys.1),
+            ..Default::default()
+        };
+        Ok::<_, ScenarioError>(Some((change.drive, start)))
+    };
     let mut bodies = world.query::<(
         &RigidBody,
         &mut Drive,
@@ -193,19 +205,11 @@ fn restore_drives(
     )>();
     for (body, mut drive, mut start, mut reaction, mut motion) in bodies.iter_mut(world) {
         let topic = format!("/bodies/{}", body.name);
-        if let Some(change) = changes(&body.name) {
-            let at = change.at_step as f64 * dt;
-            let then = json_at(rec, &topic, at)
-                .ok_or_else(|| missing("the body channel lacks the drive change's step"))?;
-            *drive = change.drive.clone();
-            *start = DriveStart {
-                time: at,
-                position: xy(&then, "x", "y"),
-                ..Default::default()
-            };
+        if let Some((d, s)) = staged(&body.name, &topic, "body", ("x", "y"))? {
+            (*drive, *start) = (d, s);
         }
         let now = json_at(rec, &topic, time)
-            .ok_or_else(|| missing("the body channel lacks the restart step"))?;
+            .ok_or_else(|| ScenarioError::recording("the body channel lacks the restart step"))?;
         start.servo_integral = now["servo_integral"].as_f64().unwrap_or(0.0);
         reaction.0 = xy(&now, "fx", "fy");
         *motion = if drive.is_kinematic() {
@@ -217,19 +221,11 @@ fn restore_drives(
     let mut walls = world.query::<(&mut Wall, &mut Drive, &mut DriveStart, &mut Reaction)>();
     for (mut wall, mut drive, mut start, mut reaction) in walls.iter_mut(world) {
         let topic = format!("/walls/{}", wall.name);
-        if let Some(change) = changes(&wall.name) {
-            let at = change.at_step as f64 * dt;
-            let then = json_at(rec, &topic, at)
-                .ok_or_else(|| missing("the wall channel lacks the drive change's step"))?;
-            *drive = change.drive.clone();
-            *start = DriveStart {
-                time: at,
-                position: xy(&then, "dx", "dy"),
-                ..Default::default()
-            };
+        if let Some((d, s)) = staged(&wall.name, &topic, "wall", ("dx", "dy"))? {
+            (*drive, *start) = (d, s);
         }
         let now = json_at(rec, &topic, time)
-            .ok_or_else(|| missing("the wall channel lacks the restart step"))?;
+            .ok_or_else(|| ScenarioError::recording("the wall channel lacks the restart step"))?;
         wall.displacement = xy(&now, "dx", "dy");
         wall.velocity = xy(&now, "vx", "vy");
         reaction.0 = xy(&now, "fx", "fy");
@@ -239,8 +235,8 @@ fn restore_drives(
 
 /// The cumulative energies of the budget at `time` (s).
 fn restore_energies(world: &mut World, rec: &Recording, time: f64) -> Result<(), ScenarioError> {
-    let scalars =
-        json_at(rec, "/scalars", time).ok_or_else(|| missing("no /scalars at the restart step"))?;
+    let scalars = json_at(rec, "/scalars", time)
+        .ok_or_else(|| ScenarioError::recording("no /scalars at the restart step"))?;
     let get = |k: &str| scalars[k].as_f64().unwrap_or(0.0);
     let mut ledger = world.resource_mut::<EnergyLedger>();
     ledger.friction = get("friction_dissipation");
@@ -257,7 +253,7 @@ fn restore_bonds(world: &mut World, state: &RestartState) -> Result<(), Scenario
     let broken: Vec<bevy_ecs::entity::Entity> = {
         let mut bonds = world.resource_mut::<BondStore>();
         if bonds.states.len() * 4 != bond_state.len() || intact.len() != bonds.intact.len() {
-            return Err(missing(
+            return Err(ScenarioError::recording(
                 "the recorded bond state does not match the scenario's bonds",
             ));
         }
@@ -300,7 +296,7 @@ fn restore_contacts(
     let (owner, partner, rows) = (&c.owner, &c.partner, &c.history);
     let columns = history_columns(rows, owner.len());
     if rows.len() < columns * owner.len() {
-        return Err(missing(
+        return Err(ScenarioError::recording(
             "the recorded contact histories are shorter than their pair list",
         ));
     }
@@ -319,7 +315,7 @@ fn restore_contacts(
         .map(|(o, p)| recorded.remove(&(*o, *p)).unwrap_or_default())
         .collect();
     if !recorded.is_empty() {
-        return Err(missing(format!(
+        return Err(ScenarioError::recording(format!(
             "{} recorded contact histories have no pair in the rebuilt list",
             recorded.len()
         )));
@@ -334,7 +330,7 @@ fn restore_wall_contacts(world: &mut World, state: &RestartState) -> Result<(), 
     let (wp, ww, wrows) = (&w.particle, &w.wall, &w.history);
     let wcolumns = history_columns(wrows, wp.len());
     if wrows.len() < wcolumns * wp.len() {
-        return Err(missing(
+        return Err(ScenarioError::recording(
             "the recorded wall-contact histories are shorter than their pair list",
         ));
     }

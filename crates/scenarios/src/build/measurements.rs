@@ -99,20 +99,16 @@ fn indentation_probe(
     coating: &str,
     ctx: &Ctx,
 ) -> Result<IndentationProbe, ScenarioError> {
-    if !s.bodies.iter().any(|b| b.name == body) {
-        return Err(ctx.inconsistent(format!("measurements[{k}]: no rigid body named `{body}`")));
-    }
+    let bead = measured_body(s, k, body, ctx)?;
     let table = &plan.table;
     let coating = material_index(table, coating, &format!("measurements[{k}].coating"), ctx)?;
     let reach = plan.range + 1e-3 * plan.mean_diameter();
     let mut probe = IndentationProbe::new(body, coating, reach);
-    let bead = s.bodies.iter().find(|b| b.name == body);
-    probe.summary.work_of_adhesion = bead.and_then(|b| {
-        let material = table.index_of(&b.material)?;
+    probe.summary.work_of_adhesion = table.index_of(&bead.material).and_then(|material| {
         implied_work_of_adhesion(
             plan.nscd.as_ref()?,
             &plan.seeds,
-            b.radius,
+            bead.radius,
             material,
             coating,
         )
@@ -130,9 +126,7 @@ fn wear_probe(
     coating: &str,
     ctx: &Ctx,
 ) -> Result<WearProbe, ScenarioError> {
-    let Some(spec) = s.bodies.iter().find(|b| b.name == body) else {
-        return Err(ctx.inconsistent(format!("measurements[{k}]: no rigid body named `{body}`")));
-    };
+    let spec = measured_body(s, k, body, ctx)?;
     let reciprocating = |d: &Drive| matches!(d, Drive::Reciprocating { .. });
     if !reciprocating(&spec.drive)
         && !s.stages.iter().any(|st| {
@@ -152,4 +146,17 @@ fn wear_probe(
         ctx,
     )?;
     Ok(WearProbe::new(body, coating))
+}
+
+/// The rigid body named `body` that `measurements[k]` measures.
+fn measured_body<'s>(
+    s: &'s Scenario,
+    k: usize,
+    body: &str,
+    ctx: &Ctx,
+) -> Result<&'s BodySpec, ScenarioError> {
+    s.bodies
+        .iter()
+        .find(|b| b.name == body)
+        .ok_or_else(|| ctx.inconsistent(format!("measurements[{k}]: no rigid body named `{body}`")))
 }
